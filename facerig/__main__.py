@@ -1,0 +1,3 @@
+from facerig.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,108 @@
+"""Verbs on normal maps: ``blend`` and ``methods``."""
+
+from __future__ import annotations
+
+import argparse
+
+from facerig.blend import blend_stack, describe, method_names, resolve, ALIASES
+from facerig.errors import InputError
+from facerig.imageio import resolve_bits
+from facerig.mapfiles import parse_mask_spec, read_mask, read_normals, write_normals
+from facerig.normals import CONVENTIONS, ENCODINGS
+
+__all__ = ["register", "add_map_options"]
+
+
+def add_map_options(parser: argparse.ArgumentParser) -> None:
+    """The options every verb that reads normal maps shares."""
+    parser.add_argument("--convention", choices=CONVENTIONS, default="gl",
+                        help="green channel: gl (+Y up, default) or dx (+Y down)")
+    parser.add_argument("--encoding", choices=ENCODINGS, default="encoded",
+                        help="encoded (0..1, default) or signed (-1..1 float files)")
+    parser.add_argument("--repair", action="store_true",
+                        help="fix NaN and z <= 0 texels instead of refusing them")
+
+
+def _split_list(text: str | None, count: int, what: str) -> list[str] | None:
+    if text is None:
+        return None
+    items = [item.strip() for item in text.split(",")]
+    if len(items) != count:
+        raise InputError(f"--{what} has {len(items)} item(s) for {count} layer(s): {text!r}")
+    return items
+
+
+def _parse_weights(text: str | None, count: int) -> list[float]:
+    items = _split_list(text, count, "weights")
+    if items is None:
+        return [1.0] * count
+    weights = []
+    for item in items:
+        try:
+            weights.append(float(item))
+        except ValueError:
+            raise InputError(f"--weights: {item!r} is not a number") from None
+    return weights
+
+
+def _blend(args: argparse.Namespace) -> None:
+    method = resolve(args.method)
+    bits = "32" if args.float else args.bits
+    resolve_bits(args.output, bits)  # refuse an impossible depth before reading anything
+    options = dict(convention=args.convention, encoding=args.encoding, repair=args.repair)
+    base = read_normals(args.base, **options)
+    layers = []
+    for path in args.layers:
+        layer = read_normals(path, **options)
+        if layer.shape != base.shape:
+            raise InputError(
+                f"{path} is {layer.shape[1]}x{layer.shape[0]} but {args.base} is "
+                f"{base.shape[1]}x{base.shape[0]}"
+            )
+        layers.append(layer)
+    weights = _parse_weights(args.weights, len(layers))
+    masks = []
+    for spec in _split_list(args.masks, len(layers), "masks") or [""] * len(layers):
+        if spec.lower() in ("", "none", "-"):
+            masks.append(None)
+            continue
+        path, channel = parse_mask_spec(spec)
+        mask = read_mask(path, channel)
+        if mask.shape != base.shape[:2]:
+            raise InputError(
+                f"{path} is {mask.shape[1]}x{mask.shape[0]} but {args.base} is "
+                f"{base.shape[1]}x{base.shape[0]}"
+            )
+        masks.append(mask)
+    result = blend_stack(base, layers, method, weights=weights, masks=masks)
+    write_normals(args.output, result, convention=args.convention, encoding=args.encoding,
+                  bits=bits)
+
+
+def _methods(args: argparse.Namespace) -> None:
+    aliases = {target: name for name, target in ALIASES.items()}
+    for name in method_names():
+        label = f"{name} ({aliases[name]})" if name in aliases else name
+        print(f"{label:<18} {describe(name)}")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "blend", help="combine a base normal map with weighted layers",
+        description="Fold LAYERs over BASE in order, each over the composite beneath it.",
+    )
+    p.add_argument("base", metavar="BASE")
+    p.add_argument("layers", metavar="LAYER", nargs="+")
+    p.add_argument("--method", default="compound", help="blend method (see `facerig methods`)")
+    p.add_argument("--weights", metavar="W1,W2,...", help="one weight per layer (default 1)")
+    p.add_argument("--masks", metavar="M1,M2,...",
+                   help="one mask per layer: FILE or FILE:CHANNEL (R, G, B, A); 'none' for none")
+    add_map_options(p)
+    p.add_argument("-o", "--output", required=True, metavar="OUT")
+    p.add_argument("--float", action="store_true", help="write full float (EXR, TIFF)")
+    p.add_argument("--bits", choices=("8", "16", "32"),
+                   help="bit depth (default: PNG/TIFF 16, EXR half, TGA 8)")
+    p.set_defaults(func=_blend)
+
+    p = subparsers.add_parser("methods", help="list the blend methods and their sources")
+    p.set_defaults(func=_methods)

@@ -1,0 +1,173 @@
+"""Image files through OpenImageIO: reading to float32, bit-depth policy, atomic writes.
+
+Integer files decode to float32 0..1 here, once; nothing past this module sees uint8 or
+uint16. A write goes to a temporary file in the destination folder and is moved into
+place with ``os.replace``, so a file on disk is whole or absent.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import OpenImageIO as oiio
+
+from facerig.errors import InputError
+
+__all__ = ["BitDepth", "BIT_DEPTHS", "FORMATS", "read_image", "write_image", "resolve_bits"]
+
+
+@dataclass(frozen=True)
+class BitDepth:
+    """One storage depth: its name, OpenImageIO type and the largest integer code it holds."""
+
+    name: str
+    oiio_type: str
+    levels: int  # largest integer code; 0 for floating point
+
+    @property
+    def step(self) -> float:
+        """The quantisation step of a 0..1 value (0 for floating point, where it is relative)."""
+        return 1.0 / self.levels if self.levels else 0.0
+
+
+BIT_DEPTHS: dict[str, BitDepth] = {
+    "8": BitDepth("8", "uint8", 255),
+    "16": BitDepth("16", "uint16", 65535),
+    "half": BitDepth("half", "half", 0),
+    "32": BitDepth("32", "float", 0),
+}
+
+
+@dataclass(frozen=True)
+class Format:
+    """A file format: the depths it can store, and the one used when none is asked for."""
+
+    name: str
+    depths: tuple[str, ...]
+    default: str
+
+
+FORMATS: dict[str, Format] = {
+    ".png": Format("PNG", ("8", "16"), "16"),
+    ".tif": Format("TIFF", ("8", "16", "32"), "16"),
+    ".tiff": Format("TIFF", ("8", "16", "32"), "16"),
+    ".exr": Format("OpenEXR", ("half", "32"), "half"),
+    ".tga": Format("Targa", ("8",), "8"),
+}
+
+_BITS_ALIASES = {"16f": "half", "float": "32", "32f": "32"}
+
+
+def _format_of(path: Path) -> Format:
+    fmt = FORMATS.get(path.suffix.lower())
+    if fmt is None:
+        raise InputError(
+            f"{path}: unsupported file type {path.suffix or '(none)'!r}; "
+            f"expected one of {', '.join(FORMATS)}"
+        )
+    return fmt
+
+
+def resolve_bits(path: str | os.PathLike, bits: str | int | None = None) -> BitDepth:
+    """The depth to write ``path`` at: ``bits`` if its format stores it, else its default.
+
+    For EXR, ``16`` means half; ``float`` and ``32`` mean full float.
+    """
+    path = Path(path)
+    fmt = _format_of(path)
+    if bits is None:
+        return BIT_DEPTHS[fmt.default]
+    key = _BITS_ALIASES.get(str(bits), str(bits))
+    if fmt.name == "OpenEXR" and key == "16":
+        key = "half"
+    if key not in fmt.depths:
+        raise InputError(
+            f"{path}: {fmt.name} cannot store {bits}-bit data; it stores {', '.join(fmt.depths)}"
+        )
+    return BIT_DEPTHS[key]
+
+
+def read_image(path: str | os.PathLike) -> np.ndarray:
+    """Read the first subimage of ``path`` as float32 HxWxC (integer data scaled to 0..1)."""
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"{path}: does not exist")
+    if path.is_dir():
+        raise InputError(f"{path}: is a folder, not an image file")
+    if not os.access(path, os.R_OK):
+        raise InputError(f"{path}: exists but cannot be read (permission denied)")
+    image = oiio.ImageInput.open(str(path))
+    if image is None:
+        raise InputError(f"{path}: exists but cannot be read as an image ({oiio.geterror()})")
+    try:
+        pixels = image.read_image(format="float")
+        error = image.geterror()
+    finally:
+        image.close()
+    if pixels is None or (error and pixels is None):
+        raise InputError(f"{path}: exists but its pixels cannot be read ({error})")
+    pixels = np.asarray(pixels, dtype=np.float32)
+    if pixels.ndim == 2:
+        pixels = pixels[..., None]
+    return pixels
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def write_image(
+    path: str | os.PathLike,
+    pixels: np.ndarray,
+    *,
+    bits: str | int | None = None,
+    colorspace: str = "Raw",
+) -> Path:
+    """Write float ``pixels`` (HxW or HxWxC) atomically at the depth :func:`resolve_bits` picks.
+
+    Data maps (normals, masks) are tagged ``Raw``; colour maps pass ``colorspace="sRGB"``.
+    """
+    path = Path(path)
+    depth = resolve_bits(path, bits)
+    pixels = np.asarray(pixels, dtype=np.float32)
+    if pixels.ndim == 2:
+        pixels = pixels[..., None]
+    if pixels.ndim != 3:
+        raise InputError(f"{path}: expected HxW or HxWxC pixels, got shape {pixels.shape}")
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        raise InputError(f"{path}: cannot write, folder {folder} does not exist")
+    height, width, channels = pixels.shape
+    spec = oiio.ImageSpec(width, height, channels, depth.oiio_type)
+    spec.attribute("oiio:ColorSpace", colorspace)
+    if path.suffix.lower() == ".exr":
+        spec.attribute("compression", "zip")
+    try:
+        handle, tmp_name = tempfile.mkstemp(
+            prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}", dir=folder
+        )
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write ({exc.strerror})") from exc
+    os.close(handle)
+    tmp = Path(tmp_name)
+    os.chmod(tmp, 0o666 & ~_umask())
+    try:
+        out = oiio.ImageOutput.create(str(tmp))
+        if out is None:
+            raise InputError(f"{path}: cannot create a {depth.name} writer ({oiio.geterror()})")
+        ok = out.open(str(tmp), spec) and out.write_image(pixels)
+        error = out.geterror()
+        out.close()
+        if not ok:
+            raise InputError(f"{path}: cannot write ({error})")
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path

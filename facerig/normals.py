@@ -1,0 +1,161 @@
+"""Tangent-space normal vectors: encoding, green-channel convention, Z reconstruction,
+slopes, and the weighting of a layer.
+
+Conventions (see DESIGN.md): OpenGL tangent space (+Y up, towards row 0) internally;
+files hold ``c = n * 0.5 + 0.5``; decoded arrays are float32, HxWx3, unit length, z > 0.
+A normal ``(x, y, z)`` is the surface ``h(u, v)`` with slopes ``h_u = -x/z``, ``h_v = -y/z``.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+
+from facerig.errors import InputError
+
+__all__ = [
+    "FLAT",
+    "CONVENTIONS",
+    "ENCODINGS",
+    "normalize",
+    "decode",
+    "encode",
+    "to_convention",
+    "reconstruct_z",
+    "invalid_texels",
+    "slopes",
+    "from_slopes",
+    "weighted",
+]
+
+Convention = Literal["gl", "dx"]
+Encoding = Literal["encoded", "signed"]
+
+#: The unperturbed tangent-space normal U = (0, 0, 1).
+FLAT = np.array([0.0, 0.0, 1.0], dtype=np.float32)
+CONVENTIONS = ("gl", "dx")
+ENCODINGS = ("encoded", "signed")
+
+# Smallest z a repaired texel keeps, so its slopes stay finite.
+_Z_FLOOR = 1e-3
+
+
+def normalize(v: np.ndarray) -> np.ndarray:
+    """Scale vectors along the last axis to unit length (float32); zero vectors become U."""
+    v = np.asarray(v, dtype=np.float32)
+    length = np.sqrt(np.einsum("...i,...i->...", v, v))
+    out = v / np.where(length > 0, length, 1.0)[..., None]
+    zero = length == 0
+    if np.any(zero):
+        out[zero] = FLAT
+    return out
+
+
+def _check_choice(name: str, value: str, choices: tuple[str, ...]) -> None:
+    if value not in choices:
+        raise InputError(f"{name} {value!r} is not one of {', '.join(choices)}")
+
+
+def to_convention(n: np.ndarray, convention: Convention) -> np.ndarray:
+    """Convert between OpenGL (+Y up) and DirectX (+Y down) by flipping green; its own inverse."""
+    _check_choice("convention", convention, CONVENTIONS)
+    if convention == "gl":
+        return n
+    out = np.array(n, dtype=np.float32, copy=True)
+    out[..., 1] = -out[..., 1]
+    return out
+
+
+def reconstruct_z(xy: np.ndarray) -> np.ndarray:
+    """Rebuild a unit normal from its X and Y (two-channel, BC5-style maps)."""
+    xy = np.asarray(xy, dtype=np.float32)
+    z = np.sqrt(np.maximum(0.0, 1.0 - np.einsum("...i,...i->...", xy, xy)))
+    return np.concatenate([xy, z[..., None]], axis=-1)
+
+
+def invalid_texels(n: np.ndarray) -> np.ndarray:
+    """Boolean HxW mask of texels that are not usable normals: NaN/inf or z <= 0."""
+    finite = np.all(np.isfinite(n), axis=-1)
+    return ~finite | ~(n[..., 2] > 0)
+
+
+def _describe_invalid(bad: np.ndarray) -> str:
+    rows, cols = np.nonzero(bad)
+    return f"{rows.size} texel(s) with z <= 0 or NaN, the first at row {rows[0]}, column {cols[0]}"
+
+
+def decode(
+    pixels: np.ndarray,
+    *,
+    convention: Convention = "gl",
+    encoding: Encoding = "encoded",
+    repair: bool = False,
+    source: str = "normal map",
+) -> np.ndarray:
+    """Turn stored pixel values (HxWx2 or HxWx3+, any float range) into unit OpenGL normals.
+
+    Texels that are NaN or point into the surface (z <= 0) are refused with their count and
+    first location, unless ``repair`` is set: NaN texels then become U and z is raised to a
+    small positive floor before renormalising.
+    """
+    _check_choice("encoding", encoding, ENCODINGS)
+    pixels = np.asarray(pixels, dtype=np.float32)
+    if pixels.ndim != 3 or pixels.shape[2] < 2:
+        raise InputError(
+            f"{source}: expected 2 or 3 channels (X, Y[, Z]), got shape {pixels.shape}"
+        )
+    v = pixels[..., :3] if pixels.shape[2] >= 3 else pixels[..., :2]
+    if encoding == "encoded":
+        v = v * 2.0 - 1.0
+    if v.shape[2] == 2:
+        v = reconstruct_z(v)
+    v = to_convention(v, convention)
+    bad = invalid_texels(v)
+    if np.any(bad):
+        if not repair:
+            raise InputError(f"{source}: {_describe_invalid(bad)}; pass --repair to fix them")
+        v = np.array(v, copy=True)
+        nan = ~np.all(np.isfinite(v), axis=-1)
+        v[nan] = FLAT
+        v[..., 2] = np.maximum(v[..., 2], _Z_FLOOR)
+    return normalize(v)
+
+
+def encode(
+    n: np.ndarray, *, convention: Convention = "gl", encoding: Encoding = "encoded"
+) -> np.ndarray:
+    """Turn unit OpenGL normals into the values a file holds (float32, 0..1 when encoded)."""
+    _check_choice("encoding", encoding, ENCODINGS)
+    v = to_convention(np.asarray(n, dtype=np.float32), convention)
+    if encoding == "encoded":
+        return (v * 0.5 + 0.5).astype(np.float32)
+    return v.astype(np.float32, copy=False)
+
+
+def slopes(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The height-field slopes ``(h_u, h_v)`` a normal map stands for."""
+    return -n[..., 0] / n[..., 2], -n[..., 1] / n[..., 2]
+
+
+def from_slopes(h_u: np.ndarray, h_v: np.ndarray) -> np.ndarray:
+    """The unit normal of a height field with slopes ``(h_u, h_v)``."""
+    h_u = np.asarray(h_u, dtype=np.float32)
+    h_v = np.asarray(h_v, dtype=np.float32)
+    return normalize(np.stack([-h_u, -h_v, np.ones_like(h_u)], axis=-1))
+
+
+def weighted(n: np.ndarray, weight: float | np.ndarray) -> np.ndarray:
+    """Scale the height a normal map stands for by ``weight`` (a scalar or an HxW map).
+
+    Weight 1 returns the layer, weight 0 the flat normal U; negative weights invert it.
+    """
+    w = np.asarray(weight, dtype=np.float32)
+    if w.ndim == 0 and w == 1.0:
+        return n
+    w3 = w[..., None] if w.ndim else w
+    # normalize(-w h_u, -w h_v, 1) == normalize(w x, w y, z) for z > 0.
+    out = np.empty(np.broadcast_shapes(n.shape, np.shape(w3)), dtype=np.float32)
+    np.multiply(n[..., :2], w3, out=out[..., :2])
+    out[..., 2] = n[..., 2]
+    return normalize(out)

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# facerig set-up and entry points.
+#   ./run.sh demo   set up .venv, then write the paper's test maps and the method comparison into out/
+#   ./run.sh test   set up .venv, then run the test suite
+#   ./run.sh setup  set up .venv only
+set -euo pipefail
+cd "$(dirname "$0")"
+
+SYSTEM_PACKAGES=(libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 libxrender1)
+
+missing_system_packages() {
+    command -v dpkg-query >/dev/null 2>&1 || return 0
+    local pkg
+    for pkg in "${SYSTEM_PACKAGES[@]}"; do
+        dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || printf '%s ' "$pkg"
+    done
+}
+
+need_venv_package() {
+    python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || echo "python3-venv"
+}
+
+install_system_packages() {
+    local missing
+    missing="$(missing_system_packages)$(need_venv_package)"
+    [ -z "${missing// /}" ] && return 0
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+        echo "facerig: installing system packages: $missing" >&2
+        DEBIAN_FRONTEND=noninteractive apt-get update -qq
+        # shellcheck disable=SC2086
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $missing >/dev/null
+    else
+        echo "facerig ERROR: setup: missing system packages: $missing" >&2
+        echo "run: sudo apt-get install -y $missing" >&2
+        exit 1
+    fi
+}
+
+setup_venv() {
+    command -v python3 >/dev/null 2>&1 || { echo "facerig ERROR: setup: python3 not found; run: sudo apt-get install -y python3 python3-venv" >&2; exit 1; }
+    [ -x .venv/bin/python ] || python3 -m venv .venv
+    local stamp
+    stamp="$(sha256sum pyproject.toml | cut -d' ' -f1)"
+    if [ "$(cat .venv/.facerig-stamp 2>/dev/null)" != "$stamp" ] || ! .venv/bin/python -c 'import facerig' >/dev/null 2>&1; then
+        .venv/bin/python -m pip install -q --upgrade pip
+        .venv/bin/python -m pip install -q -e '.[test]'
+        echo "$stamp" > .venv/.facerig-stamp
+    fi
+}
+
+setup() {
+    install_system_packages
+    setup_venv
+}
+
+case "${1:-demo}" in
+    setup) setup ;;
+    demo) setup; shift || true; .venv/bin/facerig demo -o out "$@" ;;
+    test) setup; shift || true; .venv/bin/python -m pytest -q -n 2 "$@" ;;
+    *) echo "usage: ./run.sh [demo|test|setup]" >&2; exit 2 ;;
+esac
