@@ -59,6 +59,10 @@ FORMATS: dict[str, Format] = {
     ".tga": Format("Targa", ("8",), "8"),
 }
 
+# Channels are data, never premultiplied: packed masks keep their RGB where alpha is low.
+_READ_CONFIG = oiio.ImageSpec()
+_READ_CONFIG.attribute("oiio:UnassociatedAlpha", 1)
+
 _BITS_ALIASES = {"16f": "half", "float": "32", "32f": "32"}
 
 
@@ -100,7 +104,7 @@ def read_image(path: str | os.PathLike) -> np.ndarray:
         raise InputError(f"{path}: is a folder, not an image file")
     if not os.access(path, os.R_OK):
         raise InputError(f"{path}: exists but cannot be read (permission denied)")
-    image = oiio.ImageInput.open(str(path))
+    image = oiio.ImageInput.open(str(path), _READ_CONFIG)
     if image is None:
         raise InputError(f"{path}: exists but cannot be read as an image ({oiio.geterror()})")
     try:
@@ -146,6 +150,7 @@ def write_image(
     height, width, channels = pixels.shape
     spec = oiio.ImageSpec(width, height, channels, depth.oiio_type)
     spec.attribute("oiio:ColorSpace", colorspace)
+    spec.attribute("oiio:UnassociatedAlpha", 1)
     if path.suffix.lower() == ".exr":
         spec.attribute("compression", "zip")
     try:
