@@ -8,7 +8,6 @@ place with ``os.replace``, so a file on disk is whole or absent.
 from __future__ import annotations
 
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,6 +15,7 @@ import numpy as np
 import OpenImageIO as oiio
 
 from facerig.errors import InputError
+from facerig.files import atomic_target
 
 __all__ = ["BitDepth", "BIT_DEPTHS", "FORMATS", "read_image", "write_image", "resolve_bits"]
 
@@ -120,12 +120,6 @@ def read_image(path: str | os.PathLike) -> np.ndarray:
     return pixels
 
 
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
 def write_image(
     path: str | os.PathLike,
     pixels: np.ndarray,
@@ -144,25 +138,13 @@ def write_image(
         pixels = pixels[..., None]
     if pixels.ndim != 3:
         raise InputError(f"{path}: expected HxW or HxWxC pixels, got shape {pixels.shape}")
-    folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise InputError(f"{path}: cannot write, folder {folder} does not exist")
     height, width, channels = pixels.shape
     spec = oiio.ImageSpec(width, height, channels, depth.oiio_type)
     spec.attribute("oiio:ColorSpace", colorspace)
     spec.attribute("oiio:UnassociatedAlpha", 1)
     if path.suffix.lower() == ".exr":
         spec.attribute("compression", "zip")
-    try:
-        handle, tmp_name = tempfile.mkstemp(
-            prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}", dir=folder
-        )
-    except OSError as exc:
-        raise InputError(f"{path}: cannot write ({exc.strerror})") from exc
-    os.close(handle)
-    tmp = Path(tmp_name)
-    os.chmod(tmp, 0o666 & ~_umask())
-    try:
+    with atomic_target(path) as tmp:
         out = oiio.ImageOutput.create(str(tmp))
         if out is None:
             raise InputError(f"{path}: cannot create a {depth.name} writer ({oiio.geterror()})")
@@ -171,8 +153,4 @@ def write_image(
         out.close()
         if not ok:
             raise InputError(f"{path}: cannot write ({error})")
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
     return path

@@ -7,13 +7,13 @@ import sys
 from collections.abc import Sequence
 
 from facerig import __version__
-from facerig.cli import maps
+from facerig.cli import maps, paper
 from facerig.errors import FacerigError
 
 __all__ = ["main", "build_parser"]
 
 # Each module adds its verbs with register(subparsers); adding a group is one line here.
-COMMAND_GROUPS = (maps,)
+COMMAND_GROUPS = (maps, paper)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,78 @@
+"""Verbs that reproduce the paper's test: ``testmaps``, ``compare`` and ``demo``."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from facerig.compare import compare_methods
+from facerig.mapfiles import write_normals
+from facerig.report import write_report
+from facerig.testmaps import TestGeometry, make_test_maps
+
+__all__ = ["register", "write_test_maps", "run_compare"]
+
+TEST_MAP_FILES = ("base", "cross", "truth", "undesired")
+
+
+def write_test_maps(folder: Path, size: int, ext: str = "png") -> list[Path]:
+    """Write the four test maps (16-bit PNG, or half EXR / 16-bit TIFF by ``ext``)."""
+    maps = make_test_maps(size)
+    folder.mkdir(parents=True, exist_ok=True)
+    return [write_normals(folder / f"{name}.{ext}", getattr(maps, name))
+            for name in TEST_MAP_FILES]
+
+
+def run_compare(folder: Path, size: int, quiet: bool = False) -> list[Path]:
+    """Blend the test maps with every method and write the comparison report."""
+    geometry = TestGeometry()
+    maps = make_test_maps(size, geometry)
+    results = compare_methods(maps)
+    paths = write_report(folder, maps, results, size, geometry)
+    if not quiet:
+        width = max(len(r.name) for r in results)
+        for r in sorted(results, key=lambda r: (r.kind != "method", r.cross.mean)):
+            print(f"{r.name:<{width}}  cross mean {r.cross.mean:6.2f}°  whole mean {r.whole.mean:6.2f}°")
+    return paths
+
+
+def _testmaps(args: argparse.Namespace) -> None:
+    for path in write_test_maps(Path(args.output), args.size, args.ext):
+        if not args.quiet:
+            print(path)
+
+
+def _compare(args: argparse.Namespace) -> None:
+    for path in run_compare(Path(args.output), args.size, args.quiet):
+        if not args.quiet:
+            print(path)
+
+
+def _demo(args: argparse.Namespace) -> None:
+    out = Path(args.output)
+    written = write_test_maps(out / "testmaps", args.size)
+    written += run_compare(out / "compare", args.size, args.quiet)
+    if not args.quiet:
+        print("\n".join(str(p) for p in written))
+
+
+def _common(p: argparse.ArgumentParser, size: int) -> None:
+    p.add_argument("-o", "--output", required=True, metavar="DIR")
+    p.add_argument("--size", type=int, default=size, help=f"map size in texels (default {size})")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser("testmaps", help="write the paper's test maps and ground truth")
+    _common(p, 512)
+    p.add_argument("--ext", choices=("png", "exr", "tif"), default="png",
+                   help="file type (16-bit PNG, half EXR, 16-bit TIFF)")
+    p.set_defaults(func=_testmaps)
+
+    p = subparsers.add_parser("compare", help="measure every blend method against the truth")
+    _common(p, 512)
+    p.set_defaults(func=_compare)
+
+    p = subparsers.add_parser("demo", help="the main job on bundled defaults")
+    _common(p, 512)
+    p.set_defaults(func=_demo)

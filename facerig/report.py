@@ -1,0 +1,90 @@
+"""The comparison report: a Markdown table, a JSON record and a picture of every result."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from facerig.compare import Result
+from facerig.contactsheet import Card, contact_sheet
+from facerig.files import write_text
+from facerig.imageio import write_image
+from facerig.shading import diffuse, encoded_rgb, heatmap
+from facerig.testmaps import TestGeometry, TestMaps
+
+__all__ = ["HEAT_LIMIT", "markdown_table", "report_record", "report_picture", "write_report"]
+
+#: Angular error (degrees) shown as white in the heat maps.
+HEAT_LIMIT = 10.0
+
+_KIND_ORDER = {"method": 0, "failure": 1, "reference": 2}
+
+
+def _ordered(results: Sequence[Result]) -> list[Result]:
+    return sorted(results, key=lambda r: (_KIND_ORDER[r.kind], r.cross.mean))
+
+
+def markdown_table(results: Sequence[Result]) -> str:
+    """Angular error per result, methods best first, then the failures and the reference."""
+    lines = [
+        "| result | kind | cross mean ° | cross p99 ° | cross max ° | whole mean ° | whole p99 ° "
+        "| whole max ° |",
+        "|---|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in _ordered(results):
+        c, w = r.cross, r.whole
+        lines.append(
+            f"| {r.name} | {r.kind} | {c.mean:.2f} | {c.p99:.2f} | {c.max:.2f} "
+            f"| {w.mean:.2f} | {w.p99:.2f} | {w.max:.2f} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def report_record(results: Sequence[Result], size: int, geometry: TestGeometry) -> dict:
+    """Everything the table says, as plain data."""
+    return {
+        "size": size,
+        "geometry": geometry.as_dict(),
+        "units": "degrees",
+        "results": [
+            {"name": r.name, "kind": r.kind, "cross": r.cross.as_dict(),
+             "whole": r.whole.as_dict()}
+            for r in _ordered(results)
+        ],
+    }
+
+
+def report_picture(maps: TestMaps, results: Sequence[Result], *, tile: int = 160) -> np.ndarray:
+    """Cards of the inputs and truth (map, render), then each result (map, error, render)."""
+    cards = [
+        Card("base: concave indentation", [encoded_rgb(maps.base), diffuse(maps.base)]),
+        Card("addition: embossed cross", [encoded_rgb(maps.cross), diffuse(maps.cross)]),
+        Card("ground truth (from geometry)", [encoded_rgb(maps.truth), diffuse(maps.truth)]),
+    ]
+    for r in _ordered(results):
+        cards.append(Card(
+            f"{r.name}: {r.cross.mean:.2f}° on the cross",
+            [encoded_rgb(r.normals), heatmap(r.error, HEAT_LIMIT), diffuse(r.normals)],
+        ))
+    return contact_sheet(cards, columns=2, tile=tile)
+
+
+def write_report(
+    folder: Path, maps: TestMaps, results: Sequence[Result], size: int, geometry: TestGeometry
+) -> list[Path]:
+    """Write ``comparison.md``, ``comparison.json`` and ``comparison.png`` into ``folder``."""
+    folder.mkdir(parents=True, exist_ok=True)
+    heading = (
+        f"# Combining normal maps: angular error against geometric truth\n\n"
+        f"Test maps {size}x{size}; the cross region is the cross's footprint "
+        f"({maps.cross_region.mean() * 100:.1f}% of the map). Heat maps: black 0°, "
+        f"white {HEAT_LIMIT:.0f}° or more.\n\n"
+    )
+    paths = [folder / "comparison.md", folder / "comparison.json", folder / "comparison.png"]
+    write_text(paths[0], heading + markdown_table(results))
+    write_text(paths[1], json.dumps(report_record(results, size, geometry), indent=2) + "\n")
+    write_image(paths[2], report_picture(maps, results), bits=8, colorspace="sRGB")
+    return paths
