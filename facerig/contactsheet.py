@@ -30,13 +30,17 @@ def _rgb(image: np.ndarray) -> np.ndarray:
 
 
 def resize(image: np.ndarray, size: int) -> np.ndarray:
-    """Resample an image to ``size`` x ``size`` with OpenImageIO's filtered resize."""
+    """Resample an image to ``size`` x ``size`` with OpenImageIO's filtered resize.
+
+    The filter's ringing is clipped to the source's range, so 0..1 tiles stay in 0..1.
+    """
     image = _rgb(image)
     if image.shape[:2] == (size, size):
         return image
     source = oiio.ImageBuf(np.ascontiguousarray(image))
     target = oiio.ImageBufAlgo.resize(source, roi=oiio.ROI(0, size, 0, size, 0, 1, 0, 3))
-    return np.asarray(target.get_pixels(oiio.FLOAT), dtype=np.float32).reshape(size, size, 3)
+    pixels = np.asarray(target.get_pixels(oiio.FLOAT), dtype=np.float32).reshape(size, size, 3)
+    return np.clip(pixels, image.min(), image.max())
 
 
 def _draw_text(canvas: np.ndarray, x: int, y: int, text: str, size: int) -> None:

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from facerig.errors import InputError
 
-__all__ = ["atomic_target", "write_text"]
+__all__ = ["atomic_target", "ensure_folder", "write_text"]
 
 
 def _umask() -> int:
@@ -45,6 +45,16 @@ def atomic_target(path: str | os.PathLike) -> Iterator[Path]:
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+
+
+def ensure_folder(path: str | os.PathLike) -> Path:
+    """Create an output folder (and its parents) unless it exists; name it if that fails."""
+    path = Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot create the output folder ({exc.strerror})") from exc
+    return path
 
 
 def write_text(path: str | os.PathLike, text: str) -> Path:

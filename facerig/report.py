@@ -10,7 +10,7 @@ import numpy as np
 
 from facerig.compare import Result
 from facerig.contactsheet import Card, contact_sheet
-from facerig.files import write_text
+from facerig.files import ensure_folder, write_text
 from facerig.imageio import write_image
 from facerig.shading import diffuse, encoded_rgb, heatmap
 from facerig.testmaps import TestGeometry, TestMaps
@@ -76,7 +76,7 @@ def write_report(
     folder: Path, maps: TestMaps, results: Sequence[Result], size: int, geometry: TestGeometry
 ) -> list[Path]:
     """Write ``comparison.md``, ``comparison.json`` and ``comparison.png`` into ``folder``."""
-    folder.mkdir(parents=True, exist_ok=True)
+    ensure_folder(folder)
     heading = (
         f"# Combining normal maps: angular error against geometric truth\n\n"
         f"Test maps {size}x{size}; the cross region is the cross's footprint "

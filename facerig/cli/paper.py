@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from facerig.compare import compare_methods
+from facerig.files import ensure_folder
 from facerig.mapfiles import write_normals
 from facerig.report import write_report
 from facerig.testmaps import TestGeometry, make_test_maps
@@ -18,7 +19,7 @@ TEST_MAP_FILES = ("base", "cross", "truth", "undesired")
 def write_test_maps(folder: Path, size: int, ext: str = "png") -> list[Path]:
     """Write the four test maps (16-bit PNG, or half EXR / 16-bit TIFF by ``ext``)."""
     maps = make_test_maps(size)
-    folder.mkdir(parents=True, exist_ok=True)
+    ensure_folder(folder)
     return [write_normals(folder / f"{name}.{ext}", getattr(maps, name))
             for name in TEST_MAP_FILES]
 
