@@ -192,6 +192,8 @@ def blend(
     unchanged, for every method, even those (average, overlay) that alter a flat layer's base.
     """
     function = METHODS[resolve(method)]
+    b = np.asarray(b, dtype=np.float32)
+    a = np.asarray(a, dtype=np.float32)
     _check_normals("base", b)
     _check_normals("layer", a)
     if a.shape != b.shape:
