@@ -1,0 +1,50 @@
+"""Shared fixtures: seeded random normal maps, and a hypothesis strategy for unit normals."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import pytest
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+
+
+def _tilted(tilt: np.ndarray, azimuth: np.ndarray, min_z: float) -> np.ndarray:
+    """Unit normals tilted by ``tilt`` (0..1 of the widest angle allowed by ``min_z``)."""
+    theta = tilt.astype(np.float64) * np.arccos(min_z)
+    phi = azimuth.astype(np.float64)
+    n = np.stack([np.sin(theta) * np.cos(phi), np.sin(theta) * np.sin(phi), np.cos(theta)], -1)
+    return n.astype(np.float32)
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    return np.random.default_rng(20260101)
+
+
+@pytest.fixture
+def random_normals(rng: np.random.Generator) -> Callable[..., np.ndarray]:
+    """``random_normals(h, w, min_z=0.3)``: float32 HxWx3 unit normals with z >= min_z."""
+
+    def make(height: int, width: int, min_z: float = 0.3) -> np.ndarray:
+        shape = (height, width)
+        return _tilted(rng.random(shape), rng.random(shape) * 2 * np.pi, min_z)
+
+    return make
+
+
+@pytest.fixture(scope="session")
+def normal_arrays() -> Callable[..., st.SearchStrategy[np.ndarray]]:
+    """``normal_arrays(shape, min_z)``: a strategy of float32 unit normals with z >= min_z.
+
+    Flat texels and the steepest allowed tilt are among the values drawn.
+    """
+
+    def strategy(shape: tuple[int, int], min_z: float) -> st.SearchStrategy[np.ndarray]:
+        unit = st.floats(0.0, 1.0, width=32)
+        tilt = hnp.arrays(np.float32, shape, elements=unit)
+        azimuth = hnp.arrays(np.float32, shape, elements=unit)
+        return st.builds(lambda t, p: _tilted(t, p * 2 * np.pi, min_z), tilt, azimuth)
+
+    return strategy
