@@ -1,0 +1,266 @@
+"""Files through real OpenImageIO: round trips at every depth, depth policy, tags, alpha, errors."""
+
+from __future__ import annotations
+
+import os
+import struct
+from pathlib import Path
+
+import numpy as np
+import OpenImageIO as oiio
+import pytest
+
+from facerig.errors import InputError
+from facerig.imageio import BIT_DEPTHS, read_image, resolve_bits, write_image
+from facerig.mapfiles import parse_mask_spec, read_mask, read_normals, write_normals
+
+# (suffix, bits asked for, OIIO type on disk, largest absolute error of a 0..1 value)
+HALF_ULP_AT_1 = 2.0**-12  # half has 11 significant bits: half an ulp in [0.5, 1) is 2^-12
+CASES = [
+    (".png", 8, "uint8", 0.5 / 255),
+    (".png", 16, "uint16", 0.5 / 65535),
+    (".tif", 8, "uint8", 0.5 / 255),
+    (".tif", 16, "uint16", 0.5 / 65535),
+    (".tif", 32, "float", 0.0),
+    (".exr", "half", "half", HALF_ULP_AT_1),
+    (".exr", 32, "float", 0.0),
+    (".tga", 8, "uint8", 0.5 / 255),
+]
+IDS = [f"{suffix[1:]}-{bits}" for suffix, bits, _, _ in CASES]
+
+
+def disk_format(path: Path) -> str:
+    image = oiio.ImageInput.open(str(path))
+    assert image is not None, oiio.geterror()
+    try:
+        return str(image.spec().format)
+    finally:
+        image.close()
+
+
+def colorspace(path: Path) -> str:
+    image = oiio.ImageInput.open(str(path))
+    try:
+        return image.spec().get_string_attribute("oiio:ColorSpace")
+    finally:
+        image.close()
+
+
+def leftovers(folder: Path) -> list[str]:
+    """Temporary files a write may have left (they start with a dot)."""
+    return sorted(p.name for p in folder.iterdir() if p.name.startswith("."))
+
+
+@pytest.fixture
+def pixels(rng) -> np.ndarray:
+    px = rng.random((9, 13, 3)).astype(np.float32)
+    px[0, 0] = [0.0, 1.0, 1.0]  # the ends of the range, exact in every format
+    return px
+
+
+@pytest.mark.parametrize("suffix, bits, on_disk, error", CASES, ids=IDS)
+def test_round_trip_within_the_quantisation_step(suffix, bits, on_disk, error, pixels, tmp_path):
+    path = write_image(tmp_path / f"map{suffix}", pixels, bits=bits)
+    assert disk_format(path) == on_disk
+    back = read_image(path)
+    assert back.dtype == np.float32 and back.shape == pixels.shape
+    assert np.abs(back - pixels).max() <= error + 1e-7
+    np.testing.assert_array_equal(back[0, 0], [0.0, 1.0, 1.0])
+    if error:  # the step is really used: the values are not all exact
+        assert np.abs(back - pixels).max() > error / 10
+    assert leftovers(tmp_path) == []
+
+
+@pytest.mark.parametrize("suffix, bits, on_disk, error", CASES, ids=IDS)
+@pytest.mark.parametrize("convention", ["gl", "dx"])
+def test_normals_round_trip(suffix, bits, on_disk, error, convention, random_normals, tmp_path):
+    n = random_normals(16, 16, min_z=0.2)
+    path = write_normals(tmp_path / f"n{suffix}", n, convention=convention, bits=bits)
+    assert disk_format(path) == on_disk
+    back = read_normals(path, convention=convention)
+    assert back.dtype == np.float32
+    # an encoded error e is 2e decoded; renormalising moves each component by at most as much
+    np.testing.assert_allclose(back, n, atol=4 * error + 1e-6)
+    np.testing.assert_allclose(np.linalg.norm(back, axis=-1), 1, atol=1e-6)
+    if convention == "dx":  # the file holds DirectX green: read as OpenGL, green is flipped
+        other = read_normals(path)
+        np.testing.assert_allclose(other[..., 1], -back[..., 1], atol=1e-6)
+
+
+@pytest.mark.parametrize("suffix, bits, on_disk", [
+    (".png", None, "uint16"), (".png", 8, "uint8"), (".png", "8", "uint8"),
+    (".tif", None, "uint16"), (".tif", 32, "float"),
+    (".exr", None, "half"), (".exr", 16, "half"), (".exr", 32, "float"), (".exr", "float", "float"),
+    (".tga", None, "uint8"), (".TIFF", None, "uint16"),
+])
+def test_default_depth_follows_the_format(suffix, bits, on_disk, random_normals, tmp_path):
+    assert resolve_bits(f"x{suffix}", bits).oiio_type == on_disk
+    path = write_normals(tmp_path / f"n{suffix}", random_normals(4, 4), bits=bits)
+    assert disk_format(path) == on_disk
+
+
+@pytest.mark.parametrize("name, bits, expected", [
+    ("x.png", 32, "PNG cannot store 32-bit data; it stores 8, 16"),
+    ("x.tga", 16, "Targa cannot store 16-bit data; it stores 8"),
+    ("x.exr", 8, "OpenEXR cannot store 8-bit data; it stores half, 32"),
+    ("x.jpg", None, "unsupported file type '.jpg'; expected one of .png"),
+    ("x", None, "unsupported file type '(none)'"),
+])
+def test_impossible_depths_and_types_are_refused(name, bits, expected, tmp_path):
+    with pytest.raises(InputError, match=f"x.*{expected.replace('(', '.').replace(')', '.')}"):
+        write_image(tmp_path / name, np.zeros((2, 2, 3)), bits=bits)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_bit_depth_table_steps():
+    assert BIT_DEPTHS["8"].step == pytest.approx(1 / 255)
+    assert BIT_DEPTHS["16"].step == pytest.approx(1 / 65535)
+    assert BIT_DEPTHS["half"].step == 0 and BIT_DEPTHS["32"].step == 0
+
+
+def test_signed_float_files(random_normals, tmp_path):
+    n = random_normals(8, 8)
+    path = write_normals(tmp_path / "signed.exr", n, encoding="signed", bits=32)
+    assert read_image(path).min() < 0  # the file holds -1..1, not 0..1
+    np.testing.assert_array_equal(read_normals(path, encoding="signed"), n / np.linalg.norm(
+        n, axis=-1, keepdims=True).astype(np.float32))
+    assert not np.allclose(read_normals(path, repair=True), n, atol=0.05)
+
+
+@pytest.mark.parametrize("suffix, bits", [(".png", 8), (".png", 16), (".tif", 8), (".tif", 32),
+                                          (".exr", None), (".tga", 8)])
+def test_rgba_masks_keep_rgb_where_alpha_is_zero(suffix, bits, tmp_path):
+    px = np.zeros((2, 3, 4), np.float32)
+    px[..., :3] = [[[0.2, 0.4, 0.6], [0.8, 0.6, 0.4], [1.0, 0.0, 1.0]]]
+    px[0, :, 3] = 0.0  # row 0 transparent: premultiplying would zero its RGB
+    px[1, :, 3] = [1.0, 0.5, 0.2]
+    path = write_image(tmp_path / f"mask{suffix}", px, bits=bits)
+    back = read_image(path)
+    assert back.shape == (2, 3, 4)
+    np.testing.assert_allclose(back, px, atol=1 / 255)
+    for index, channel in enumerate("RGBA"):
+        np.testing.assert_allclose(read_mask(path, channel), px[..., index], atol=1 / 255)
+        np.testing.assert_array_equal(read_mask(path, index), read_mask(path, channel.lower()))
+
+
+def test_mask_reads_the_first_channel_and_refuses_missing_ones(tmp_path):
+    path = write_image(tmp_path / "m.png", np.full((2, 2, 3), 0.25), bits=8)
+    np.testing.assert_allclose(read_mask(path), 64 / 255, atol=1e-7)
+    with pytest.raises(InputError, match=r"m.png: mask channel 'A' does not exist; it has R, G, B"):
+        read_mask(path, "A")
+    with pytest.raises(InputError, match=r"mask channel 'X' is not one of R, G, B, A"):
+        read_mask(path, "X")
+
+
+def test_mask_with_nan_is_refused(tmp_path):
+    px = np.full((2, 2), 0.5, np.float32)
+    px[1, 1] = np.nan
+    path = write_image(tmp_path / "m.exr", px, bits=32)
+    with pytest.raises(InputError, match="m.exr: mask holds NaN"):
+        read_mask(path)
+
+
+@pytest.mark.parametrize("spec, expected", [
+    ("m.png", ("m.png", None)), ("m.png:G", ("m.png", "G")), ("m.png:a", ("m.png", "a")),
+    ("m.png:2", ("m.png", "2")), ("C:/maps/m.png", ("C:/maps/m.png", None)),
+    ("C:/maps/m.png:B", ("C:/maps/m.png", "B")),
+])
+def test_parse_mask_spec(spec, expected):
+    assert parse_mask_spec(spec) == expected
+
+
+def _png_chunks(path: Path) -> list[str]:
+    data = path.read_bytes()
+    chunks, at = [], 8
+    while at < len(data):
+        (length,) = struct.unpack(">I", data[at:at + 4])
+        chunks.append(data[at + 4:at + 8].decode("ascii"))
+        at += 12 + length
+    return chunks
+
+
+def test_data_maps_are_tagged_non_colour(random_normals, tmp_path):
+    n = random_normals(4, 4)
+    assert colorspace(write_normals(tmp_path / "n.exr", n)).lower() in ("raw", "data")
+    # PNG cannot say "data": the map carries no colour chunk, so no reader converts it
+    assert not {"sRGB", "gAMA", "iCCP", "cHRM"} & set(_png_chunks(write_normals(tmp_path / "n.png", n)))
+    colour = write_image(tmp_path / "c.exr", np.full((2, 2, 3), 0.5), colorspace="sRGB")
+    assert "srgb" in colorspace(colour).lower()
+
+
+def test_written_file_mode_follows_the_umask(tmp_path):
+    mask = os.umask(0o022)
+    try:
+        path = write_image(tmp_path / "m.png", np.zeros((2, 2, 3)))
+    finally:
+        os.umask(mask)
+    assert path.stat().st_mode & 0o777 == 0o644
+
+
+# --- errors -------------------------------------------------------------------------------
+
+def test_missing_file(tmp_path):
+    with pytest.raises(InputError, match=r"nothere.png: does not exist"):
+        read_image(tmp_path / "nothere.png")
+
+
+def test_folder_is_not_an_image(tmp_path):
+    (tmp_path / "maps.png").mkdir()
+    with pytest.raises(InputError, match=r"maps.png: is a folder"):
+        read_image(tmp_path / "maps.png")
+
+
+@pytest.mark.parametrize("suffix", [".png", ".tif", ".exr", ".tga"])
+@pytest.mark.parametrize("damage", ["text", "truncated", "empty"])
+def test_unreadable_files_exist_but_cannot_be_read(suffix, damage, pixels, tmp_path):
+    path = tmp_path / f"broken{suffix}"
+    if damage == "text":
+        path.write_text("not an image\n")
+    elif damage == "empty":
+        path.write_bytes(b"")
+    else:
+        good = write_image(tmp_path / f"good{suffix}", np.tile(pixels, (8, 8, 1)))
+        path.write_bytes(good.read_bytes()[: good.stat().st_size // 2])
+    with pytest.raises(InputError, match=rf"broken\{suffix}: exists but"):
+        read_image(path)
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root reads files whatever their mode")
+def test_file_without_read_permission(tmp_path):
+    path = write_image(tmp_path / "locked.png", np.zeros((2, 2, 3)))
+    path.chmod(0)
+    with pytest.raises(InputError, match=r"locked.png: exists but cannot be read"):
+        read_image(path)
+
+
+def test_write_into_a_missing_folder(tmp_path):
+    with pytest.raises(InputError, match=r"out.png: cannot write, folder .*nope does not exist"):
+        write_image(tmp_path / "nope" / "out.png", np.zeros((2, 2, 3)))
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_write_onto_a_folder(tmp_path):
+    (tmp_path / "out.png").mkdir()
+    with pytest.raises(InputError, match=r"out.png: cannot write"):
+        write_image(tmp_path / "out.png", np.zeros((2, 2, 3)))
+    assert [p.name for p in tmp_path.iterdir()] == ["out.png"]
+    assert list((tmp_path / "out.png").iterdir()) == []
+
+
+def test_failed_write_keeps_the_old_file_and_leaves_no_temporary(pixels, tmp_path):
+    path = write_image(tmp_path / "m.png", pixels)
+    before = path.read_bytes()
+    with pytest.raises(InputError, match=r"m.png: cannot write"):
+        write_image(path, np.zeros((2, 2, 0)))  # no channels: the writer refuses it
+    assert path.read_bytes() == before
+    assert leftovers(tmp_path) == []
+    with pytest.raises(InputError, match=r"m.png: expected HxW or HxWxC"):
+        write_image(path, np.zeros((2, 2, 2, 2)))
+    assert path.read_bytes() == before and leftovers(tmp_path) == []
+
+
+def test_single_channel_images_read_as_hxwx1(tmp_path):
+    path = write_image(tmp_path / "g.png", np.full((3, 2), 1.0), bits=8)
+    assert read_image(path).shape == (3, 2, 1)
+    with pytest.raises(InputError, match=r"g.png: expected 2 or 3 channels"):
+        read_normals(path)
