@@ -176,6 +176,14 @@ class Rig:
         )
         return list(seen)
 
+    @property
+    def files(self) -> list[Path]:
+        """Every file the rig names (maps and masks), once each, in the order named."""
+        assets = [*self.base.values()]
+        for layer in self.layers:
+            assets += [*layer.maps.values(), *([layer.mask.file] if layer.mask else [])]
+        return list(dict.fromkeys(asset.path for asset in assets))
+
     def input_range(self, name: str) -> Interval:
         """The declared range of a custom input; 0..1 for ARKit and FACS inputs."""
         return self.custom_inputs.get(name, STANDARD_RANGE)
@@ -473,7 +481,11 @@ class _Parser:
                 self.custom[name] = span or STANDARD_RANGE
 
     def claim_names(self, drivers: Node | None, layers: Node | None) -> None:
-        """Note driver and layer names first, so expressions may refer to them in any order."""
+        """Note driver and layer names first, so expressions may refer to them in any order.
+
+        A name may not be an input's canonical spelling (``jawOpen``, ``AU4_L``); it may be
+        another spelling (a MetaHuman region ``mouthStretch_L``), which then means the layer.
+        """
         found: list[tuple[str, Node, str]] = []
         if isinstance(drivers, MappingNode):
             found += [(k.value, k, "driver") for k, _ in drivers.value if isinstance(k, ScalarNode)]
@@ -486,7 +498,7 @@ class _Parser:
         for name, node, kind in found:
             if not isinstance(name, str) or not name:
                 continue
-            if canonical_input(name, self.custom) is not None:
+            if canonical_input(name, self.custom) == name:
                 self.error(node, f"{kind} name {name!r} is also an input name; rename the {kind}")
             elif name in kinds:
                 self.error(node, f"{kind} name {name!r} is already a {kinds[name]} name")

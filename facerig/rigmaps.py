@@ -30,25 +30,23 @@ def _size(shape: tuple[int, ...]) -> str:
 def check_files(rig: Rig) -> list[Problem]:
     """Every problem with the files ``rig`` names, each placed where the file is named."""
     problems: list[Problem] = []
-    shapes: dict[tuple[Path, bool], tuple[int, ...] | None] = {}
+    read: dict[tuple[Path, bool], tuple[int, ...] | str] = {}  # a shape, or why it failed
 
     def report(mark: Mark | None, message: str) -> None:
         line, column = (mark.line, mark.column) if mark else (1, 1)
         problems.append(Problem(rig.path, line, column, message))
 
-    def shape_of(asset: Asset, normal: bool) -> tuple[int, ...] | None:
+    def shape_of(asset: Asset, normal: bool) -> tuple[int, ...] | str:
         key = (asset.path, normal)
-        if key not in shapes:
+        if key not in read:
             try:
                 if normal:
-                    pixels = read_normals(asset.path, convention=rig.convention)
+                    read[key] = read_normals(asset.path, convention=rig.convention).shape
                 else:
-                    pixels = read_image(asset.path)
-                shapes[key] = pixels.shape
+                    read[key] = read_image(asset.path).shape
             except InputError as exc:
-                shapes[key] = None
-                report(asset.mark, str(exc))
-        return shapes[key]
+                read[key] = str(exc)
+        return read[key]
 
     named: list[tuple[str, Asset, bool]] = [
         (f"base {kind}", asset, kind == "normal") for kind, asset in rig.base.items()
@@ -62,14 +60,15 @@ def check_files(rig: Rig) -> list[Problem]:
     expected = shape_of(reference, True) if reference else None
     for what, asset, normal in named:
         shape = shape_of(asset, normal)
-        if shape is None or expected is None or shape[:2] == expected[:2]:
-            continue
-        report(asset.mark, f"{what} {asset.path} is {_size(shape)} but the base normal map "
-                           f"{reference.path} is {_size(expected)}")
+        if isinstance(shape, str):
+            report(asset.mark, shape)
+        elif isinstance(expected, tuple) and shape[:2] != expected[:2]:
+            report(asset.mark, f"{what} {asset.path} is {_size(shape)} but the base normal map "
+                               f"{reference.path} is {_size(expected)}")
     for layer in rig.layers:
         mask = layer.mask
-        shape = None if mask is None else shapes.get((mask.file.path, False))
-        if shape is not None and mask.index >= shape[2]:
+        shape = None if mask is None else read[(mask.file.path, False)]
+        if isinstance(shape, tuple) and mask.index >= shape[2]:
             names = ", ".join(CHANNEL_NAMES[: shape[2]]) if shape[2] <= 4 else f"0..{shape[2] - 1}"
             report(mask.channel_mark, f"layer {layer.name!r} mask channel {mask.channel!r} does "
                                       f"not exist: {mask.file.path} has {shape[2]} ({names})")

@@ -1,0 +1,93 @@
+"""Verbs on rigs: ``validate``, ``weights`` and ``pose``."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from facerig.imageio import resolve_bits
+from facerig.mapfiles import write_normals
+from facerig.rig import load_rig
+from facerig.rigmaps import pose_normals, validate_rig
+from facerig.timing import parse_fps, parse_frame_range
+
+__all__ = ["register"]
+
+
+def _names(items: list[str] | tuple[str, ...] | dict) -> str:
+    items = list(items)
+    return f"({len(items)}) {', '.join(items) or '-'}"
+
+
+def _validate(args: argparse.Namespace) -> None:
+    rig = validate_rig(args.rig)
+    print(f"{args.rig}: OK")
+    print(f"  name {rig.name}, method {rig.method}, convention {rig.convention}")
+    print(f"  inputs {_names(rig.inputs)}")
+    print(f"  drivers {_names(rig.drivers)}")
+    print(f"  layers, coarse to fine {_names([layer.name for layer in rig.layers])}")
+    print(f"  poses {_names(rig.poses)}")
+    print(f"  files ({len(rig.files)}) all present, readable and the base normal map's size")
+
+
+def _weights(args: argparse.Namespace) -> None:
+    from facerig.curvefiles import read_curves
+    from facerig.weights import check_plot_path, plot_weights, rig_weights, write_weights_csv
+
+    fps = parse_fps(args.fps)
+    frames = None if args.frames is None else parse_frame_range(args.frames)
+    if args.plot:
+        check_plot_path(args.plot)
+    rig = load_rig(args.rig)
+    curves = read_curves(args.curves, fps=fps)
+    table = rig_weights(rig, curves, fps, frames=frames, source=str(args.curves))
+    if args.plot:
+        plot_weights(args.plot, table, title=f"{Path(args.curves).name} through {rig.name}")
+    write_weights_csv(args.output, table)
+
+
+def _pose(args: argparse.Namespace) -> None:
+    resolve_bits(args.output, args.bits)  # refuse an impossible depth before reading anything
+    rig = load_rig(args.rig)
+    normals = pose_normals(rig, args.name, repair=args.repair)
+    write_normals(args.output, normals, convention=rig.convention, bits=args.bits)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "validate", help="check a rig file and every file it names",
+        description="Check RIG's schema, inputs, drivers and ranges, and that every map and "
+                    "mask it names exists, reads, has the channels used and the base's size. "
+                    "Each problem names its file, line and column.",
+    )
+    p.add_argument("rig", metavar="RIG")
+    p.set_defaults(func=_validate)
+
+    p = subparsers.add_parser(
+        "weights", help="per-frame layer weights of a rig driven by curves",
+        description="Evaluate RIG's layer weights at each frame of CURVES (.anim, Live Link "
+                    "Face .csv, keyframes .yaml/.json, glTF) and write one CSV row per frame.",
+    )
+    p.add_argument("rig", metavar="RIG")
+    p.add_argument("curves", metavar="CURVES")
+    p.add_argument("--frames", metavar="RANGE",
+                   help="frames to write, e.g. 1001-1240 or 1-100x2 (default: the curves' span)")
+    p.add_argument("--fps", default="24", metavar="F",
+                   help="frame rate: 24, 23.976, 30, 60, film, ntsc... (default 24)")
+    p.add_argument("-o", "--output", required=True, metavar="weights.csv")
+    p.add_argument("--plot", metavar="weights.png", help="also draw inputs and weights over time")
+    p.set_defaults(func=_weights)
+
+    p = subparsers.add_parser(
+        "pose", help="the compounded normal map of one of a rig's poses",
+        description="Blend RIG's layers over its base normal map, each weighted by pose NAME's "
+                    "layer weight times its mask, in stack order, with the rig's method.",
+    )
+    p.add_argument("rig", metavar="RIG")
+    p.add_argument("name", metavar="NAME")
+    p.add_argument("-o", "--output", required=True, metavar="OUT")
+    p.add_argument("--bits", choices=("8", "16", "32"),
+                   help="bit depth (default: PNG/TIFF 16, EXR half, TGA 8)")
+    p.add_argument("--repair", action="store_true",
+                   help="fix NaN and z <= 0 texels instead of refusing them")
+    p.set_defaults(func=_pose)
