@@ -1,0 +1,81 @@
+"""Curve files of every kind: one registry of readers by file extension, one dispatcher.
+
+Each reader is a pure function ``reader(data, *, source, ...) -> {channel: Curve}`` over
+the file's bytes; this module does the file I/O (with "does not exist" and "cannot be
+read" kept apart) and passes on only the options a reader accepts. Adding a format is
+one function and one line in :data:`READERS`.
+"""
+
+from __future__ import annotations
+
+import inspect
+import os
+from collections.abc import Callable
+from functools import partial
+from pathlib import Path
+
+from facerig.anim import parse_anim
+from facerig.curves import Curve
+from facerig.errors import InputError
+from facerig.gltf import parse_gltf
+from facerig.keyframes import parse_keyframes
+from facerig.livelink import parse_livelink
+
+__all__ = ["READERS", "read_curves", "read_bytes", "formats"]
+
+Reader = Callable[..., dict[str, Curve]]
+
+#: Curve readers by lower-case file extension.
+READERS: dict[str, Reader] = {
+    ".anim": parse_anim,
+    ".csv": parse_livelink,
+    ".yaml": parse_keyframes,
+    ".yml": parse_keyframes,
+    ".json": partial(parse_keyframes, is_json=True),
+    ".gltf": parse_gltf,
+    ".glb": parse_gltf,
+}
+
+
+def formats() -> list[str]:
+    """The file extensions :func:`read_curves` reads."""
+    return list(READERS)
+
+
+def read_bytes(path: str | os.PathLike, what: str = "curve file") -> bytes:
+    """A file's bytes, with an error that tells a missing file from an unreadable one."""
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"{path}: {what} does not exist")
+    if path.is_dir():
+        raise InputError(f"{path}: is a folder, not a {what}")
+    try:
+        return path.read_bytes()
+    except OSError as exc:
+        raise InputError(f"{path}: exists but cannot be read ({exc.strerror})") from None
+
+
+def _accepts(reader: Reader) -> set[str]:
+    return set(inspect.signature(reader).parameters)
+
+
+def read_curves(path: str | os.PathLike, *, fps: float | None = None) -> dict[str, Curve]:
+    """The curves of a file, by channel name as the file writes it; times in seconds.
+
+    The reader is picked by extension (:data:`READERS`). ``fps`` is the frame rate for
+    files that need one and do not say (a ``.anim`` without ``timeUnit``, keyframes in
+    frames without ``fps``, a Live Link take's timecode rate); glTF times are seconds.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in READERS:
+        raise InputError(f"{path}: unknown curve file type {suffix or '(none)'!r}; expected "
+                         f"one of {', '.join(READERS)}")
+    reader = READERS[suffix]
+    options: dict[str, object] = {"source": path}
+    accepted = _accepts(reader)
+    if fps is not None and "fps" in accepted:
+        options["fps"] = fps
+    if "load_uri" in accepted:
+        options["load_uri"] = lambda uri: read_bytes(path.parent / uri, "glTF buffer")
+    return reader(read_bytes(path), **options)
