@@ -319,7 +319,11 @@ class _Parser:
         text = self.string(node, what)
         if text is None:
             return None
-        return Asset(self.folder / os.path.expanduser(text), _mark(node))
+        return Asset(self.resolve(text), _mark(node))
+
+    def resolve(self, text: str) -> Path:
+        """A path named in the rig, against the rig's folder (``..`` folded away)."""
+        return Path(os.path.normpath(self.folder / os.path.expanduser(text)))
 
     def maps(self, node: Node, what: str) -> dict[str, Asset]:
         items = self.mapping(node, what, MAP_KINDS)
@@ -500,8 +504,9 @@ class _Parser:
                 continue
             if canonical_input(name, self.custom) == name:
                 self.error(node, f"{kind} name {name!r} is also an input name; rename the {kind}")
-            elif name in kinds:
-                self.error(node, f"{kind} name {name!r} is already a {kinds[name]} name")
+            elif name in kinds:  # twice as the same kind is reported where it is parsed
+                if kinds[name] != kind:
+                    self.error(node, f"{kind} name {name!r} is already a {kinds[name]} name")
             else:
                 kinds[name] = kind
         self.named = set(kinds)
@@ -546,7 +551,7 @@ class _Parser:
             mark = _mark(node)
             if channel is not None and node.style is None:  # plain scalar: point at the channel
                 mark = Mark(mark.line, mark.column + text.rindex(":") + 1)
-            return Mask(Asset(self.folder / path, _mark(node)),
+            return Mask(Asset(self.resolve(path), _mark(node)),
                         channel and self.channel_value(channel), mark)
         items = self.mapping(node, f"{what} mask", _MASK_KEYS, required=("file",))
         if not items or "file" not in items:
@@ -578,19 +583,21 @@ class _Parser:
         for pose, (_, value_node) in (items or {}).items():
             entries = self.mapping(value_node, f"pose {pose!r}", ())
             values: dict[str, float] = {}
+            seen: set[str] = set()
             for key_node, number_node in (entries or {}).values():
                 name = self.input_name(key_node, f"an input of pose {pose!r}")
                 value = self.number(number_node, f"pose {pose!r} value")
                 if name is None or value is None:
                     continue
                 lo, hi = self.custom.get(name, STANDARD_RANGE)
-                if name in values:
+                if name in seen:
                     self.error(key_node, f"pose {pose!r} sets {name!r} twice")
                 elif not lo <= value <= hi:
                     self.error(number_node, f"pose {pose!r}: {name} = {value:g} is outside "
                                             f"its range [{lo:g}, {hi:g}]")
                 else:
                     values[name] = value
+                seen.add(name)
             poses[pose] = values
         return poses
 

@@ -1,0 +1,490 @@
+"""The rig schema: input spellings, drivers through the rig, poses, the problems a rig can
+have (each at its exact line and column), the files it names, and the shipped configs."""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from facerig.blend import blend_stack, method_names
+from facerig.errors import InputError
+from facerig.imageio import read_image, write_image
+from facerig.mapfiles import read_normals, write_normals
+from facerig.names import ARKIT_BLENDSHAPES
+from facerig.rig import Rig, RigError, load_rig, parse_rig
+from facerig.rigmaps import check_files, pose_normals, validate_rig
+
+CONFIGS = Path(__file__).resolve().parent.parent / "configs"
+WRINKLE_LAYERS = ["forehead_raise", "brow_furrow", "crows_feet_L", "crows_feet_R", "nose_wrinkle",
+                  "nasolabial_L", "nasolabial_R", "lip_purse", "chin", "neck"]
+
+
+def rig_of(text: str, path: str | Path = "rig.yaml") -> Rig:
+    return parse_rig(textwrap.dedent(text).lstrip("\n"), path)
+
+
+def problems_of(text: str, path: str | Path = "rig.yaml") -> list[tuple[int, int, str]]:
+    with pytest.raises(RigError) as caught:
+        rig_of(text, path)
+    return [(p.line, p.column, p.message) for p in caught.value.problems]
+
+
+MINIMAL = """
+base: {normal: base.png}
+layers:
+  - name: furrow
+    maps: {normal: furrow.png}
+    weight: {max: [BrowDownLeft, browDown_R], gain: 0.5}
+"""
+
+
+def test_spellings_are_canonical() -> None:
+    rig = rig_of(MINIMAL)
+    assert rig.inputs == ["browDownLeft", "browDownRight"]
+    assert rig.method == "compound" and rig.convention == "gl" and rig.name == "rig"
+    weights = rig.evaluate({"EyeBlinkLeft": [1.0, 1.0], "browDownLeft": [0.4, 1.0],
+                            "BrowDownRight": [0.8, 0.2]})
+    np.testing.assert_allclose(weights["furrow"], [0.4, 0.5])
+
+
+def test_paths_resolve_against_the_rig_folder(tmp_path: Path) -> None:
+    rig = rig_of(MINIMAL, tmp_path / "sub" / "rig.yaml")
+    assert rig.base["normal"].path == tmp_path / "sub" / "base.png"
+    assert rig.files == [tmp_path / "sub" / "base.png", tmp_path / "sub" / "furrow.png"]
+
+
+FULL = """
+name: demo
+method: udk
+custom_inputs:
+  jawSigned: [-1, 1]
+  squash: [0, 1]
+base: {normal: base.png, albedo: base_albedo.png}
+drivers:
+  brow: {sum: [browInnerUp, {input: AU4, gain: -1}]}
+  mean_brow: {sum: [brow, squash], gain: 0.5}
+layers:
+  - name: top
+    order: 5
+    maps: {normal: top.png}
+    weight: {input: furrow, gain: 0.5}
+  - name: raise
+    maps: {normal: raise.png, roughness: raise_r.png, cavity: raise_c.png}
+    mask: masks.png:G
+    weight: {input: brow, side: positive, curve: [[0, 0], [0.5, 0.25], [1, 1]]}
+  - name: furrow
+    maps: {normal: furrow.png, albedo: furrow_albedo.png}
+    mask: {file: masks.png, channel: 2}
+    weight: {input: brow, side: negative, remap: {from: [0.2, 0.6]}, ease: true}
+  - name: jaw
+    maps: {normal: jaw.png}
+    range: [-1, 1]
+    weight: {input: jawSigned, gamma: 2}
+poses:
+  neutral: {}
+  raised: {BrowInnerUp: 1.0}
+  cross: {AU04: 0.5, jawSigned: -0.5}
+"""
+
+
+def test_full_rig_by_hand() -> None:
+    rig = rig_of(FULL)
+    assert rig.method == "udn" and rig.name == "demo"
+    assert [layer.name for layer in rig.layers] == ["raise", "furrow", "jaw", "top"]
+    assert rig.layers[0].mask.index == 1 and rig.layers[1].mask.index == 2
+    assert set(rig.inputs) == {"browInnerUp", "AU4", "squash", "jawSigned"}
+    weights = rig.evaluate({"browInnerUp": [0.75, 0.0, 0.2], "AU4": [0.0, 0.5, 0.2],
+                            "jawSigned": [-0.5, 0.5, 1.0]})
+    # brow = 0.75, -0.5, 0: raise on the curve: 0.25 + (0.75 - 0.5) / 0.5 * 0.75 = 0.625
+    np.testing.assert_allclose(weights["raise"], [0.625, 0.0, 0.0])
+    # furrow: t = (0.5 - 0.2) / 0.4 = 0.75 -> smoothstep 0.84375
+    np.testing.assert_allclose(weights["furrow"], [0.0, 0.84375, 0.0])
+    np.testing.assert_allclose(weights["jaw"], [-0.25, 0.25, 1.0])
+    np.testing.assert_allclose(weights["top"], [0.0, 0.421875, 0.0])
+    assert rig.pose_weights("raised")["raise"] == pytest.approx(1.0)
+    cross = rig.pose_weights("cross")
+    assert cross["furrow"] == pytest.approx(0.84375) and cross["jaw"] == pytest.approx(-0.25)
+    assert all(w == 0 for w in rig.pose_weights("neutral").values())
+
+
+def test_weights_are_clipped_to_the_layer_range() -> None:
+    rig = rig_of(MINIMAL)
+    np.testing.assert_allclose(rig.evaluate({"browDownLeft": [3.0, -1.0]})["furrow"], [1.0, 0.0])
+
+
+def test_unknown_pose_lists_the_poses() -> None:
+    with pytest.raises(InputError, match=r"unknown pose 'rased'; did you mean 'raised'\?.*"
+                                         r"poses: neutral, raised, cross"):
+        rig_of(FULL).pose_weights("rased")
+
+
+def test_conflicting_spellings_of_one_input() -> None:
+    with pytest.raises(InputError, match="browDownLeft"):
+        rig_of(MINIMAL).evaluate({"browDownLeft": [0.1], "BrowDownLeft": [0.2]})
+
+
+# --- problems, each at its line and column -----------------------------------------------
+
+def test_unknown_input_with_did_you_mean() -> None:
+    [(line, column, message)] = problems_of("""
+        base: {normal: base.png}
+        layers:
+          - name: a
+            maps: {normal: a.png}
+            weight: {max: [browInnerUp, browInerUp]}
+    """)
+    assert (line, column) == (5, 33)
+    assert "unknown input 'browInerUp'" in message and "did you mean 'browInnerUp'" in message
+
+
+def test_unknown_keys_with_did_you_mean() -> None:
+    problems = problems_of("""
+        base: {normal: base.png}
+        layer:
+          - name: a
+        layers:
+          - name: a
+            mapps: {normal: a.png}
+            weight: {input: jawOpen, gian: 2}
+    """)
+    assert [(line, column) for line, column, _ in problems] == [(2, 1), (5, 5), (6, 5), (7, 30)]
+    messages = [m for _, _, m in problems]
+    assert "unknown key 'layer'" in messages[0] and "did you mean 'layers'" in messages[0]
+    assert "has no maps" in messages[1]
+    assert "unknown key 'mapps'" in messages[2] and "did you mean 'maps'" in messages[2]
+    assert "unknown key 'gian'" in messages[3] and "did you mean 'gain'" in messages[3]
+
+
+def test_layer_without_a_normal_map() -> None:
+    [(line, column, message)] = problems_of("""
+        base: {normal: base.png}
+        layers:
+          - name: a
+            maps:
+              albedo: a.png
+            weight: jawOpen
+    """)
+    assert (line, column) == (5, 7) and "has no normal map" in message
+
+
+def test_driver_cycle() -> None:
+    problems = problems_of("""
+        base: {normal: base.png}
+        drivers:
+          one: {max: [jawOpen, two]}
+          two: {input: three, gain: 0.5}
+          three: one
+        layers:
+          - name: a
+            maps: {normal: a.png}
+            weight: one
+    """)
+    assert [(line, column) for line, column, _ in problems] == [(5, 10)]
+    assert problems[0][2] == "driver cycle: one -> two -> three -> one"
+
+
+def test_layer_referring_to_itself_is_a_cycle() -> None:
+    [(line, column, message)] = problems_of("""
+        base: {normal: base.png}
+        layers:
+          - name: a
+            maps: {normal: a.png}
+            weight: {sum: [jawOpen, a]}
+    """)
+    assert (line, column, message) == (5, 29, "driver cycle: a -> a")
+
+
+def test_weights_outside_their_range() -> None:
+    problems = problems_of("""
+        base: {normal: base.png}
+        layers:
+          - name: gained
+            maps: {normal: a.png}
+            weight: {input: jawOpen, gain: 1.5}
+          - name: constant
+            maps: {normal: b.png}
+            weight: 1.2
+          - name: summed
+            maps: {normal: c.png}
+            range: [0, 0.5]
+            weight:
+              sum: [mouthSmileLeft, mouthSmileRight]
+              gain: 0.5
+    """)
+    assert [(line, column) for line, column, _ in problems] == [(5, 13), (8, 13), (13, 7)]
+    assert "can reach [0, 1.5], outside its range [0, 1]" in problems[0][2]
+    assert "can reach [1.2, 1.2]" in problems[1][2]
+    assert "outside its range [0, 0.5]" in problems[2][2]
+
+
+def test_bad_values_and_shapes() -> None:
+    problems = problems_of("""
+        method: compund
+        convention: directx
+        base: {normal: base.png}
+        layers:
+          - name: a
+            maps: {normal: a.png}
+            range: [1, 0]
+            mask: {file: m.png, channel: Q}
+            weight:
+              input: jawOpen
+              remap: {from: [0.5, 0.5]}
+              gamma: 0
+              curve: [[0, 0], [0.5, 1], [0.4, 1]]
+              side: up
+              clamp: 3
+          - name: a
+            maps: {normal: b.png}
+            weight: [jawOpen]
+    """)
+    where = [(line, column) for line, column, _ in problems]
+    assert where == [(1, 9), (2, 13), (7, 12), (8, 34), (11, 21), (12, 14), (13, 33),
+                     (14, 13), (15, 14), (16, 5), (18, 13)]
+    text = "\n".join(m for _, _, m in problems)
+    for expected in ("unknown blend method 'compund'", "convention 'directx'", "reversed",
+                     "channel must be R, G, B, A", "is empty", "gamma must be above 0",
+                     "must increase: 0.4 follows 0.5", "side must be positive or negative",
+                     "pair [a, b]", "defined twice", "is a list"):
+        assert expected in text
+
+
+def test_list_as_weight_and_two_sources() -> None:
+    problems = problems_of("""
+        base: {normal: base.png}
+        layers:
+          - name: a
+            maps: {normal: a.png}
+            weight: [jawOpen]
+          - name: b
+            maps: {normal: b.png}
+            weight: {input: jawOpen, max: [jawOpen]}
+    """)
+    assert [(line, column) for line, column, _ in problems] == [(5, 13), (8, 30)]
+    assert "is a list" in problems[0][2] and "two sources" in problems[1][2]
+
+
+def test_poses_inputs_and_ranges() -> None:
+    problems = problems_of("""
+        custom_inputs: [squint, browInnerUp]
+        base: {normal: base.png}
+        layers:
+          - name: a
+            maps: {normal: a.png}
+            weight: squint
+        poses:
+          joy: {mouthSmileLeft: 1.5, mouthSmile_L: 0.5, mouthSmilLeft: 1}
+          odd: {squint: yes}
+    """)
+    where = [(line, column) for line, column, _ in problems]
+    assert where == [(1, 25), (8, 25), (8, 30), (8, 49), (9, 17)]
+    assert "standard input 'browInnerUp'" in problems[0][2]
+    assert "mouthSmileLeft = 1.5 is outside its range [0, 1]" in problems[1][2]
+    assert "sets 'mouthSmileLeft' twice" in problems[2][2]
+    assert "did you mean 'mouthSmileLeft'" in problems[3][2]
+    assert "must be a finite number" in problems[4][2]
+
+
+def test_names_that_are_inputs() -> None:
+    problems = problems_of("""
+        base: {normal: base.png}
+        drivers:
+          jawOpen: mouthClose
+          shared: mouthClose
+        layers:
+          - name: shared
+            maps: {normal: a.png}
+            weight: 0
+    """)
+    assert [(line, column) for line, column, _ in problems] == [(3, 3), (6, 11)]
+    assert "also an input name" in problems[0][2] and "already a driver name" in problems[1][2]
+
+
+def test_yaml_syntax_error_position() -> None:
+    [(line, column, message)] = problems_of("""
+        base: {normal: base.png}
+        layers:
+          - name: a
+            weight: {max: [jawOpen, mouthClose}
+    """)
+    assert line == 4 and "not valid YAML" in message
+
+
+def test_duplicate_keys_and_empty_file() -> None:
+    problems = problems_of("""
+        base: {normal: base.png}
+        base: {normal: other.png}
+        layers: []
+    """)
+    assert [(line, column) for line, column, _ in problems] == [(2, 1), (3, 9)]
+    assert problems_of("# nothing\n") == [(1, 1, "the rig file is empty")]
+
+
+def test_error_message_names_file_line_and_column(tmp_path: Path) -> None:
+    path = tmp_path / "bad.yaml"
+    path.write_text("base: {normal: b.png}\nlayers:\n  - name: a\n    maps: {normal: a.png}\n"
+                    "    weight: jawOpn\n")
+    with pytest.raises(RigError, match=rf"^{path}:5:13: unknown input 'jawOpn'"):
+        load_rig(path)
+    with pytest.raises(InputError, match="does not exist"):
+        load_rig(tmp_path / "missing.yaml")
+
+
+# --- the files a rig names ---------------------------------------------------------------
+
+def tilted(size: int, x: float) -> np.ndarray:
+    n = np.zeros((size, size, 3), dtype=np.float32)
+    n[..., 0], n[..., 2] = x, np.sqrt(1 - x * x)
+    return n
+
+
+@pytest.fixture
+def maps(tmp_path: Path) -> Path:
+    """Small maps: a base, two layers, a 3-channel mask, one of another size."""
+    rng = np.random.default_rng(3)
+    write_normals(tmp_path / "base.png", tilted(8, 0.2))
+    write_normals(tmp_path / "raise.png", tilted(8, -0.5))
+    write_normals(tmp_path / "furrow.png", tilted(8, 0.6))
+    write_image(tmp_path / "masks.png", rng.random((8, 8, 3)), bits=8)
+    write_image(tmp_path / "small.png", rng.random((4, 4)), bits=8)
+    return tmp_path
+
+
+STACK = """
+method: {method}
+base: {{normal: base.png}}
+layers:
+  - name: raise
+    maps: {{normal: raise.png}}
+    mask: masks.png:G
+    weight: browInnerUp
+  - name: furrow
+    maps: {{normal: furrow.png}}
+    mask: {{file: masks.png, channel: B}}
+    weight: {{max: [browDownLeft, browDownRight]}}
+poses:
+  neutral: {{}}
+  both: {{browInnerUp: 0.5, browDownLeft: 0.75}}
+"""
+
+
+def test_files_all_good(maps: Path) -> None:
+    path = maps / "rig.yaml"
+    path.write_text(STACK.format(method="compound"))
+    rig = validate_rig(path)
+    assert check_files(rig) == []
+
+
+def test_file_problems_at_their_positions(maps: Path) -> None:
+    text = """
+        base: {normal: base.png, albedo: nowhere.png}
+        layers:
+          - name: a
+            maps: {normal: raise.png, cavity: small.png}
+            mask: {file: masks.png, channel: A}
+            weight: browInnerUp
+          - name: b
+            maps: {normal: furrow.png}
+            mask: masks.png:3
+            weight: browInnerUp
+    """
+    rig = rig_of(text, maps / "rig.yaml")
+    found = [(p.line, p.column, p.message) for p in check_files(rig)]
+    where = [(line, column) for line, column, _ in found]
+    assert where == [(1, 34), (4, 39), (5, 38), (9, 21)]
+    assert "nowhere.png: does not exist" in found[0][2]
+    assert "small.png is 4x4 but the base normal map" in found[1][2]
+    assert "channel 'A' does not exist" in found[2][2] and "has 3 (R, G, B)" in found[2][2]
+    assert "channel 3 does not exist" in found[3][2]
+    # the whole file at once: YAML problems and file problems in one error
+    (maps / "rig.yaml").write_text(textwrap.dedent(text).lstrip("\n") + "    gain: 2\n")
+    with pytest.raises(RigError) as caught:
+        validate_rig(maps / "rig.yaml")
+    assert len(caught.value.problems) == 5
+
+
+def test_pose_matches_blend_stack(maps: Path) -> None:
+    path = maps / "rig.yaml"
+    path.write_text(STACK.format(method="whiteout"))
+    rig = load_rig(path)
+    got = pose_normals(rig, "both")
+    masks = read_image(maps / "masks.png")
+    expected = blend_stack(
+        read_normals(maps / "base.png"),
+        [read_normals(maps / "raise.png"), read_normals(maps / "furrow.png")],
+        "whiteout", weights=[0.5, 0.75], masks=[masks[..., 1], masks[..., 2]],
+    )
+    np.testing.assert_allclose(got, expected, atol=1e-6)
+    assert not np.allclose(got, read_normals(maps / "base.png"), atol=1e-3)
+
+
+@settings(max_examples=9, deadline=None)
+@given(st.sampled_from(method_names()))
+def test_all_zero_pose_leaves_the_base(method: str) -> None:
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as folder:
+        folder = Path(folder)
+        write_normals(folder / "base.png", tilted(4, 0.3))
+        write_normals(folder / "raise.png", tilted(4, -0.5))
+        write_normals(folder / "furrow.png", tilted(4, 0.6))
+        write_image(folder / "masks.png", np.ones((4, 4, 3)), bits=8)
+        (folder / "rig.yaml").write_text(STACK.format(method=method))
+        rig = load_rig(folder / "rig.yaml")
+        np.testing.assert_array_equal(pose_normals(rig, "neutral"), read_normals(folder / "base.png"))
+
+
+# --- the shipped configs ------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", ["arkit52", "facs"])
+def test_arkit_and_facs_drive_the_same_layers(name: str) -> None:
+    rig = load_rig(CONFIGS / f"{name}.yaml")
+    assert [layer.name for layer in rig.layers] == WRINKLE_LAYERS
+    assert {"joy", "anger", "surprise", "sadness", "disgust", "fear"} <= set(rig.poses)
+    for layer in rig.layers:
+        assert layer.maps["normal"].path == CONFIGS.parent / "maps" / "layers" / \
+            f"{layer.name}_normal.png"
+        assert layer.mask.file.path.name == f"{layer.name}.png"
+    surprise = rig.pose_weights("surprise")
+    assert surprise["forehead_raise"] == pytest.approx(1.0)
+    assert surprise["brow_furrow"] == 0
+    joy = rig.pose_weights("joy")
+    assert joy["nasolabial_L"] > 0.5 and joy["nasolabial_R"] > 0.5 and joy["brow_furrow"] == 0
+    assert rig.pose_weights("anger")["brow_furrow"] == pytest.approx(1.0)
+    assert all(w == 0 for w in rig.pose_weights("neutral").values())
+
+
+def test_arkit_rig_reads_only_arkit_names() -> None:
+    assert set(load_rig(CONFIGS / "arkit52.yaml").inputs) <= set(ARKIT_BLENDSHAPES)
+    assert all(name.startswith("AU") for name in load_rig(CONFIGS / "facs.yaml").inputs)
+
+
+def test_metahuman_regions() -> None:
+    rig = load_rig(CONFIGS / "metahuman.yaml")
+    by_name = {layer.name: layer for layer in rig.layers}
+    assert len(by_name) == 20
+    expected = {"browsRaiseInner_L": ("wm1", "masks_wm1", "R"),
+                "browsDown_R": ("wm2", "masks_wm2a", "G"),
+                "noseWrinkler_L": ("wm2", "masks_wm2a", "B"),
+                "squintInner_L": ("wm2", "masks_wm2b", "R"),
+                "cheekRaiseOuter_R": ("wm3", "masks_wm3a", "A"),
+                "smile_L": ("wm3", "masks_wm3b", "R"),
+                "mouthStretch_R": ("wm3", "masks_wm3b", "A")}
+    for region, (wm, mask, channel) in expected.items():
+        layer = by_name[region]
+        assert layer.maps["normal"].path.name == f"{wm}_normal.png"
+        assert layer.mask.file.path.name == f"{mask}.png" and layer.mask.channel == channel
+    joy = rig.pose_weights("joy")
+    assert joy["smile_L"] > 0.5 and joy["browsDown_L"] == 0
+
+
+@pytest.mark.parametrize("name", ["arkit52", "facs", "metahuman"])
+def test_configs_files_when_the_demo_maps_exist(name: str) -> None:
+    if not (CONFIGS.parent / "maps" / "base_normal.png").exists():
+        pytest.skip("demo maps not generated")
+    assert check_files(load_rig(CONFIGS / f"{name}.yaml")) == []
