@@ -23,6 +23,7 @@ from facerig.rig import Rig
 
 __all__ = [
     "WeightTable",
+    "load_curves",
     "curve_frames",
     "rig_weights",
     "write_weights_csv",
@@ -42,6 +43,18 @@ class WeightTable:
     seconds: np.ndarray
     inputs: dict[str, np.ndarray]
     weights: dict[str, np.ndarray]
+
+
+def load_curves(path: str | os.PathLike, fps: float) -> dict[str, Curve]:
+    """The curves of a file, ``fps`` being the rate of files in frames that do not state one.
+
+    A Live Link Face take keeps the timecode rate it is recorded at (found from its
+    timecodes): the rate the weights are sampled at is not the rate of the capture.
+    """
+    from facerig.curvefiles import read_curves
+
+    is_take = Path(path).suffix.lower() == ".csv"
+    return read_curves(path, fps=None if is_take else fps)
 
 
 def curve_frames(curves: Mapping[str, Curve], fps: float) -> np.ndarray:

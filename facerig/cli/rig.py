@@ -10,6 +10,13 @@ from facerig.mapfiles import write_normals
 from facerig.rig import load_rig
 from facerig.rigmaps import pose_normals, validate_rig
 from facerig.timing import parse_fps, parse_frame_range
+from facerig.weights import (
+    check_plot_path,
+    load_curves,
+    plot_weights,
+    rig_weights,
+    write_weights_csv,
+)
 
 __all__ = ["register"]
 
@@ -31,15 +38,12 @@ def _validate(args: argparse.Namespace) -> None:
 
 
 def _weights(args: argparse.Namespace) -> None:
-    from facerig.curvefiles import read_curves
-    from facerig.weights import check_plot_path, plot_weights, rig_weights, write_weights_csv
-
     fps = parse_fps(args.fps)
     frames = None if args.frames is None else parse_frame_range(args.frames)
     if args.plot:
         check_plot_path(args.plot)
     rig = load_rig(args.rig)
-    curves = read_curves(args.curves, fps=fps)
+    curves = load_curves(args.curves, fps)
     table = rig_weights(rig, curves, fps, frames=frames, source=str(args.curves))
     if args.plot:
         plot_weights(args.plot, table, title=f"{Path(args.curves).name} through {rig.name}")
