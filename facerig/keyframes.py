@@ -219,7 +219,8 @@ def _key_record(key: Key, fps: float | None) -> dict[str, Any]:
                               else {"time": _short(key.time)})
     record["value"] = _short(key.value)
     if key.in_type == key.out_type:
-        record["tangent"] = key.in_type
+        if key.in_type != "auto":
+            record["tangent"] = key.in_type
     else:
         record["in"], record["out"] = key.in_type, key.out_type
     for side in ("in", "out"):
