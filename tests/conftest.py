@@ -1,10 +1,13 @@
-"""Shared fixtures: seeded random normal maps, and a hypothesis strategy for unit normals."""
+"""Shared fixtures: seeded random normal maps, a hypothesis strategy for unit normals, and
+the storage type of a written file as OpenImageIO reads it."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
+import OpenImageIO as oiio
 import pytest
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
@@ -48,3 +51,18 @@ def normal_arrays() -> Callable[..., st.SearchStrategy[np.ndarray]]:
         return st.builds(lambda t, p: _tilted(t, p * 2 * np.pi, min_z), tilt, azimuth)
 
     return strategy
+
+
+@pytest.fixture(scope="session")
+def disk_format() -> Callable[[Path], str]:
+    """``disk_format(path)``: the pixel type a file stores (``uint8``, ``half``, ...)."""
+
+    def read(path: Path) -> str:
+        image = oiio.ImageInput.open(str(path))
+        assert image is not None, oiio.geterror()
+        try:
+            return str(image.spec().format)
+        finally:
+            image.close()
+
+    return read

@@ -8,7 +8,6 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import OpenImageIO as oiio
 import pytest
 
 from facerig.blend import blend_stack, describe, method_names
@@ -47,14 +46,6 @@ def run(capsys, *args):
     return code, captured.out, captured.err
 
 
-def disk_format(path: Path) -> str:
-    image = oiio.ImageInput.open(str(path))
-    try:
-        return str(image.spec().format)
-    finally:
-        image.close()
-
-
 def library(maps, method, **options):
     read = {k: v for k, v in options.items() if k in ("convention", "encoding")}
     layers = [read_normals(maps["l1"], **read), read_normals(maps["l2"], **read)]
@@ -63,7 +54,7 @@ def library(maps, method, **options):
 
 
 @pytest.mark.parametrize("method", [*method_names(), "udk"])
-def test_blend_equals_the_library_call(method, maps, out_dir, capsys):
+def test_blend_equals_the_library_call(method, maps, out_dir, capsys, disk_format):
     out = out_dir / "r.exr"
     code, _, err = run(capsys, "blend", maps["base"], maps["l1"], maps["l2"],
                        "--method", method, "--float", "-o", out)
@@ -80,7 +71,8 @@ def test_blend_equals_the_library_call(method, maps, out_dir, capsys):
     ("r.exr", ["--bits", "16"], "half", 2.0**-11),
     ("r.tga", [], "uint8", 1 / 255),
 ])
-def test_output_depth_follows_the_format(name, options, on_disk, step, maps, out_dir, capsys):
+def test_output_depth_follows_the_format(name, options, on_disk, step, maps, out_dir, capsys,
+                                         disk_format):
     out = out_dir / name
     code, _, err = run(capsys, "blend", maps["base"], maps["l1"], "-o", out, *options)
     assert (code, err) == (0, "")
@@ -152,7 +144,7 @@ def test_methods_lists_every_method_with_its_source(capsys):
     assert "udn (udk)" in out
 
 
-def test_subprocess_blend_and_error(maps, out_dir):
+def test_subprocess_blend_and_error(maps, out_dir, disk_format):
     assert FACERIG.exists()
     out = out_dir / "r.png"
     done = subprocess.run([FACERIG, "blend", maps["base"], maps["l1"], "--method", "surface",

@@ -29,15 +29,6 @@ CASES = [
 IDS = [f"{suffix[1:]}-{bits}" for suffix, bits, _, _ in CASES]
 
 
-def disk_format(path: Path) -> str:
-    image = oiio.ImageInput.open(str(path))
-    assert image is not None, oiio.geterror()
-    try:
-        return str(image.spec().format)
-    finally:
-        image.close()
-
-
 def colorspace(path: Path) -> str:
     image = oiio.ImageInput.open(str(path))
     try:
@@ -59,7 +50,8 @@ def pixels(rng) -> np.ndarray:
 
 
 @pytest.mark.parametrize("suffix, bits, on_disk, error", CASES, ids=IDS)
-def test_round_trip_within_the_quantisation_step(suffix, bits, on_disk, error, pixels, tmp_path):
+def test_round_trip_within_the_quantisation_step(suffix, bits, on_disk, error, pixels, tmp_path,
+                                                 disk_format):
     path = write_image(tmp_path / f"map{suffix}", pixels, bits=bits)
     assert disk_format(path) == on_disk
     back = read_image(path)
@@ -73,7 +65,8 @@ def test_round_trip_within_the_quantisation_step(suffix, bits, on_disk, error, p
 
 @pytest.mark.parametrize("suffix, bits, on_disk, error", CASES, ids=IDS)
 @pytest.mark.parametrize("convention", ["gl", "dx"])
-def test_normals_round_trip(suffix, bits, on_disk, error, convention, random_normals, tmp_path):
+def test_normals_round_trip(suffix, bits, on_disk, error, convention, random_normals, tmp_path,
+                            disk_format):
     n = random_normals(16, 16, min_z=0.2)
     path = write_normals(tmp_path / f"n{suffix}", n, convention=convention, bits=bits)
     assert disk_format(path) == on_disk
@@ -93,7 +86,8 @@ def test_normals_round_trip(suffix, bits, on_disk, error, convention, random_nor
     (".exr", None, "half"), (".exr", 16, "half"), (".exr", 32, "float"), (".exr", "float", "float"),
     (".tga", None, "uint8"), (".TIFF", None, "uint16"),
 ])
-def test_default_depth_follows_the_format(suffix, bits, on_disk, random_normals, tmp_path):
+def test_default_depth_follows_the_format(suffix, bits, on_disk, random_normals, tmp_path,
+                                          disk_format):
     assert resolve_bits(f"x{suffix}", bits).oiio_type == on_disk
     path = write_normals(tmp_path / f"n{suffix}", random_normals(4, 4), bits=bits)
     assert disk_format(path) == on_disk
@@ -183,7 +177,8 @@ def test_data_maps_are_tagged_non_colour(random_normals, tmp_path):
     n = random_normals(4, 4)
     assert colorspace(write_normals(tmp_path / "n.exr", n)).lower() in ("raw", "data")
     # PNG cannot say "data": the map carries no colour chunk, so no reader converts it
-    assert not {"sRGB", "gAMA", "iCCP", "cHRM"} & set(_png_chunks(write_normals(tmp_path / "n.png", n)))
+    png = write_normals(tmp_path / "n.png", n)
+    assert not {"sRGB", "gAMA", "iCCP", "cHRM"} & set(_png_chunks(png))
     colour = write_image(tmp_path / "c.exr", np.full((2, 2, 3), 0.5), colorspace="sRGB")
     assert "srgb" in colorspace(colour).lower()
 

@@ -1,4 +1,4 @@
-"""The normal codec: encoding, conventions, Z reconstruction, refusal and repair, slopes, weights."""
+"""The normal codec: encoding, conventions, Z rebuilt, bad texels refused or repaired, weights."""
 
 from __future__ import annotations
 
@@ -144,7 +144,7 @@ def test_repair_gives_unit_normals_facing_out():
     np.testing.assert_array_equal(out[2, 0], FLAT)
     good = ~invalid_texels(px * 2 - 1)
     assert good.sum() == px[..., 0].size - 4
-    np.testing.assert_array_equal(out[good], np.broadcast_to(decode(px[:1, :1])[0, 0], out[good].shape))
+    np.testing.assert_array_equal(out[good], np.broadcast_to(decode(px[:1, :1])[0, 0], (16, 3)))
     # z = 0 facing +x: z is raised to a floor, so the texel stays a steep +x normal
     assert out[3, 1, 0] > 0.99
 
