@@ -1,0 +1,221 @@
+"""Write the bundled demo face: head mesh, base skin maps, wrinkle layers, masks, MetaHuman maps.
+
+    .venv/bin/python tools/make_demo_assets.py --out maps --size 1024 --preview docs/assets.png
+
+Deterministic: the same arguments write the same bytes. The layout is documented in
+``facerig.demoface`` (LANDMARKS, REGIONS) and written to ``<out>/layout.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from trimesh.exchange.obj import export_obj
+
+from facerig import demoface
+from facerig.blend import blend_stack
+from facerig.contactsheet import Card, contact_sheet
+from facerig.errors import InputError
+from facerig.files import write_text
+from facerig.imageio import read_image, write_image
+from facerig.mapfiles import read_mask, read_normals, write_normals
+from facerig.shading import diffuse, encoded_rgb
+from facerig.testmaps import uv_grid
+
+__all__ = ["write_assets", "preview", "main"]
+
+_OBJ_DIGITS = 5
+
+
+def _write_mesh(path: Path, mesh: demoface.HeadMesh) -> None:
+    visual = trimesh.visual.TextureVisuals(uv=mesh.uv)
+    tm = trimesh.Trimesh(mesh.vertices, mesh.faces, vertex_normals=mesh.normals,
+                         visual=visual, process=False)
+    text = export_obj(tm, include_normals=True, include_color=False, include_texture=True,
+                      write_texture=False, digits=_OBJ_DIGITS, header="facerig demo head")
+    write_text(path, text)
+
+
+def _layout_record(size: int) -> dict:
+    return {
+        "size": size,
+        "uv": "u = 0.5 + (theta + 0.75 sin theta) / 2 pi around the head (face at u = 0.5, "
+              "character's left at u > 0.5); v from the neck base (0) to the crown (1)",
+        "landmarks": {name: list(uv) for name, uv in demoface.LANDMARKS.items()},
+        "regions": {
+            name: {"centre": list(r.centre), "radii": list(r.radii), "angle": r.angle,
+                   "edge": r.edge, "hole": None if r.hole is None else list(r.hole)}
+            for name, r in demoface.REGIONS.items()
+        },
+        "layers": list(demoface.LAYERS),
+        "metahuman": {"maps": {k: list(v) for k, v in demoface.METAHUMAN_MAPS.items()},
+                      "masks": {k: list(v) for k, v in demoface.METAHUMAN_MASKS.items()}},
+    }
+
+
+def _write_layer(folder: Path, stem: str, height: np.ndarray, region: np.ndarray) -> None:
+    write_normals(folder / f"{stem}_normal.png", demoface.height_normals(height, region), bits=16)
+    albedo = demoface.crease_albedo(height * (region > 0))
+    write_image(folder / f"{stem}_albedo.png", albedo, bits=8, colorspace="sRGB")
+
+
+def write_assets(out: Path, size: int, *, mesh_columns: int = 192, mesh_rows: int = 160) -> dict:
+    """Write every demo asset under ``out``; return the layout record (also layout.json)."""
+    if size < 16:
+        raise InputError(f"--size {size}: expected at least 16 texels")
+    for folder in (out, out / "layers", out / "masks", out / "metahuman"):
+        folder.mkdir(parents=True, exist_ok=True)
+    u, v = uv_grid(size)
+    write_image(out / "face_region.png", demoface.face_region(u, v), bits=8)
+    write_normals(out / "base_normal.png",
+                  demoface.height_normals(demoface.skin_height(size)), bits=16)
+    write_image(out / "base_albedo.png", demoface.skin_albedo(u, v), bits=8, colorspace="sRGB")
+    heights = {name: demoface.wrinkle_height(name, u, v) for name in demoface.REGIONS}
+    for name in demoface.LAYERS:
+        mask = demoface.region_mask(name, u, v)
+        write_image(out / "masks" / f"{name}.png", mask, bits=8)
+        _write_layer(out / "layers", name, heights[name], np.round(mask * 255))
+    packed = demoface.metahuman_masks(u, v)
+    for name, channels in packed.items():
+        write_image(out / "metahuman" / f"{name}.png", channels, bits=8)
+    for wm, regions in demoface.METAHUMAN_MAPS.items():
+        covered = np.zeros_like(u)
+        for name, channels in packed.items():
+            if name.startswith(f"masks_{wm}"):
+                covered = np.maximum(covered, np.round(channels * 255).max(axis=-1))
+        _write_layer(out / "metahuman", wm, sum(heights[r] for r in regions), covered)
+    _write_mesh(out / "head.obj", demoface.head_mesh(mesh_columns, mesh_rows))
+    record = _layout_record(size)
+    write_text(out / "layout.json", json.dumps(record, indent=1) + "\n")
+    return record
+
+
+def _render_head(mesh_path: Path, albedo: np.ndarray, yaw_deg: float, size: int) -> np.ndarray:
+    """An orthographic Lambert render of the mesh (vertex colours from the albedo), 0..1 RGB."""
+    import matplotlib
+    matplotlib.use("Agg")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.collections import PolyCollection
+    from matplotlib.figure import Figure
+
+    mesh = trimesh.load(mesh_path, process=False)
+    yaw = np.radians(yaw_deg)
+    rot = np.array([[np.cos(yaw), 0, np.sin(yaw)], [0, 1, 0], [-np.sin(yaw), 0, np.cos(yaw)]])
+    verts = mesh.vertices @ rot.T
+    normals = np.asarray(mesh.vertex_normals) @ rot.T
+    tris = verts[mesh.faces]
+    facing = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])[:, 2] > 0
+    order = np.argsort(tris[:, :, 2].mean(axis=1))
+    order = order[facing[order]]
+    uv = mesh.visual.uv
+    rows = np.clip(((1.0 - uv[:, 1]) * albedo.shape[0]).astype(int), 0, albedo.shape[0] - 1)
+    cols = np.clip((uv[:, 0] * albedo.shape[1]).astype(int), 0, albedo.shape[1] - 1)
+    light = np.array([-0.4, 0.5, 0.77]) / np.linalg.norm([-0.4, 0.5, 0.77])
+    shade = 0.15 + 0.85 * np.clip(normals @ light, 0, None)
+    colours = (albedo[rows, cols] * shade[:, None])[mesh.faces].mean(axis=1)[order]
+    fig = Figure(figsize=(size / 100, size / 100), dpi=100, facecolor=(0.12,) * 3)
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.add_collection(PolyCollection(tris[order][:, :, :2], facecolors=np.clip(colours, 0, 1),
+                                     edgecolors="none", antialiased=False))
+    lo, hi = verts[:, :2].min(axis=0), verts[:, :2].max(axis=0)
+    centre, half = (lo + hi) / 2, (hi - lo).max() / 2 * 1.04
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_axis_off()
+    ax.set_facecolor((0.12,) * 3)
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    return np.asarray(canvas.buffer_rgba(), dtype=np.float32)[..., :3] / 255.0
+
+
+def _outlined(image: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """``image`` (RGB, or grey HxW) with the mask's 0.5 contour drawn in yellow."""
+    out = np.array(image, dtype=np.float32, copy=True)
+    if out.ndim == 2:
+        out = np.repeat(out[..., None], 3, axis=2)
+    inside = mask > 0.5
+    out[inside ^ np.roll(inside, 1, 0) | inside ^ np.roll(inside, 1, 1)] = (1.0, 0.85, 0.1)
+    return out
+
+
+# The face crop of the preview tiles: u 0.12..0.88, v 0.1..0.86 (square).
+_CROP = (0.12, 0.86, 0.76)
+
+
+def _face(image: np.ndarray) -> np.ndarray:
+    size = image.shape[0]
+    u0, v1, side = _CROP
+    r0, c0, n = int((1.0 - v1) * size), int(u0 * size), int(side * size)
+    return image[r0:r0 + n, c0:c0 + n]
+
+
+def _packed_rgb(rgba: np.ndarray) -> np.ndarray:
+    """A viewable picture of a packed RGBA mask: RGB as colour, alpha added as yellow."""
+    return np.clip(rgba[..., :3] + rgba[..., 3:4] * np.array([1.0, 1.0, 0.0]), 0, 1)
+
+
+def preview(out: Path, path: Path, *, tile: int = 256) -> Path:
+    """A contact sheet of the written assets: the head, the base maps, every layer (lit, with
+    its mask's outline) and mask, the MetaHuman maps and packed masks."""
+    albedo = read_image(out / "base_albedo.png")[..., :3]
+    region = read_mask(out / "face_region.png")
+    base = read_normals(out / "base_normal.png")
+    size = albedo.shape[0]
+    marks = np.array(albedo, copy=True)
+    dot = max(size // 256, 1)
+    for cu, cv in demoface.LANDMARKS.values():
+        r, c = int((1 - cv) * (size - 1)), int(cu * (size - 1))
+        marks[max(r - dot, 0):r + dot + 1, max(c - dot, 0):c + dot + 1] = (0.1, 0.9, 0.2)
+    layers = [read_normals(out / "layers" / f"{n}_normal.png") for n in demoface.LAYERS]
+    masks = [read_mask(out / "masks" / f"{n}.png") for n in demoface.LAYERS]
+    creases = np.prod([read_image(out / "layers" / f"{n}_albedo.png")[..., :3]
+                       for n in demoface.LAYERS], axis=0)
+    cards = [
+        Card("head.obj (front, three-quarter, side) with base_albedo", [
+            _render_head(out / "head.obj", albedo, yaw, tile * 2) for yaw in (0, 35, 90)]),
+        Card("base_albedo with landmarks and face_region; base_normal; base_normal lit", [
+            _outlined(marks, region), encoded_rgb(base), diffuse(base)]),
+        Card("face: every layer compounded over the base (lit); layer albedo over base albedo", [
+            _face(diffuse(blend_stack(base, layers, "compound"))), _face(albedo * creases)]),
+    ]
+    for start in range(0, len(demoface.LAYERS), 5):
+        names = demoface.LAYERS[start:start + 5]
+        cards.append(Card(f"layers, lit, with mask outline: {', '.join(names)}", [
+            _face(_outlined(diffuse(layers[i]), masks[i])) for i in range(start, start + len(names))]))
+        cards.append(Card("their masks", [_face(masks[i]) for i in range(start, start + len(names))]))
+    cards.append(Card("metahuman wm1, wm2, wm3 normal maps, lit", [
+        _face(diffuse(read_normals(out / "metahuman" / f"{wm}_normal.png")))
+        for wm in demoface.METAHUMAN_MAPS]))
+    cards.append(Card(f"metahuman {', '.join(demoface.METAHUMAN_MASKS)} (RGB; A in yellow)", [
+        _face(_packed_rgb(read_image(out / "metahuman" / f"{m}.png")))
+        for m in demoface.METAHUMAN_MASKS]))
+    sheet = contact_sheet(cards, columns=1, tile=tile)
+    return write_image(path, sheet, bits=8, colorspace="sRGB")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path("maps"), help="output folder (maps)")
+    parser.add_argument("--size", type=int, default=1024, help="map size in texels (1024)")
+    parser.add_argument("--preview", type=Path, help="also write a contact sheet PNG here")
+    args = parser.parse_args(argv)
+    start = time.perf_counter()
+    try:
+        write_assets(args.out, args.size)
+        if args.preview is not None:
+            preview(args.out, args.preview)
+    except InputError as exc:
+        print(f"facerig ERROR: make_demo_assets: {exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {args.out} at {args.size}x{args.size} in {time.perf_counter() - start:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
