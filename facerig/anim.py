@@ -137,7 +137,8 @@ def _flag(parser: _Parser, text: str, line: int, what: str) -> bool:
 def _one_value(parser: _Parser, statement: _Statement) -> str:
     if len(statement.words) != 2:
         raise parser.error(statement.line, f"{statement.words[0]} takes one value, got "
-                                           f"{len(statement.words) - 1}")
+                                           f"{' '.join(statement.words[1:])!r}; is a ';' "
+                                           "missing?")
     return statement.words[1]
 
 

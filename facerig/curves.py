@@ -89,8 +89,8 @@ class CurveError(InputError):
 class Key:
     """One key: time in seconds, value, tangent types, and Maya's per-key flags.
 
-    ``*_angle`` (degrees) and ``*_weight`` are the tangent of a ``fixed`` type; other
-    types ignore them. The lock and breakdown flags do not change evaluation; they are
+    ``*_angle`` (degrees) and ``*_weight`` are the tangent of a ``fixed`` type; a curve
+    sets them to 0 and 1 for the other types, which do not use them. The lock and breakdown flags do not change evaluation; they are
     kept so that a file read and written again says what it said.
     """
 
@@ -199,6 +199,7 @@ class Curve:
                                              ("out", self.out_types, self.out_angles,
                                               self.out_weights)):
             fixed = types == "fixed"
+            angles[~fixed], weights[~fixed] = 0.0, 1.0  # only fixed tangents carry them
             bad = np.flatnonzero(fixed & (np.abs(angles) >= 90.0))
             if bad.size:
                 raise CurveError(f"{name}: key {bad[0]} has a fixed {what} angle of "
