@@ -23,6 +23,7 @@ import yaml
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from facerig.blend import resolve
+from facerig.curvefiles import read_bytes
 from facerig.drivers import (
     COMBINERS,
     OPS,
@@ -707,13 +708,8 @@ def parse_rig(text: str, path: str | os.PathLike = "<rig>", *, check: Check | No
 
 def load_rig(path: str | os.PathLike, *, check: Check | None = None) -> Rig:
     """Read a rig file and check it, as :func:`parse_rig` does."""
-    path = Path(path)
-    if not path.exists():
-        raise InputError(f"{path}: does not exist")
-    if path.is_dir():
-        raise InputError(f"{path}: is a folder, not a rig file")
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: exists but cannot be read ({exc})") from None
+        text = read_bytes(path, "rig file").decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path}: exists but is not UTF-8 text ({exc.reason})") from None
     return parse_rig(text, path, check=check)

@@ -34,17 +34,10 @@ poses:
 """
 
 
-def tilted(size: int, x: float) -> np.ndarray:
-    n = np.zeros((size, size, 3), dtype=np.float32)
-    n[..., 0], n[..., 2] = x, np.sqrt(1 - x * x)
-    return n
-
-
 @pytest.fixture
-def rig(tmp_path: Path) -> Path:
-    write_normals(tmp_path / "base.png", tilted(8, 0.2))
-    write_normals(tmp_path / "raise.png", tilted(8, -0.5))
-    write_normals(tmp_path / "squint.png", tilted(8, 0.4))
+def rig(tmp_path: Path, random_normals) -> Path:
+    for name in ("base", "raise", "squint"):
+        write_normals(tmp_path / f"{name}.png", random_normals(8, 8, min_z=0.5))
     write_image(tmp_path / "masks.png", np.random.default_rng(1).random((8, 8, 3)), bits=8)
     path = tmp_path / "rig.yaml"
     path.write_text(textwrap.dedent(RIG).lstrip("\n"))
@@ -84,7 +77,7 @@ def test_validate_reports_every_problem(rig: Path, capsys) -> None:
 
 def test_validate_missing_rig(tmp_path: Path, capsys) -> None:
     code, _, err = run(capsys, "validate", tmp_path / "none.yaml")
-    assert code == 2 and "none.yaml: does not exist" in err
+    assert code == 2 and "none.yaml: rig file does not exist" in err
 
 
 # --- weights -----------------------------------------------------------------------------
