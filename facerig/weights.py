@@ -128,15 +128,18 @@ def check_plot_path(path: str | os.PathLike) -> None:
 def plot_weights(path: str | os.PathLike, table: WeightTable, *, title: str = "") -> Path:
     """Draw every input (top) and every layer weight (bottom) over time; write atomically."""
     check_plot_path(path)
+    from matplotlib import colormaps
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
+    palette = colormaps["tab20"]
     figure = Figure(figsize=(12, 7), layout="constrained")
     FigureCanvasAgg(figure)
     top, bottom = figure.subplots(2, 1, sharex=True)
     for axes, series, label in ((top, table.inputs, "input"), (bottom, table.weights, "weight")):
-        for name, values in series.items():
-            axes.plot(table.seconds, values, linewidth=1.0, label=name)
+        for i, (name, values) in enumerate(series.items()):  # 20 colours, then dashes
+            axes.plot(table.seconds, values, linewidth=1.0, label=name, color=palette(i % 20),
+                      linestyle=("-", "--", ":")[i // 20 % 3])
         axes.set_ylabel(label)
         axes.grid(True, alpha=0.3)
         axes.legend(fontsize=6, ncol=max(1, math.ceil(len(series) / 12)),
