@@ -1,0 +1,170 @@
+"""glTF 2.0 morph-weight animations built byte by byte, read back as worked by hand."""
+
+from __future__ import annotations
+
+import base64
+import json
+import struct
+
+import numpy as np
+import pytest
+
+from facerig.curvefiles import read_curves
+from facerig.errors import InputError
+from facerig.gltf import parse_gltf
+
+
+class Builder:
+    """A minimal glTF document: one mesh with morph targets and one weights animation."""
+
+    def __init__(self, targets=("browInnerUp", "jawOpen")) -> None:
+        self.blob = bytearray()
+        self.doc = {
+            "asset": {"version": "2.0"},
+            "buffers": [], "bufferViews": [], "accessors": [],
+            "meshes": [{"primitives": [{"attributes": {}, "targets": [{}] * len(targets)}],
+                        "extras": {"targetNames": list(targets)} if targets else {}}],
+            "nodes": [{"mesh": 0, "name": "face"}],
+            "animations": [{"name": "take", "channels": [], "samplers": []}],
+        }
+
+    def accessor(self, values, dtype="<f4", component=5126, normalized=False, stride=None):
+        array = np.asarray(values, dtype=dtype).reshape(-1, 1)
+        raw = array.tobytes()
+        if stride:  # interleave with padding bytes to exercise byteStride
+            item = array.dtype.itemsize
+            raw = b"".join(raw[i:i + item] + b"\xee" * (stride - item)
+                           for i in range(0, len(raw), item))
+        while len(self.blob) % 4:
+            self.blob.append(0)
+        view = {"buffer": 0, "byteOffset": len(self.blob), "byteLength": len(raw)}
+        if stride:
+            view["byteStride"] = stride
+        self.blob += raw
+        self.doc["bufferViews"].append(view)
+        spec = {"bufferView": len(self.doc["bufferViews"]) - 1, "componentType": component,
+                "count": array.shape[0], "type": "SCALAR"}
+        if normalized:
+            spec["normalized"] = True
+        self.doc["accessors"].append(spec)
+        return len(self.doc["accessors"]) - 1
+
+    def animate(self, times, weights, mode="LINEAR", **options):
+        animation = self.doc["animations"][0]
+        animation["samplers"].append({"input": self.accessor(times),
+                                      "output": self.accessor(weights, **options),
+                                      "interpolation": mode})
+        animation["channels"].append({"sampler": len(animation["samplers"]) - 1,
+                                      "target": {"node": 0, "path": "weights"}})
+        return self
+
+    def gltf(self) -> bytes:
+        payload = base64.b64encode(bytes(self.blob)).decode()
+        self.doc["buffers"] = [{"byteLength": len(self.blob),
+                                "uri": f"data:application/octet-stream;base64,{payload}"}]
+        return json.dumps(self.doc).encode()
+
+    def glb(self) -> bytes:
+        self.doc["buffers"] = [{"byteLength": len(self.blob)}]
+        text = json.dumps(self.doc).encode()
+        text += b" " * (-len(text) % 4)
+        blob = bytes(self.blob) + b"\0" * (-len(self.blob) % 4)
+        body = (struct.pack("<II", len(text), 0x4E4F534A) + text
+                + struct.pack("<II", len(blob), 0x004E4942) + blob)
+        return struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body
+
+
+# Two targets over three keys, interleaved per key as glTF stores them.
+TIMES = [0.0, 1.0, 2.0]
+WEIGHTS = [0.0, 1.0, 1.0, 0.0, 0.5, 0.5]
+
+
+def test_linear():
+    curves = parse_gltf(Builder().animate(TIMES, WEIGHTS).gltf())
+    assert list(curves) == ["browInnerUp", "jawOpen"]
+    np.testing.assert_allclose(curves["browInnerUp"].evaluate([0.5, 1.5, 3]), [0.5, 0.75, 0.5])
+    np.testing.assert_allclose(curves["jawOpen"].evaluate([0.5, 1.5, -1]), [0.5, 0.25, 1.0])
+
+
+def test_step():
+    curves = parse_gltf(Builder().animate(TIMES, WEIGHTS, "STEP").gltf())
+    np.testing.assert_allclose(curves["browInnerUp"].evaluate([0.5, 1.0, 1.99]), [0, 1, 1])
+
+
+def test_cubicspline_is_the_spec_hermite():
+    # Key 0: in 9, value 0, out 1.5; key 1 (2 s later): in -0.5, value 1, out 9.
+    # Spec, at s = 0.5: h10 = 1/8, h11 = -1/8, so 2 * 1.5 / 8 + 1/2 + 2 * 0.5 / 8 = 1.
+    builder = Builder(targets=("smile",))
+    curves = parse_gltf(builder.animate([0.0, 2.0], [9, 0, 1.5, -0.5, 1, 9],
+                                        "CUBICSPLINE").gltf())
+    smile = curves["smile"]
+    assert smile.evaluate(1.0) == pytest.approx(1.0, abs=1e-9)
+    s = np.linspace(0, 1, 9)
+    spec = ((2 * s**3 - 3 * s**2 + 1) * 0 + 2 * (s**3 - 2 * s**2 + s) * 1.5
+            + (-2 * s**3 + 3 * s**2) * 1 + 2 * (s**3 - s**2) * -0.5)
+    np.testing.assert_allclose(smile.evaluate(2 * s), spec, atol=1e-9)
+
+
+def test_normalized_integers_and_byte_stride():
+    weights = np.array([0, 255, 128, 51, 255, 0], dtype=np.uint8)
+    curves = parse_gltf(Builder().animate(TIMES, weights, dtype="<u1", component=5121,
+                                          normalized=True, stride=4).gltf())
+    np.testing.assert_allclose(curves["browInnerUp"].values, [0, 128 / 255, 1])
+    np.testing.assert_allclose(curves["jawOpen"].values, [1, 51 / 255, 0])
+    signed = np.array([0, 32767, -32767, 16384, 0, 0], dtype=np.int16)
+    curves = parse_gltf(Builder().animate(TIMES, signed, dtype="<i2", component=5122,
+                                          normalized=True).gltf())
+    np.testing.assert_allclose(curves["browInnerUp"].values, [0, -1, 0])
+
+
+def test_glb_and_external_buffer(tmp_path):
+    builder = Builder().animate(TIMES, WEIGHTS)
+    (tmp_path / "take.glb").write_bytes(builder.glb())
+    glb = read_curves(tmp_path / "take.glb")
+    (tmp_path / "take data.bin").write_bytes(bytes(builder.blob))
+    builder.doc["buffers"] = [{"byteLength": len(builder.blob), "uri": "take%20data.bin"}]
+    (tmp_path / "take.gltf").write_text(json.dumps(builder.doc))
+    external = read_curves(tmp_path / "take.gltf")
+    for curves in (glb, external):
+        np.testing.assert_allclose(curves["jawOpen"].evaluate(1.5), 0.25)
+    (tmp_path / "take data.bin").unlink()
+    with pytest.raises(InputError, match="take data.bin: glTF buffer does not exist"):
+        read_curves(tmp_path / "take.gltf")
+
+
+def test_unnamed_targets_and_chosen_animation():
+    builder = Builder(targets=()).animate(TIMES, WEIGHTS)
+    builder.doc["meshes"][0]["primitives"][0]["targets"] = [{}, {}]
+    assert list(parse_gltf(builder.gltf())) == ["target0", "target1"]
+    assert list(parse_gltf(builder.gltf(), animation="take")) == ["target0", "target1"]
+    with pytest.raises(InputError, match="no animation named 'walk'; it has 'take'"):
+        parse_gltf(builder.gltf(), animation="walk")
+
+
+@pytest.mark.parametrize("change, message", [
+    (lambda b: b.doc["animations"][0]["samplers"][0].update(interpolation="CUBIC"),
+     "unknown interpolation 'CUBIC'"),
+    (lambda b: b.doc["accessors"][1].update(count=99), "run past the end of bufferView"),
+    (lambda b: b.doc["accessors"][1].update(count=5), "5 output values for 3 keys"),
+    (lambda b: b.doc["animations"][0]["channels"][0].update(sampler=4), "sampler 4 does not"),
+    (lambda b: b.doc["nodes"][0].pop("mesh"), "has no mesh"),
+    (lambda b: b.doc.update(animations=[]), "holds no animations"),
+    (lambda b: b.doc["asset"].update(version="1.0"), "expected 2.x"),
+])
+def test_bad_documents(change, message):
+    builder = Builder().animate(TIMES, WEIGHTS)
+    change(builder)
+    with pytest.raises(InputError, match=message):
+        parse_gltf(builder.gltf(), source="bad.gltf")
+
+
+def test_times_out_of_order():
+    with pytest.raises(InputError, match="key 2 at 0.5 s does not come after key 1"):
+        parse_gltf(Builder().animate([0.0, 1.0, 0.5], WEIGHTS).gltf(), source="bad.gltf")
+
+
+def test_not_json():
+    with pytest.raises(InputError, match="bad.gltf: line 1, column 2: not valid JSON"):
+        parse_gltf(b"{nope", source="bad.gltf")
+    with pytest.raises(InputError, match="GLB header is truncated"):
+        parse_gltf(b"glTF? no", source="bad.glb")
