@@ -1,0 +1,166 @@
+"""The reader registry, YAML/JSON keyframes, and the sample performances read back."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from facerig.curvefiles import READERS, formats, read_curves
+from facerig.errors import InputError
+from facerig.keyframes import format_keyframes, parse_keyframes
+from facerig.livelink import BLENDSHAPE_COLUMNS, HEAD_COLUMNS
+from facerig.names import canonical_action_unit, canonical_arkit
+
+ROOT = Path(__file__).resolve().parents[1]
+PERFORMANCES = ROOT / "configs" / "performances"
+
+KEYFRAMES = """\
+fps: 24
+channels:
+  AU12_L:
+    post_infinity: cycle
+    keys:
+      - {frame: 0, value: 0, tangent: linear}
+      - {frame: 12, value: 0.8, in: linear, out: step}
+      - {time: 1.0, value: 0.2, tangent: flat}
+  AU4:
+    tangent: spline
+    keys:
+      - {time: 0, value: 1}
+"""
+
+
+def test_registry_covers_every_format():
+    assert formats() == [".anim", ".csv", ".yaml", ".yml", ".json", ".gltf", ".glb"]
+    assert all(callable(reader) for reader in READERS.values())
+
+
+def test_yaml_keyframes_by_hand():
+    curves = parse_keyframes(KEYFRAMES, source="k.yaml")
+    smile = curves["AU12_L"]
+    np.testing.assert_allclose(smile.times, [0, 0.5, 1.0])
+    # Linear to 0.8 by 0.5 s, then held (step) until the key at 1 s; cycling after.
+    np.testing.assert_allclose(smile.evaluate([0.25, 0.75, 1.0, 1.25]), [0.4, 0.8, 0.2, 0.4])
+    assert smile.post_infinity == "cycle"
+    assert curves["AU4"].in_types.tolist() == ["spline"]
+
+
+def test_json_matches_yaml(tmp_path):
+    document = {"fps": 24, "channels": {
+        "AU12_L": {"post_infinity": "cycle", "keys": [
+            {"frame": 0, "value": 0, "tangent": "linear"},
+            {"frame": 12, "value": 0.8, "in": "linear", "out": "step"},
+            {"time": 1.0, "value": 0.2, "tangent": "flat"}]},
+        "AU4": {"tangent": "spline", "keys": [{"time": 0, "value": 1}]}}}
+    (tmp_path / "k.json").write_text(json.dumps(document, indent=2))
+    (tmp_path / "k.yaml").write_text(KEYFRAMES)
+    from_json, from_yaml = read_curves(tmp_path / "k.json"), read_curves(tmp_path / "k.yaml")
+    assert list(from_json) == list(from_yaml)
+    for name in from_json:
+        assert from_json[name].keys == from_yaml[name].keys
+
+
+def test_keyframes_round_trip():
+    curves = parse_keyframes(KEYFRAMES)
+    for fps in (24, None):
+        again = parse_keyframes(format_keyframes(curves, fps=fps))
+        for name, curve in curves.items():
+            assert again[name].keys == curve.keys
+            assert again[name].post_infinity == curve.post_infinity
+
+
+def test_fps_from_the_caller_when_the_file_has_none():
+    text = "channels:\n  a:\n    keys:\n      - {frame: 30, value: 1}\n"
+    assert parse_keyframes(text, fps=60)["a"].start == 0.5
+    with pytest.raises(InputError, match="line 4: channels.a.keys\\[0\\].frame: keys in frames"):
+        parse_keyframes(text, source="k.yaml")
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("tangent: linear}", "tangent: lnear}", "line 6: channels.AU12_L: key 0 has unknown in"),
+    ("{frame: 12,", "{frame: 30,", "line 8: channels.AU12_L: key 2 at 1 s does not come after key 1"),
+    ("{time: 1.0, value: 0.2", "{time: 1.0, value: high", "line 8: .*keys\\[2\\].value: 'high'"),
+    ("{time: 1.0,", "{time: 1.0, frame: 24,", "line 8: .*keys\\[2\\]: give exactly one"),
+    ("{time: 0, value: 1}", "{time: 0}", "line 12: channels.AU4.keys\\[0\\]: has no 'value'"),
+    ("post_infinity: cycle", "post_infinity: loop", "line 4: .*unknown infinity 'loop'"),
+    ("post_infinity: cycle", "post_infinty: cycle", "line 4: channels.AU12_L.post_infinty: unknown"),
+    ("fps: 24", "fps: fast", "line 1: fps: frame rate 'fast'"),
+    ("      - {time: 0, value: 1}\n", "", "line 11: channels.AU4.keys: expected a list"),
+    ("channels:", "channel:", "line 2: channel: unknown field"),
+    ("    keys:\n      - {frame: 0", "    keys:\n    - {frame: 0", "not valid YAML"),
+])
+def test_keyframe_errors_name_the_line(old, new, message):
+    assert old in KEYFRAMES
+    with pytest.raises(InputError, match=message) as info:
+        parse_keyframes(KEYFRAMES.replace(old, new), source="k.yaml")
+    assert str(info.value).startswith("k.yaml: ")
+
+
+def test_bad_json_and_empty_files():
+    with pytest.raises(InputError, match="line 1, column 2: not valid JSON"):
+        parse_keyframes("{channels", source="k.json", is_json=True)
+    with pytest.raises(InputError, match="is empty"):
+        parse_keyframes("", source="k.yaml")
+    with pytest.raises(InputError, match="channels: expected a mapping"):
+        parse_keyframes("fps: 24\n", source="k.yaml")
+
+
+def test_dispatcher_errors(tmp_path):
+    with pytest.raises(InputError, match="missing.anim: curve file does not exist"):
+        read_curves(tmp_path / "missing.anim")
+    (tmp_path / "take.txt").write_text("hello")
+    with pytest.raises(InputError, match="unknown curve file type '.txt'; expected one of"):
+        read_curves(tmp_path / "take.txt")
+    (tmp_path / "folder.anim").mkdir()
+    with pytest.raises(InputError, match="is a folder"):
+        read_curves(tmp_path / "folder.anim")
+
+
+# -- the sample performances -----------------------------------------------------------
+
+BEATS = {"surprise": 2.0, "frown": 3.5, "smile": 5.0, "squint": 6.5, "disgust": 8.0}
+
+
+def test_demo_csv():
+    curves = read_curves(PERFORMANCES / "demo.csv")
+    assert list(curves) == [*BLENDSHAPE_COLUMNS, *HEAD_COLUMNS]
+    jaw = curves["JawOpen"]
+    assert len(jaw) == 601 and jaw.end == pytest.approx(10.0)
+    assert all(canonical_arkit(name) for name in BLENDSHAPE_COLUMNS)
+    at = {pose: {n: float(c.evaluate(t)) for n, c in curves.items()} for pose, t in
+          BEATS.items()}
+    assert at["surprise"]["BrowInnerUp"] > 0.7 and at["surprise"]["JawOpen"] > 0.3
+    assert at["frown"]["BrowDownLeft"] > 0.7 and at["frown"]["MouthFrownRight"] > 0.4
+    assert at["smile"]["MouthSmileLeft"] > 0.7 and at["smile"]["CheekSquintLeft"] > 0.3
+    assert at["squint"]["EyeSquintRight"] > 0.6
+    assert at["disgust"]["NoseSneerLeft"] > 0.6 and at["disgust"]["MouthUpperUpRight"] > 0.4
+    assert max(abs(v) for n, v in at["smile"].items() if n.startswith("Brow")) < 0.1
+    neutral = [float(c.evaluate(0.2)) for n, c in curves.items() if n in BLENDSHAPE_COLUMNS]
+    assert max(neutral) < 0.1
+
+
+def test_demo_anim_matches_the_csv():
+    anim = read_curves(PERFORMANCES / "demo.anim")
+    csv = read_curves(PERFORMANCES / "demo.csv")
+    assert "browInnerUp" in anim and all(canonical_arkit(name) == name for name in anim)
+    t = np.arange(0, 10, 1 / 24)
+    for name, curve in anim.items():
+        capture = csv[name[0].upper() + name[1:]].evaluate(t)
+        # The take is the keyed performance plus about 1% jitter (clipped at 0 and 1).
+        assert np.max(np.abs(curve.evaluate(t).clip(0, 1) - capture)) < 0.06, name
+    text = (PERFORMANCES / "demo.anim").read_text()
+    assert "timeUnit film;" in text and " blendShape1 " in text and "spline spline" in text
+
+
+def test_demo_facs():
+    curves = read_curves(PERFORMANCES / "demo_facs.yaml")
+    assert all(canonical_action_unit(name) == name for name in curves)
+    for unit in ("AU1", "AU2_L", "AU4_R", "AU6_L", "AU7_R", "AU9_L", "AU10_R", "AU12_L",
+                 "AU15_L", "AU17", "AU18", "AU20", "AU22", "AU26"):
+        assert unit in curves, unit
+    assert curves["AU12_L"].evaluate(BEATS["smile"]) > 0.7
+    assert curves["AU1"].evaluate(BEATS["surprise"]) > 0.7
+    assert curves["AU9_L"].evaluate(BEATS["disgust"]) > 0.6
