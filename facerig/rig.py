@@ -221,8 +221,8 @@ class Rig:
         if pose not in self.poses:
             valid = ", ".join(self.poses) or "(none)"
             raise InputError(
-                f"{self.path}: unknown pose {pose!r}{did_you_mean(pose, self.poses)}; "
-                f"poses: {valid}"
+                f"{self.path}: unknown pose {pose!r} (poses: {valid})"
+                f"{did_you_mean(pose, self.poses)}"
             )
         return {name: float(w[0]) for name, w in self.evaluate(self.poses[pose]).items()}
 

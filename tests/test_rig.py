@@ -118,8 +118,8 @@ def test_weights_are_clipped_to_the_layer_range() -> None:
 
 
 def test_unknown_pose_lists_the_poses() -> None:
-    with pytest.raises(InputError, match=r"unknown pose 'rased'; did you mean 'raised'\?.*"
-                                         r"poses: neutral, raised, cross"):
+    with pytest.raises(InputError, match=r"unknown pose 'rased' \(poses: neutral, raised, "
+                                         r"cross\); did you mean 'raised'\?"):
         rig_of(FULL).pose_weights("rased")
 
 
