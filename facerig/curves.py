@@ -450,22 +450,29 @@ class Curve:
 def _solve_monotone_cubic(coef: np.ndarray, s: np.ndarray) -> np.ndarray:
     """``u`` in 0..1 with ``a1 u + a2 u^2 + a3 u^3 = s`` for increasing cubics (per row).
 
-    Newton's method kept inside a shrinking bracket, bisecting when a step would leave it;
-    converges to round-off in a handful of iterations for the handles curves use.
+    Newton's method kept inside a shrinking bracket, bisecting when a step would leave
+    it; each pass works only on the rows not yet within 1e-14 of their target, so the
+    few slow ones (a handle at the far end of its span) cost little.
     """
-    a1, a2, a3 = coef[:, 0], coef[:, 1], coef[:, 2]
     u = s.copy()
-    lo, hi = np.zeros_like(s), np.ones_like(s)
-    for _ in range(100):
-        f = ((a3 * u + a2) * u + a1) * u - s
-        if np.max(np.abs(f)) < 1e-15:
+    active = np.arange(s.size)
+    a1, a2, a3 = coef[:, 0], coef[:, 1], coef[:, 2]
+    lo, hi = np.zeros(s.size), np.ones(s.size)
+    for _ in range(200):
+        x = u[active]
+        b1, b2, b3 = a1[active], a2[active], a3[active]
+        f = ((b3 * x + b2) * x + b1) * x - s[active]
+        low = np.where(f < 0, x, lo[active])
+        high = np.where(f > 0, x, hi[active])
+        keep = (np.abs(f) > 1e-14) & (high - low > 1e-15)
+        if not keep.any():
             break
-        lo = np.where(f < 0, u, lo)
-        hi = np.where(f > 0, u, hi)
-        d = (3 * a3 * u + 2 * a2) * u + a1
+        active, x, f, low, high = active[keep], x[keep], f[keep], low[keep], high[keep]
+        d = (3 * b3[keep] * x + 2 * b2[keep]) * x + b1[keep]
         with np.errstate(divide="ignore", invalid="ignore"):
-            step = u - f / d
-        u = np.where((step > lo) & (step < hi), step, 0.5 * (lo + hi))
+            step = x - f / d
+        u[active] = np.where((step > low) & (step < high), step, 0.5 * (low + high))
+        lo[active], hi[active] = low, high
     return u
 
 
