@@ -215,6 +215,10 @@ class Curve:
         self.breakdown = np.broadcast_to(np.asarray(breakdown, bool), (count,)).copy()
         self.in_tangents, self.out_tangents = self._resolve_tangents()
         self._build_segments()
+        for array in (self.times, self.values, self.in_types, self.out_types, self.in_angles,
+                      self.out_angles, self.in_weights, self.out_weights, self.tan_locked,
+                      self.weight_locked, self.breakdown, self.in_tangents, self.out_tangents):
+            array.flags.writeable = False  # the spans are built from them once
 
     # -- construction -------------------------------------------------------------------
 
