@@ -21,7 +21,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from facerig.errors import InputError
-from facerig.normals import normalize, slopes, weighted
+from facerig.normals import normalize, slopes, to_hemisphere, weighted
 
 __all__ = ["METHODS", "ALIASES", "method_names", "describe", "resolve", "blend", "blend_stack"]
 
@@ -190,6 +190,8 @@ def blend(
 
     The weight scales the layer's slopes (DESIGN.md); where it is 0 the base is returned
     unchanged, for every method, even those (average, overlay) that alter a flat layer's base.
+    Where two steep tilts add up past the horizon the result is raised to it
+    (:func:`~facerig.normals.to_hemisphere`), so a composite is always a valid base.
     """
     function = METHODS[resolve(method)]
     b = np.asarray(b, dtype=np.float32)
@@ -201,14 +203,14 @@ def blend(
     if mask is None:
         if weight == 0:
             return b
-        return function(b, weighted(a, weight))
+        return to_hemisphere(function(b, weighted(a, weight)))
     mask = np.asarray(mask, dtype=np.float32)
     if mask.shape != b.shape[:2]:
         raise InputError(
             f"mask is {mask.shape[1]}x{mask.shape[0]} but the maps are {b.shape[1]}x{b.shape[0]}"
         )
     w = mask * np.float32(weight)
-    return np.where((w != 0)[..., None], function(b, weighted(a, w)), b)
+    return np.where((w != 0)[..., None], to_hemisphere(function(b, weighted(a, w))), b)
 
 
 def blend_stack(

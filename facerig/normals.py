@@ -24,6 +24,7 @@ __all__ = [
     "to_convention",
     "reconstruct_z",
     "invalid_texels",
+    "to_hemisphere",
     "slopes",
     "from_slopes",
     "weighted",
@@ -37,8 +38,8 @@ FLAT = np.array([0.0, 0.0, 1.0], dtype=np.float32)
 CONVENTIONS = ("gl", "dx")
 ENCODINGS = ("encoded", "signed")
 
-# Smallest z a repaired texel keeps, so its slopes stay finite.
-_Z_FLOOR = 1e-3
+#: Smallest z a repaired texel or a composite keeps, so its slopes stay finite.
+Z_FLOOR = 1e-3
 
 
 def normalize(v: np.ndarray) -> np.ndarray:
@@ -80,6 +81,25 @@ def invalid_texels(n: np.ndarray) -> np.ndarray:
     return ~finite | ~(n[..., 2] > 0)
 
 
+def to_hemisphere(n: np.ndarray) -> np.ndarray:
+    """Unit normals with z at least :data:`Z_FLOOR`: lower ones are laid on the horizon.
+
+    A composite of two steep tilts can point into the surface (compound's z is
+    ``b.z + a.z - 1``). Such a texel keeps its direction across the surface and gets
+    z = Z_FLOOR, so it stays a usable base for the next layer; one with no direction
+    across (straight down) becomes U. Texels above the floor are left as they are.
+    """
+    v = normalize(n)
+    low = v[..., 2] < Z_FLOOR
+    if np.any(low):
+        xy = v[low, :2]
+        length = np.linalg.norm(xy, axis=-1, keepdims=True)
+        across = np.sqrt(1.0 - Z_FLOOR**2) / np.where(length > 0, length, 1.0)
+        lifted = np.concatenate([xy * across, np.full_like(length, Z_FLOOR)], axis=-1)
+        v[low] = np.where(length > 0, lifted, FLAT)
+    return v
+
+
 def _describe_invalid(bad: np.ndarray) -> str:
     rows, cols = np.nonzero(bad)
     return f"{rows.size} texel(s) with z <= 0 or NaN, the first at row {rows[0]}, column {cols[0]}"
@@ -118,8 +138,7 @@ def decode(
         v = np.array(v, copy=True)
         nan = ~np.all(np.isfinite(v), axis=-1)
         v[nan] = FLAT
-        v[..., 2] = np.maximum(v[..., 2], _Z_FLOOR)
-    return normalize(v)
+    return to_hemisphere(v) if repair else normalize(v)
 
 
 def encode(

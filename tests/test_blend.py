@@ -19,8 +19,9 @@ ALL = fb.method_names()
 # Methods where a flat layer (or a flat base) changes nothing, by the arithmetic below.
 FLAT_LAYER_EXACT = ["udn", "compound", "whiteout", "derivative", "rnm", "surface"]
 FLAT_BASE_EXACT = ["compound", "whiteout", "derivative", "rnm", "surface"]
-# Methods whose z stays positive for any pair of valid normals (z > 0); the others only
-# while both tilts stay under 45 degrees (see test_z_leaves_the_surface_when_steep).
+# Methods whose formula keeps z positive for any pair of valid normals (z > 0); the others'
+# formulas only while both tilts stay under 45 degrees, and blend() raises them to the
+# horizon beyond (see test_steep_pairs_stay_above_the_horizon).
 Z_ALWAYS_POSITIVE = ["average", "overlay", "udn", "whiteout", "derivative"]
 COS45 = math.sqrt(0.5)
 
@@ -203,13 +204,30 @@ def test_z_positive_for_any_valid_pair(method, data, normal_arrays):
 
 
 @pytest.mark.parametrize("method", sorted(set(ALL) - set(Z_ALWAYS_POSITIVE)))
-def test_z_leaves_the_surface_when_steep(method):
+def test_steep_pairs_stay_above_the_horizon(method):
     # Two 80-degree tilts the same way: the combined tilt passes 90 degrees. compound's
     # z = b.z + a.z - 1 < 0; photoshop clamps 2 * 0.17 * 127.5 + ... below 127.5; rnm and
-    # surface turn the layer past the horizon. The formulas are the design's; this pins it.
+    # surface turn the layer past the horizon. The formula says so; blend() lifts the
+    # result to the horizon, keeping its direction across the surface.
     s, c = math.sin(math.radians(80)), math.cos(math.radians(80))
-    out = fb.blend(texel((s, 0, c)), texel((s, 0, c)), method)
-    assert out[0, 0, 2] <= 0
+    b = a = texel((s, 0, c))
+    raw = fb.METHODS[method](b, a)
+    assert raw[0, 0, 2] <= 0
+    out = fb.blend(b, a, method)
+    assert out[0, 0, 2] == pytest.approx(1e-3, rel=1e-3)
+    np.testing.assert_allclose(np.linalg.norm(out, axis=-1), 1, atol=1e-6)
+    # the direction across the surface is the formula's (photoshop's y is 8-bit 128's 1/255)
+    across = raw[0, 0, :2] / np.linalg.norm(raw[0, 0, :2])
+    np.testing.assert_allclose(out[0, 0, :2] / np.linalg.norm(out[0, 0, :2]), across, atol=1e-6)
+
+
+@pytest.mark.parametrize("method", ["compound", "rnm", "surface", "photoshop"])
+def test_a_stack_of_steep_layers_stays_finite(method):
+    s, c = math.sin(math.radians(60)), math.cos(math.radians(60))
+    layer = texel((s, 0, c))
+    out = fb.blend_stack(layer, [layer] * 4, method)
+    assert np.all(np.isfinite(out)) and out[0, 0, 2] > 0
+    np.testing.assert_allclose(np.linalg.norm(out, axis=-1), 1, atol=1e-6)
 
 
 @FEW
@@ -278,7 +296,7 @@ def _shortest_arc(to: np.ndarray) -> np.ndarray:
 @given(data=st.data())
 def test_rnm_rotates_the_layer_by_the_shortest_arc_from_u_to_the_base(data, normal_arrays):
     b, a = _pair(data, normal_arrays, 0.1)
-    out = fb.blend(b, a, "rnm")
+    out = fb.METHODS["rnm"](b, a)  # the formula itself, before blend() lifts it to the horizon
     for index in np.ndindex(*b.shape[:2]):
         rotation = _shortest_arc(b[index].astype(np.float64))
         np.testing.assert_allclose(rotation @ [0, 0, 1], b[index], atol=1e-6)
