@@ -32,6 +32,7 @@ __all__ = [
     "METAHUMAN_MAPS",
     "METAHUMAN_MASKS",
     "REGIONS",
+    "Region",
     "HEAD_SCALE",
     "HeadMesh",
     "uv_to_direction",
@@ -309,6 +310,8 @@ _LEFT_REGIONS = {
 
 #: Every wrinkle region of the layout: the LAYERS and the extra MetaHuman ones.
 REGIONS: dict[str, Region] = {
+    **{f"{name}_{side}": region if side == "L" else _mirror(region)
+       for name, region in _LEFT_REGIONS.items() for side in ("L", "R")},
     "forehead_raise": Region((0.5, 0.768), (0.165, 0.055), edge=0.5),
     "brow_furrow": Region(LANDMARKS["glabella"], (0.03, 0.036), edge=0.6),
     "nose_wrinkle": Region((0.5, 0.606), (0.045, 0.026), edge=0.6),
@@ -316,9 +319,6 @@ REGIONS: dict[str, Region] = {
     "chin": Region((0.5, 0.378), (0.055, 0.04), edge=0.5),
     "neck": Region((0.5, 0.175), (0.16, 0.055), edge=0.5),
 }
-for _name, _region in _LEFT_REGIONS.items():
-    REGIONS[f"{_name}_L"] = _region
-    REGIONS[f"{_name}_R"] = _mirror(_region)
 
 
 def face_region(u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -529,7 +529,8 @@ def height_normals(height: np.ndarray, region: np.ndarray | None = None) -> np.n
 
 def _to_srgb(linear: np.ndarray) -> np.ndarray:
     linear = np.clip(linear, 0.0, 1.0)
-    return np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * linear ** (1 / 2.4) - 0.055)
+    srgb = np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * linear ** (1 / 2.4) - 0.055)
+    return np.clip(srgb, 0.0, 1.0).astype(np.float32)  # float32 also rounds 1 - 1e-16 to 1
 
 
 def _to_linear(srgb: np.ndarray) -> np.ndarray:

@@ -205,15 +205,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--size", type=int, default=1024, help="map size in texels (1024)")
     parser.add_argument("--preview", type=Path, help="also write a contact sheet PNG here")
     args = parser.parse_args(argv)
-    start = time.perf_counter()
     try:
+        start = time.perf_counter()
         write_assets(args.out, args.size)
+        print(f"wrote {args.out} at {args.size}x{args.size} in {time.perf_counter() - start:.1f} s")
         if args.preview is not None:
+            start = time.perf_counter()
             preview(args.out, args.preview)
+            print(f"wrote {args.preview} in {time.perf_counter() - start:.1f} s")
     except InputError as exc:
         print(f"facerig ERROR: make_demo_assets: {exc}", file=sys.stderr)
         return 2
-    print(f"wrote {args.out} at {args.size}x{args.size} in {time.perf_counter() - start:.1f} s")
     return 0
 
 

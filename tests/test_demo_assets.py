@@ -1,0 +1,358 @@
+"""Tests for the bundled demo face: the generator's determinism, and the committed maps/
+against the asset contract (sizes, depths, masks inside the face region, layers flat outside
+their masks, the mesh's UVs, each wrinkle in its place in the UV layout)."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from facerig import demoface
+from facerig.imageio import read_image
+from facerig.mapfiles import read_mask
+from facerig.testmaps import uv_grid
+
+ROOT = Path(__file__).resolve().parents[1]
+MAPS = ROOT / "maps"
+SIZE = 1024
+STEP16 = 1.0 / 65535
+STEP8 = 1.0 / 255
+LM = demoface.LANDMARKS
+
+
+def _tool():
+    spec = importlib.util.spec_from_file_location("make_demo_assets", ROOT / "tools" / "make_demo_assets.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def _centroid(mask: np.ndarray) -> tuple[float, float]:
+    u, v = uv_grid(mask.shape[0])
+    w = mask / mask.sum()
+    return float((w * u).sum()), float((w * v).sum())
+
+
+def _at(image: np.ndarray, uv: tuple[float, float]) -> np.ndarray:
+    size = image.shape[0]
+    return image[int((1.0 - uv[1]) * size), int(uv[0] * size)]
+
+
+def _flat_outside(encoded: np.ndarray, covered: np.ndarray) -> None:
+    """Encoded normals equal (0, 0, 1) within 16-bit quantisation wherever ``covered`` is False."""
+    outside = encoded[~covered]
+    assert outside.size, "the mask covers the whole map"
+    assert np.abs(outside[:, :2] - 0.5).max() <= STEP16
+    assert outside[:, 2].min() >= 1.0 - STEP16
+
+
+def _tilted_texels(encoded: np.ndarray, degrees: float) -> int:
+    n = encoded * 2.0 - 1.0
+    return int((n[..., 2] < np.cos(np.radians(degrees))).sum())
+
+
+# ---------------------------------------------------------------- the generator
+
+def test_generator_is_deterministic_and_keeps_the_contract_at_small_sizes(tmp_path: Path) -> None:
+    tool = _tool()
+    first, second = tmp_path / "a", tmp_path / "b"
+    tool.write_assets(first, 128, mesh_columns=48, mesh_rows=40)
+    assert tool.main(["--out", str(second), "--size", "128"]) == 0
+    a, b = _files(first), _files(second)
+    a.pop("head.obj"), b.pop("head.obj")  # the CLI writes the full-resolution mesh
+    assert sorted(a) == sorted(b) and a == b
+    tool.write_assets(second, 128, mesh_columns=48, mesh_rows=40)
+    assert _files(first) == _files(second)
+    expected = {f"layers/{n}_{kind}.png" for n in demoface.LAYERS for kind in ("normal", "albedo")}
+    expected |= {f"masks/{n}.png" for n in demoface.LAYERS}
+    assert expected <= set(a)
+    # At 128 texels the soft edges are a texel or two wide; layers must still stop at their masks.
+    for name in demoface.LAYERS:
+        mask = read_mask(first / "masks" / f"{name}.png")
+        _flat_outside(read_image(first / "layers" / f"{name}_normal.png"), mask > 0)
+        assert np.all(read_image(first / "layers" / f"{name}_albedo.png")[mask == 0] == 1.0)
+
+
+def test_generator_refuses_a_size_too_small(tmp_path: Path) -> None:
+    tool = _tool()
+    assert tool.main(["--out", str(tmp_path), "--size", "8"]) == 2
+    assert not any(tmp_path.iterdir())
+
+
+# ---------------------------------------------------------------- the committed maps
+
+@pytest.fixture(scope="module")
+def region() -> np.ndarray:
+    return read_mask(MAPS / "face_region.png")
+
+
+@pytest.fixture(scope="module")
+def masks() -> dict[str, np.ndarray]:
+    return {name: read_mask(MAPS / "masks" / f"{name}.png") for name in demoface.LAYERS}
+
+
+@pytest.fixture(scope="module")
+def packed() -> dict[str, np.ndarray]:
+    return {name: read_image(MAPS / "metahuman" / f"{name}.png") for name in demoface.METAHUMAN_MASKS}
+
+
+def test_every_file_of_the_contract_is_there_at_its_size_and_depth(
+    disk_format: Callable[[Path], str],
+) -> None:
+    depth = {"face_region.png": ("uint8", 1), "base_normal.png": ("uint16", 3),
+             "base_albedo.png": ("uint8", 3)}
+    for name in demoface.LAYERS:
+        depth[f"layers/{name}_normal.png"] = ("uint16", 3)
+        depth[f"layers/{name}_albedo.png"] = ("uint8", 3)
+        depth[f"masks/{name}.png"] = ("uint8", 1)
+    for wm in ("wm1", "wm2", "wm3"):
+        depth[f"metahuman/{wm}_normal.png"] = ("uint16", 3)
+        depth[f"metahuman/{wm}_albedo.png"] = ("uint8", 3)
+    for name in ("masks_wm1", "masks_wm2a", "masks_wm2b", "masks_wm3a", "masks_wm3b"):
+        depth[f"metahuman/{name}.png"] = ("uint8", 4)
+    for relative, (fmt, channels) in depth.items():
+        path = MAPS / relative
+        assert disk_format(path) == fmt, relative
+        assert read_image(path).shape == (SIZE, SIZE, channels), relative
+    assert (MAPS / "head.obj").is_file()
+    total = sum(p.stat().st_size for p in MAPS.rglob("*") if p.is_file())
+    assert total < 30e6
+
+
+def test_face_region_is_binary_and_holds_the_face_landmarks(region: np.ndarray) -> None:
+    assert set(np.unique(region)) == {0.0, 1.0}
+    for name, uv in LM.items():
+        inside = _at(region, uv) == 1.0
+        assert inside == (name not in ("crown", "ear_L", "ear_R", "neck_base")), name
+
+
+def test_every_mask_lies_inside_the_face_region(
+    region: np.ndarray, masks: dict[str, np.ndarray], packed: dict[str, np.ndarray]
+) -> None:
+    for name, mask in masks.items():
+        assert mask.max() == 1.0 and 0 < mask[(mask > 0) & (mask < 1)].size, name  # soft edges
+        assert np.all(region[mask > 0] == 1.0), name
+    for name, channels in packed.items():
+        assert np.all(region[channels.max(axis=-1) > 0] == 1.0), name
+
+
+def test_each_layer_is_flat_outside_its_mask_and_creased_inside(masks: dict[str, np.ndarray]) -> None:
+    for name, mask in masks.items():
+        normal = read_image(MAPS / "layers" / f"{name}_normal.png")
+        _flat_outside(normal, mask > 0)
+        assert _tilted_texels(normal, 15) > 150, name
+        albedo = read_image(MAPS / "layers" / f"{name}_albedo.png")
+        assert np.all(albedo[mask == 0] == 1.0), name
+        assert albedo.min() < 0.85, name  # its creases darken
+        assert np.all(albedo[..., 0] >= albedo[..., 2] - STEP8), name  # and warm, not blue
+
+
+def test_metahuman_maps_are_flat_outside_their_packed_masks(packed: dict[str, np.ndarray]) -> None:
+    for wm in ("wm1", "wm2", "wm3"):
+        covered = np.zeros((SIZE, SIZE), dtype=bool)
+        for name, channels in packed.items():
+            if name.startswith(f"masks_{wm}"):
+                covered |= channels.max(axis=-1) > 0
+        normal = read_image(MAPS / "metahuman" / f"{wm}_normal.png")
+        _flat_outside(normal, covered)
+        assert _tilted_texels(normal, 15) > 300, wm
+        assert np.all(read_image(MAPS / "metahuman" / f"{wm}_albedo.png")[~covered] == 1.0), wm
+
+
+def test_wm1_is_the_forehead_layer_and_wm2_wm3_hold_the_layers_of_their_regions() -> None:
+    forehead = read_image(MAPS / "layers" / "forehead_raise_normal.png")
+    assert np.abs(read_image(MAPS / "metahuman" / "wm1_normal.png") - forehead).max() <= STEP16
+    for wm, layer in (("wm2", "crows_feet_L"), ("wm2", "brow_furrow"), ("wm3", "nasolabial_R")):
+        wmap = read_image(MAPS / "metahuman" / f"{wm}_normal.png")
+        mask = read_mask(MAPS / "masks" / f"{layer}.png") > 0.5
+        part = read_image(MAPS / "layers" / f"{layer}_normal.png")
+        # Regions that touch add heights, so compare where this layer's mask is solid and alone.
+        assert np.median(np.abs(wmap[mask] - part[mask])) <= STEP16, (wm, layer)
+
+
+def test_packed_masks_split_the_layer_masks_left_right_and_inner_outer(
+    masks: dict[str, np.ndarray], packed: dict[str, np.ndarray]
+) -> None:
+    def close(a: np.ndarray, b: np.ndarray, channels: int) -> None:
+        assert np.abs(a - b).max() <= channels * STEP8 / 2 + 1e-6
+
+    close(packed["masks_wm1"].sum(axis=-1), masks["forehead_raise"], 4)
+    close(packed["masks_wm2a"][..., :2].sum(axis=-1), masks["brow_furrow"], 2)
+    close(packed["masks_wm2a"][..., 2:].sum(axis=-1), masks["nose_wrinkle"], 2)
+    close(packed["masks_wm2b"][..., 2], masks["crows_feet_L"], 1)
+    close(packed["masks_wm2b"][..., 3], masks["crows_feet_R"], 1)
+    close(packed["masks_wm3b"][..., 0], masks["nasolabial_L"], 1)
+    close(packed["masks_wm3b"][..., 1], masks["nasolabial_R"], 1)
+    for name, channels in packed.items():
+        names = demoface.METAHUMAN_MASKS[name]
+        for index, channel in enumerate(names):
+            u, _ = _centroid(channels[..., index])
+            assert (u > 0.5) == channel.endswith("_L"), channel
+            mirror = names.index(channel[:-1] + ("R" if channel.endswith("L") else "L"))
+            assert np.abs(channels[..., index] - channels[:, ::-1, mirror]).max() <= STEP8 + 1e-6
+        if name in ("masks_wm1", "masks_wm3a"):  # inner channels lie nearer the midline
+            inner, outer = (abs(_centroid(channels[..., i])[0] - 0.5) for i in (0, 2))
+            assert inner < outer, name
+
+
+def test_left_and_right_layers_mirror_each_other(masks: dict[str, np.ndarray]) -> None:
+    for left in ("crows_feet_L", "nasolabial_L"):
+        right = left[:-1] + "R"
+        assert np.abs(masks[left] - masks[right][:, ::-1]).max() <= STEP8 + 1e-6
+        nl = read_image(MAPS / "layers" / f"{left}_normal.png")
+        nr = read_image(MAPS / "layers" / f"{right}_normal.png")[:, ::-1]
+        # Mirroring u flips the sign of the slope along u: red mirrors about 0.5.
+        assert np.abs(nl[..., 0] - (1.0 - nr[..., 0])).max() <= 2 * STEP16
+        assert np.abs(nl[..., 1:] - nr[..., 1:]).max() <= 2 * STEP16
+
+
+def test_each_wrinkle_sits_in_its_place_in_the_layout(masks: dict[str, np.ndarray]) -> None:
+    c = {name: _centroid(mask) for name, mask in masks.items()}
+    # Vertical order, top to bottom, and the midline regions centred.
+    order = ["forehead_raise", "brow_furrow", "nose_wrinkle", "nasolabial_L", "lip_purse", "chin", "neck"]
+    heights = [c[name][1] for name in order]
+    assert heights == sorted(heights, reverse=True)
+    for name in ("forehead_raise", "brow_furrow", "nose_wrinkle", "lip_purse", "chin", "neck"):
+        assert abs(c[name][0] - 0.5) < 0.005, name
+    assert c["forehead_raise"][1] > LM["brow_L"][1] + 0.04
+    assert (masks["forehead_raise"][uv_grid(SIZE)[1] < LM["brow_L"][1]] == 0).all()
+    assert LM["eye_L"][1] < c["brow_furrow"][1] < LM["forehead"][1]
+    assert LM["nose_tip"][1] < c["nose_wrinkle"][1] < LM["glabella"][1]
+    assert c["neck"][1] < LM["chin"][1] - 0.1
+    for side, sign in (("L", 1), ("R", -1)):
+        # Crow's feet beyond the outer eye corner, at eye height.
+        assert sign * (c[f"crows_feet_{side}"][0] - LM[f"eye_outer_{side}"][0]) > 0.01
+        assert abs(c[f"crows_feet_{side}"][1] - LM[f"eye_{side}"][1]) < 0.02
+        # The nasolabial fold runs from beside the nose wing to beside the mouth corner.
+        u, v = c[f"nasolabial_{side}"]
+        assert sign * (u - 0.5) > sign * (LM[f"nose_wing_{side}"][0] - 0.5)
+        assert LM[f"mouth_corner_{side}"][1] < v < LM[f"nose_wing_{side}"][1]
+        assert _at(masks[f"nasolabial_{side}"], LM[f"eye_{side}"]) == 0.0
+    assert _at(masks["lip_purse"], LM["mouth"]) == 0.0  # the lips themselves are left alone
+    assert _at(masks["lip_purse"], (0.5, LM["mouth"][1] + 0.035)) > 0.9  # the upper lip's skin
+    assert _at(masks["brow_furrow"], LM["glabella"]) == 1.0
+    assert _at(masks["chin"], LM["chin"]) == 1.0
+    assert _at(masks["neck"], LM["neck"]) == 1.0
+
+
+def test_layout_json_records_the_landmarks() -> None:
+    record = json.loads((MAPS / "layout.json").read_text())
+    assert record["size"] == SIZE
+    assert {k: tuple(v) for k, v in record["landmarks"].items()} == LM
+    assert record["layers"] == list(demoface.LAYERS)
+
+
+def test_base_maps_hold_pores_and_skin_colour() -> None:
+    base = read_image(MAPS / "base_normal.png") * 2.0 - 1.0
+    assert np.abs(np.linalg.norm(base, axis=-1) - 1.0).max() < 1e-3
+    tilt = np.degrees(np.arccos(np.clip(base[..., 2], -1, 1)))
+    assert 2.0 < np.median(tilt) < 15.0 and np.percentile(tilt, 99.9) < 45.0
+    # Pores are pits: small dark dots under a light from any side, so slopes point every way.
+    assert (base[..., 0] > 0.1).mean() > 0.05 and (base[..., 0] < -0.1).mean() > 0.05
+    albedo = read_image(MAPS / "base_albedo.png")
+    for name in ("cheek_L", "cheek_R", "forehead", "chin", "neck"):
+        r, g, b = _at(albedo, LM[name])
+        assert r > g > b and r > 0.6, name
+    assert _at(albedo, (0.5, 0.456))[0] > 1.4 * _at(albedo, (0.5, 0.456))[1]  # red lips
+
+
+# ---------------------------------------------------------------- the mesh
+
+@pytest.fixture(scope="module")
+def mesh() -> trimesh.Trimesh:
+    return trimesh.load(MAPS / "head.obj", process=False)
+
+
+def test_mesh_uvs_cover_every_face(mesh: trimesh.Trimesh) -> None:
+    uv = mesh.visual.uv
+    assert uv.shape == (len(mesh.vertices), 2)
+    assert uv.min() >= 0.0 and uv.max() <= 1.0
+    tri = uv[mesh.faces]
+    e1, e2 = tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]
+    area = (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]) / 2
+    assert area.min() > 0.0  # every face has UV area, wound the same way as in 3D
+    # Together they tile the unit square once, less the half of each pole band left uncovered
+    # where a band's triangles meet their pole.
+    bands = len(np.unique(uv[:, 1])) - 1
+    assert area.sum() == pytest.approx(1.0 - 1.0 / bands, abs=1e-6)
+    assert mesh.area_faces.min() > 0.0
+
+
+def test_mesh_is_closed_outward_and_oriented_as_the_contract_says(mesh: trimesh.Trimesh) -> None:
+    welded = mesh.copy()
+    welded.merge_vertices(merge_tex=True, merge_norm=True)
+    assert welded.is_watertight and welded.volume > 0
+    normals = mesh.vertex_normals
+    assert np.abs(np.linalg.norm(normals, axis=1) - 1.0).max() < 1e-3
+    assert (np.einsum("ij,ij->i", normals, mesh.vertices) > 0).all()
+    v, uv = mesh.vertices, mesh.visual.uv
+    nose = np.argmax(v[:, 2])  # faces +Z: the nose tip is the frontmost point
+    assert np.hypot(*(uv[nose] - LM["nose_tip"])) < 0.02
+    crown = np.argmax(v[:, 1])  # +Y up
+    assert uv[crown][1] > 0.97 and uv[np.argmin(v[:, 1])][1] < 0.1
+    assert (uv[v[:, 0] > 1e-4, 0] > 0.5).all() and (uv[v[:, 0] < -1e-4, 0] < 0.5).all()
+    ear = np.argmax(v[:, 0])  # the character's left ear sticks out furthest along +X
+    assert np.hypot(*(uv[ear] - LM["ear_L"])) < 0.05
+
+
+def test_mesh_relief_follows_the_landmarks(mesh: trimesh.Trimesh) -> None:
+    """Features stand out where the layout puts them: eyes sunk, nose and chin forward."""
+    uv, depth = mesh.visual.uv, mesh.vertices[:, 2]
+
+    def z(name: str) -> float:
+        return float(depth[np.argmin(np.hypot(*(uv - LM[name]).T))])
+
+    assert z("nose_tip") > z("nose_bridge") > z("eye_L")
+    assert z("cheek_L") > z("eye_L") and z("brow_L") > z("eye_L")
+    assert abs(z("eye_L") - z("eye_R")) < 1e-3
+
+
+# ---------------------------------------------------------------- properties of the pieces
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(0.001, 0.999), st.floats(0.0, 1.0))
+def test_uv_to_direction_puts_the_left_half_at_plus_x(u: float, v: float) -> None:
+    d = demoface.uv_to_direction(np.array([u]), np.array([v]))[0]
+    assert abs(np.linalg.norm(d) - 1.0) < 1e-9
+    if 0.02 < v < 0.98 and abs(u - 0.5) > 1e-3:
+        assert np.sign(d[0]) == np.sign(u - 0.5)
+    if abs(u - 0.5) < 0.2 and 0.02 < v < 0.98:
+        assert d[2] > 0  # the middle of the map faces forward
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.floats(-0.01, 0.01), min_size=16, max_size=16))
+def test_crease_albedo_is_white_unless_below_the_surface(values: list[float]) -> None:
+    height = np.array(values).reshape(4, 4)
+    albedo = demoface.crease_albedo(height)
+    assert np.all(albedo[height >= 0] == 1.0)
+    assert albedo.max() <= 1.0 and albedo.min() >= 0.0
+    order = np.argsort(height, axis=None)  # deeper texels are no lighter
+    green = albedo[..., 1].ravel()[order]
+    assert np.all(np.diff(green) >= -1e-6)
+    if height.min() < 0:  # the deepest is darkened by the full strength, 0.45 (red 0.75 of it)
+        linear = 1.0 - 0.45 * np.array([0.75, 1.0, 1.0])
+        srgb = 1.055 * linear ** (1 / 2.4) - 0.055
+        assert np.allclose(albedo.reshape(-1, 3)[order[0]], srgb, atol=1e-6)
+
+
+def test_height_normals_follow_the_slope_convention() -> None:
+    """h = 0.1 u - 0.2 v has slopes (0.1, -0.2): normal ∝ (-0.1, 0.2, 1); v grows up the rows."""
+    u, v = uv_grid(16)
+    n = demoface.height_normals(0.1 * u - 0.2 * v)
+    expected = np.array([-0.1, 0.2, 1.0]) / np.linalg.norm([-0.1, 0.2, 1.0])
+    assert np.abs(n - expected).max() < 1e-6
+    flat = demoface.height_normals(0.1 * u, region=np.zeros_like(u))
+    assert np.all(flat == np.array([0.0, 0.0, 1.0], dtype=np.float32))
