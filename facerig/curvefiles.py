@@ -17,11 +17,12 @@ from pathlib import Path
 from facerig.anim import parse_anim
 from facerig.curves import Curve
 from facerig.errors import InputError
+from facerig.files import read_bytes
 from facerig.gltf import parse_gltf
 from facerig.keyframes import parse_keyframes
 from facerig.livelink import parse_livelink
 
-__all__ = ["READERS", "read_curves", "read_bytes", "formats"]
+__all__ = ["READERS", "read_curves", "formats"]
 
 Reader = Callable[..., dict[str, Curve]]
 
@@ -40,19 +41,6 @@ READERS: dict[str, Reader] = {
 def formats() -> list[str]:
     """The file extensions :func:`read_curves` reads."""
     return list(READERS)
-
-
-def read_bytes(path: str | os.PathLike, what: str = "curve file") -> bytes:
-    """A file's bytes, with an error that tells a missing file from an unreadable one."""
-    path = Path(path)
-    if not path.exists():
-        raise InputError(f"{path}: {what} does not exist")
-    if path.is_dir():
-        raise InputError(f"{path}: is a folder, not a {what}")
-    try:
-        return path.read_bytes()
-    except OSError as exc:
-        raise InputError(f"{path}: exists but cannot be read ({exc.strerror})") from None
 
 
 def _accepts(reader: Reader) -> set[str]:
@@ -78,4 +66,4 @@ def read_curves(path: str | os.PathLike, *, fps: float | None = None) -> dict[st
         options["fps"] = fps
     if "load_uri" in accepted:
         options["load_uri"] = lambda uri: read_bytes(path.parent / uri, "glTF buffer")
-    return reader(read_bytes(path), **options)
+    return reader(read_bytes(path, "curve file"), **options)

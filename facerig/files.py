@@ -10,7 +10,7 @@ from pathlib import Path
 
 from facerig.errors import InputError
 
-__all__ = ["atomic_target", "ensure_folder", "write_text"]
+__all__ = ["atomic_target", "check_readable", "ensure_folder", "read_bytes", "write_text"]
 
 
 def _umask() -> int:
@@ -45,6 +45,30 @@ def atomic_target(path: str | os.PathLike) -> Iterator[Path]:
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+
+
+def check_readable(path: str | os.PathLike, what: str | None = None) -> Path:
+    """Refuse a path that is missing, a folder or unreadable, telling those cases apart.
+
+    ``what`` names the kind of file in the messages (``"curve file does not exist"``).
+    """
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"{path}: {what + ' ' if what else ''}does not exist")
+    if path.is_dir():
+        raise InputError(f"{path}: is a folder, not {'a ' + what if what else 'a file'}")
+    if not os.access(path, os.R_OK):
+        raise InputError(f"{path}: exists but cannot be read (permission denied)")
+    return path
+
+
+def read_bytes(path: str | os.PathLike, what: str | None = None) -> bytes:
+    """A file's bytes, with an error that tells a missing file from an unreadable one."""
+    path = check_readable(path, what)
+    try:
+        return path.read_bytes()
+    except OSError as exc:
+        raise InputError(f"{path}: exists but cannot be read ({exc.strerror})") from None
 
 
 def ensure_folder(path: str | os.PathLike) -> Path:

@@ -15,7 +15,7 @@ import numpy as np
 import OpenImageIO as oiio
 
 from facerig.errors import InputError
-from facerig.files import atomic_target
+from facerig.files import atomic_target, check_readable
 
 __all__ = ["BitDepth", "BIT_DEPTHS", "FORMATS", "read_image", "write_image", "resolve_bits"]
 
@@ -97,13 +97,7 @@ def resolve_bits(path: str | os.PathLike, bits: str | int | None = None) -> BitD
 
 def read_image(path: str | os.PathLike) -> np.ndarray:
     """Read the first subimage of ``path`` as float32 HxWxC (integer data scaled to 0..1)."""
-    path = Path(path)
-    if not path.exists():
-        raise InputError(f"{path}: does not exist")
-    if path.is_dir():
-        raise InputError(f"{path}: is a folder, not an image file")
-    if not os.access(path, os.R_OK):
-        raise InputError(f"{path}: exists but cannot be read (permission denied)")
+    path = check_readable(path)
     image = oiio.ImageInput.open(str(path), _READ_CONFIG)
     if image is None:
         raise InputError(f"{path}: exists but cannot be read as an image ({oiio.geterror()})")

@@ -23,7 +23,7 @@ import yaml
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from facerig.blend import resolve
-from facerig.curvefiles import read_bytes
+from facerig.files import read_bytes
 from facerig.drivers import (
     COMBINERS,
     OPS,

@@ -58,6 +58,15 @@ def _copy(b: np.ndarray, a: np.ndarray) -> Callable[[], None]:
     return run
 
 
+def _time_size(size: int, repeats: int) -> dict[str, float]:
+    """Best times of the copy and of every method on one pair of maps of ``size``²."""
+    b, a = bench_pair(size)
+    times = {"numpy copy (baseline)": best_of(repeats, _copy(b, a))}
+    for name in method_names():
+        times[name] = best_of(repeats, lambda: blend(b, a, name))
+    return times
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", default="2048,4096", help="square sizes, comma-separated")
@@ -68,11 +77,8 @@ def main(argv: list[str] | None = None) -> None:
     rows: dict[str, list[float]] = {"numpy copy (baseline)": []}
     rows.update({name: [] for name in method_names()})
     for size in sizes:
-        b, a = bench_pair(size)
-        rows["numpy copy (baseline)"].append(best_of(args.repeats, _copy(b, a)))
-        for name in method_names():
-            rows[name].append(best_of(args.repeats, lambda: blend(b, a, name)))
-        del b, a
+        for name, seconds in _time_size(size, args.repeats).items():
+            rows[name].append(seconds)
 
     megapixels = [s * s / 1e6 for s in sizes]
     labels = [f"{s // 1024}K MP/s" if s % 1024 == 0 else f"{s}² MP/s" for s in sizes]
