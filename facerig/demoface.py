@@ -89,10 +89,12 @@ METAHUMAN_MAPS: dict[str, tuple[str, ...]] = {
 
 #: Packed MetaHuman mask files: their R, G, B, A channel names.
 METAHUMAN_MASKS: dict[str, tuple[str, str, str, str]] = {
-    "masks_wm1": ("browsRaiseInner_L", "browsRaiseInner_R", "browsRaiseOuter_L", "browsRaiseOuter_R"),
+    "masks_wm1": ("browsRaiseInner_L", "browsRaiseInner_R",
+                  "browsRaiseOuter_L", "browsRaiseOuter_R"),
     "masks_wm2a": ("browsDown_L", "browsDown_R", "noseWrinkler_L", "noseWrinkler_R"),
     "masks_wm2b": ("squintInner_L", "squintInner_R", "squintOuter_L", "squintOuter_R"),
-    "masks_wm3a": ("cheekRaiseInner_L", "cheekRaiseInner_R", "cheekRaiseOuter_L", "cheekRaiseOuter_R"),
+    "masks_wm3a": ("cheekRaiseInner_L", "cheekRaiseInner_R",
+                   "cheekRaiseOuter_L", "cheekRaiseOuter_R"),
     "masks_wm3b": ("smile_L", "smile_R", "mouthStretch_L", "mouthStretch_R"),
 }
 
@@ -103,7 +105,7 @@ HEAD_SCALE = 0.12
 _U_STRETCH = 0.75
 _CRANIUM = (0.80, 1.08, 0.95)  # ellipsoid semi-axes x, y, z (model units)
 _JAW_TAPER = 0.3  # the lower face narrows by this fraction
-_NECK = dict(z=-0.12, radius=0.5, top=-0.4, bottom=-1.65)
+_NECK = {"z": -0.12, "radius": 0.5, "top": -0.4, "bottom": -1.65}
 _NECK_BLEND = 0.08  # smooth-union width where head meets neck
 
 
@@ -155,7 +157,7 @@ _PHI_OF_V = PchipInterpolator(_PROFILE_KNOTS[1], np.radians(_PROFILE_KNOTS[0]))
 
 
 def _theta_of_u(u: np.ndarray) -> np.ndarray:
-    """Invert ``u = 0.5 + (theta + A sin theta) / 2 pi`` by Newton's method (monotonic for A < 1)."""
+    """Invert ``u = 0.5 + (theta + A sin theta) / 2 pi`` by Newton's method (A < 1: monotonic)."""
     target = 2.0 * np.pi * (np.asarray(u, dtype=np.float64) - 0.5)
     theta = target / (1.0 + _U_STRETCH)
     for _ in range(12):
@@ -227,14 +229,15 @@ def head_mesh(columns: int = 256, rows: int = 192) -> HeadMesh:
     v = np.linspace(0.0, 1.0, rows + 1)[1:-1]
     uu, vv = np.meshgrid(u, v)  # (rows - 1) x (columns + 1)
     ring = _surface(uu, vv)
-    bottom, top = _surface(np.array([0.5]), np.array([0.0]))[0], _surface(np.array([0.5]), np.array([1.0]))[0]
+    bottom, top = _surface(np.array([0.5, 0.5]), np.array([0.0, 1.0]))
 
     # Welded topology: grid (rows - 1) x columns (the seam column folds onto column 0), then poles.
     grid = np.arange((rows - 1) * columns).reshape(rows - 1, columns)
     south, north = grid.size, grid.size + 1
     a, b = grid[:-1], np.roll(grid, -1, axis=1)[:-1]
     c, d = np.roll(grid, -1, axis=1)[1:], grid[1:]
-    quads = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)])
+    quads = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3),
+                            np.stack([a, c, d], -1).reshape(-1, 3)])
     ring_lo, ring_hi = grid[0], grid[-1]
     caps_lo = np.stack([np.full(columns, south), np.roll(ring_lo, -1), ring_lo], -1)
     caps_hi = np.stack([ring_hi, np.roll(ring_hi, -1), np.full(columns, north)], -1)
@@ -259,7 +262,8 @@ def head_mesh(columns: int = 256, rows: int = 192) -> HeadMesh:
         np.stack([uu, vv], -1).reshape(-1, 2),
         np.stack([mid_u, np.zeros(columns)], -1), np.stack([mid_u, np.ones(columns)], -1),
     ])
-    vertices = np.concatenate([ring.reshape(-1, 3), np.repeat([bottom], columns, 0), np.repeat([top], columns, 0)])
+    vertices = np.concatenate([ring.reshape(-1, 3), np.repeat([bottom], columns, 0),
+                               np.repeat([top], columns, 0)])
     welded_of_split = np.concatenate([
         np.concatenate([grid, grid[:, :1]], axis=1).reshape(-1),
         np.full(columns, south), np.full(columns, north),
@@ -568,7 +572,8 @@ def skin_height(size: int, seed: int = 7) -> np.ndarray:
         kernel = _line_kernel(angle, length=9.0, width=0.6)
         relief -= 0.3 * ndimage.convolve(seeds, kernel, mode="wrap")
     for sigma, amount in ((4.0, 2.0), (24.0, 30.0)):
-        relief += amount * ndimage.gaussian_filter(rng.standard_normal((size, size)), sigma, mode="wrap")
+        noise = rng.standard_normal((size, size))
+        relief += amount * ndimage.gaussian_filter(noise, sigma, mode="wrap")
     return relief * texel
 
 
@@ -579,7 +584,8 @@ def _line_kernel(angle: float, *, length: float, width: float) -> np.ndarray:
     a = np.radians(angle)
     along = x * np.cos(a) + y * np.sin(a)
     across = -x * np.sin(a) + y * np.cos(a)
-    kernel = np.exp(-0.5 * (across / width) ** 2) * (1.0 - _smoothstep(length / 2 - 1.5, length / 2, np.abs(along)))
+    ends = 1.0 - _smoothstep(length / 2 - 1.5, length / 2, np.abs(along))
+    kernel = np.exp(-0.5 * (across / width) ** 2) * ends
     return kernel / kernel.max()
 
 
@@ -620,9 +626,11 @@ def skin_albedo(u: np.ndarray, v: np.ndarray, seed: int = 11) -> np.ndarray:
     image = np.broadcast_to(_SKIN, u.shape + (3,)).copy()
     mottle = ndimage.gaussian_filter(rng.standard_normal(u.shape), u.shape[0] / 128, mode="wrap")
     image *= (1.0 + 0.03 * mottle / max(mottle.std(), 1e-12))[..., None]
-    flush = 0.5 * _gauss(u, v, lm["nose_tip"], 0.03, 0.03) + 0.3 * _gauss(u, v, (0.5, 0.455), 0.09, 0.05)
+    flush = 0.5 * _gauss(u, v, lm["nose_tip"], 0.03, 0.03) \
+        + 0.3 * _gauss(u, v, lm["mouth"], 0.09, 0.05)
     for s in ("L", "R"):
-        flush += 0.55 * _gauss(u, v, lm[f"cheek_{s}"], 0.06, 0.05) + 0.6 * _gauss(u, v, lm[f"ear_{s}"], 0.03, 0.05)
+        flush += 0.55 * _gauss(u, v, lm[f"cheek_{s}"], 0.06, 0.05) \
+            + 0.6 * _gauss(u, v, lm[f"ear_{s}"], 0.03, 0.05)
         eye = lm[f"eye_{s}"]
         socket = _gauss(u, v, eye, 0.06, 0.04)
         image *= (1.0 - 0.12 * socket[..., None] * np.array([0.8, 1.0, 0.9]))
@@ -635,7 +643,8 @@ def skin_albedo(u: np.ndarray, v: np.ndarray, seed: int = 11) -> np.ndarray:
         brow = np.exp(-((brow_curve / 0.008) ** 2)) * _smoothstep(0.035, 0.055, np.abs(u - 0.5)) \
             * (1.0 - _smoothstep(0.14, 0.17, np.abs(u - 0.5))) * ((u > 0.5) == (s == "L"))
         _paint(image, _BROW, 0.85 * brow)
-        _paint(image, _MOLE, 0.9 * _gauss(u, v, (0.5 + (0.021 if s == "L" else -0.021), 0.512), 0.007, 0.004))
+        nostril = (0.5 + 0.6 * (lm[f"nose_wing_{s}"][0] - 0.5), lm["subnasale"][1] + 0.007)
+        _paint(image, _MOLE, 0.9 * _gauss(u, v, nostril, 0.007, 0.004))
     _paint(image, _FLUSH, 0.45 * flush)
     lips = 1.0 - _smoothstep(0.8, 1.05, np.hypot((u - 0.5) / 0.052, (v - 0.456) / 0.021))
     _paint(image, _LIPS, lips)

@@ -29,14 +29,16 @@ LM = demoface.LANDMARKS
 
 
 def _tool():
-    spec = importlib.util.spec_from_file_location("make_demo_assets", ROOT / "tools" / "make_demo_assets.py")
+    path = ROOT / "tools" / "make_demo_assets.py"
+    spec = importlib.util.spec_from_file_location("make_demo_assets", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
 
 
 def _files(folder: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+    paths = sorted(p for p in folder.rglob("*") if p.is_file())
+    return {str(p.relative_to(folder)): p.read_bytes() for p in paths}
 
 
 def _centroid(mask: np.ndarray) -> tuple[float, float]:
@@ -105,7 +107,8 @@ def masks() -> dict[str, np.ndarray]:
 
 @pytest.fixture(scope="module")
 def packed() -> dict[str, np.ndarray]:
-    return {name: read_image(MAPS / "metahuman" / f"{name}.png") for name in demoface.METAHUMAN_MASKS}
+    return {name: read_image(MAPS / "metahuman" / f"{name}.png")
+            for name in demoface.METAHUMAN_MASKS}
 
 
 def test_every_file_of_the_contract_is_there_at_its_size_and_depth(
@@ -148,7 +151,9 @@ def test_every_mask_lies_inside_the_face_region(
         assert np.all(region[channels.max(axis=-1) > 0] == 1.0), name
 
 
-def test_each_layer_is_flat_outside_its_mask_and_creased_inside(masks: dict[str, np.ndarray]) -> None:
+def test_each_layer_is_flat_outside_its_mask_and_creased_inside(
+    masks: dict[str, np.ndarray],
+) -> None:
     for name, mask in masks.items():
         normal = read_image(MAPS / "layers" / f"{name}_normal.png")
         _flat_outside(normal, mask > 0)
@@ -221,7 +226,8 @@ def test_left_and_right_layers_mirror_each_other(masks: dict[str, np.ndarray]) -
 def test_each_wrinkle_sits_in_its_place_in_the_layout(masks: dict[str, np.ndarray]) -> None:
     c = {name: _centroid(mask) for name, mask in masks.items()}
     # Vertical order, top to bottom, and the midline regions centred.
-    order = ["forehead_raise", "brow_furrow", "nose_wrinkle", "nasolabial_L", "lip_purse", "chin", "neck"]
+    order = ["forehead_raise", "brow_furrow", "nose_wrinkle", "nasolabial_L", "lip_purse",
+             "chin", "neck"]
     heights = [c[name][1] for name in order]
     assert heights == sorted(heights, reverse=True)
     for name in ("forehead_raise", "brow_furrow", "nose_wrinkle", "lip_purse", "chin", "neck"):

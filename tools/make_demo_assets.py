@@ -186,9 +186,10 @@ def preview(out: Path, path: Path, *, tile: int = 256) -> Path:
     ]
     for start in range(0, len(demoface.LAYERS), 5):
         names = demoface.LAYERS[start:start + 5]
+        group = range(start, start + len(names))
         cards.append(Card(f"layers, lit, with mask outline: {', '.join(names)}", [
-            _face(_outlined(diffuse(layers[i]), masks[i])) for i in range(start, start + len(names))]))
-        cards.append(Card("their masks", [_face(masks[i]) for i in range(start, start + len(names))]))
+            _face(_outlined(diffuse(layers[i]), masks[i])) for i in group]))
+        cards.append(Card("their masks", [_face(masks[i]) for i in group]))
     cards.append(Card("metahuman wm1, wm2, wm3 normal maps, lit", [
         _face(diffuse(read_normals(out / "metahuman" / f"{wm}_normal.png")))
         for wm in demoface.METAHUMAN_MAPS]))
