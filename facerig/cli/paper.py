@@ -1,4 +1,4 @@
-"""Verbs that reproduce the paper's test: ``testmaps``, ``compare`` and ``demo``."""
+"""Verbs that reproduce the paper's test: ``testmaps`` and ``compare``."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from facerig.mapfiles import write_normals
 from facerig.report import write_report
 from facerig.testmaps import TestGeometry, make_test_maps
 
-__all__ = ["register", "write_test_maps", "run_compare"]
+__all__ = ["register", "add_output_options", "write_test_maps", "run_compare"]
 
 TEST_MAP_FILES = ("base", "cross", "truth", "undesired")
 
@@ -49,15 +49,8 @@ def _compare(args: argparse.Namespace) -> None:
             print(path)
 
 
-def _demo(args: argparse.Namespace) -> None:
-    out = Path(args.output)
-    written = write_test_maps(out / "testmaps", args.size)
-    written += run_compare(out / "compare", args.size, args.quiet)
-    if not args.quiet:
-        print("\n".join(str(p) for p in written))
-
-
-def _common(p: argparse.ArgumentParser, size: int) -> None:
+def add_output_options(p: argparse.ArgumentParser, size: int) -> None:
+    """``-o DIR``, ``--size`` and ``--quiet``, shared by the verbs that write test maps."""
     p.add_argument("-o", "--output", required=True, metavar="DIR")
     p.add_argument("--size", type=int, default=size, help=f"map size in texels (default {size})")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
@@ -65,15 +58,11 @@ def _common(p: argparse.ArgumentParser, size: int) -> None:
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("testmaps", help="write the paper's test maps and ground truth")
-    _common(p, 512)
+    add_output_options(p, 512)
     p.add_argument("--ext", choices=("png", "exr", "tif"), default="png",
                    help="file type (16-bit PNG, half EXR, 16-bit TIFF)")
     p.set_defaults(func=_testmaps)
 
     p = subparsers.add_parser("compare", help="measure every blend method against the truth")
-    _common(p, 512)
+    add_output_options(p, 512)
     p.set_defaults(func=_compare)
-
-    p = subparsers.add_parser("demo", help="the main job on bundled defaults")
-    _common(p, 512)
-    p.set_defaults(func=_demo)

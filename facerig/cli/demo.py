@@ -1,0 +1,85 @@
+"""``facerig demo``: the main job on the bundled defaults, end to end."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from facerig.cli.paper import add_output_options, run_compare, write_test_maps
+from facerig.contactsheet import Card, contact_sheet
+from facerig.files import ensure_folder
+from facerig.imageio import write_image
+from facerig.mapfiles import write_normals
+from facerig.rig import Rig, load_rig
+from facerig.rigmaps import pose_normals
+from facerig.shading import diffuse
+from facerig.weights import (
+    WeightTable,
+    load_curves,
+    plot_weights,
+    rig_weights,
+    write_weights_csv,
+)
+
+__all__ = ["register", "BUNDLED_RIG", "BUNDLED_TAKE", "run_rig_demo", "pose_sheet"]
+
+_FPS = 24.0
+_ROOT = Path(__file__).resolve().parents[2]
+BUNDLED_RIG = _ROOT / "configs" / "arkit52.yaml"
+BUNDLED_TAKE = _ROOT / "configs" / "performances" / "demo.csv"
+
+# The face in the demo UV layout (rows and columns as fractions of the map).
+_FACE_ROWS = (0.12, 0.72)
+_FACE_COLS = (0.2, 0.8)
+
+
+def _face(image: np.ndarray) -> np.ndarray:
+    rows, cols = image.shape[:2]
+    return image[int(rows * _FACE_ROWS[0]) : int(rows * _FACE_ROWS[1]),
+                 int(cols * _FACE_COLS[0]) : int(cols * _FACE_COLS[1])]
+
+
+def pose_sheet(poses: dict[str, np.ndarray], *, tile: int = 256) -> np.ndarray:
+    """The face of each pose's normal map under a raking light, one card per pose."""
+    cards = [Card(name, [diffuse(_face(normals))]) for name, normals in poses.items()]
+    return contact_sheet(cards, columns=4, tile=tile)
+
+
+def run_rig_demo(folder: Path, rig: Rig, table: WeightTable, title: str) -> list[Path]:
+    """Write the take's weights (CSV and plot) and every pose's normal map into ``folder``."""
+    ensure_folder(folder / "poses")
+    written = [write_weights_csv(folder / "weights.csv", table),
+               plot_weights(folder / "weights.png", table, title=title)]
+    poses = {name: pose_normals(rig, name) for name in rig.poses}
+    written += [write_normals(folder / "poses" / f"{name}.png", normals, convention=rig.convention)
+                for name, normals in poses.items()]
+    written.append(write_image(folder / "poses.png", pose_sheet(poses), bits=8, colorspace="sRGB"))
+    return written
+
+
+def _demo(args: argparse.Namespace) -> None:
+    # read every input before writing anything, so bad input leaves no output behind
+    rig = load_rig(args.rig)
+    take = Path(args.curves)
+    table = rig_weights(rig, load_curves(take, _FPS), _FPS, source=str(take))
+    out = Path(args.output)
+    written = write_test_maps(out / "testmaps", args.size)
+    written += run_compare(out / "compare", args.size, args.quiet)
+    written += run_rig_demo(out / "rig", rig, table, f"{take.name} through {rig.name}")
+    if not args.quiet:
+        print("\n".join(str(p) for p in written))
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "demo", help="the main job on bundled defaults",
+        description="Write the paper's test maps and the method comparison, then drive the "
+                    "bundled rig with the bundled take: weights, their plot, every pose.",
+    )
+    add_output_options(p, 512)
+    p.add_argument("--rig", default=str(BUNDLED_RIG), help="rig to drive (default: %(default)s)")
+    p.add_argument("--curves", default=str(BUNDLED_TAKE),
+                   help="curves that drive it (default: %(default)s)")
+    p.set_defaults(func=_demo)
