@@ -82,21 +82,24 @@ def invalid_texels(n: np.ndarray) -> np.ndarray:
 
 
 def to_hemisphere(n: np.ndarray) -> np.ndarray:
-    """Unit normals with z at least :data:`Z_FLOOR`: lower ones are laid on the horizon.
+    """Unit normals ``n`` with z at least :data:`Z_FLOOR`: lower ones are laid on the horizon.
 
     A composite of two steep tilts can point into the surface (compound's z is
     ``b.z + a.z - 1``). Such a texel keeps its direction across the surface and gets
     z = Z_FLOOR, so it stays a usable base for the next layer; one with no direction
-    across (straight down) becomes U. Texels above the floor are left as they are.
+    across (straight down) becomes U. Texels above the floor are left as they are; ``n``
+    must be unit length (as every blend method returns) and is returned itself when no
+    texel is low.
     """
-    v = normalize(n)
-    low = v[..., 2] < Z_FLOOR
-    if np.any(low):
-        xy = v[low, :2]
-        length = np.linalg.norm(xy, axis=-1, keepdims=True)
-        across = np.sqrt(1.0 - Z_FLOOR**2) / np.where(length > 0, length, 1.0)
-        lifted = np.concatenate([xy * across, np.full_like(length, Z_FLOOR)], axis=-1)
-        v[low] = np.where(length > 0, lifted, FLAT)
+    low = n[..., 2] < Z_FLOOR
+    if not np.any(low):
+        return n
+    v = np.array(n, dtype=np.float32, copy=True)
+    xy = v[low, :2]
+    length = np.linalg.norm(xy, axis=-1, keepdims=True)
+    across = np.sqrt(1.0 - Z_FLOOR**2) / np.where(length > 0, length, 1.0)
+    lifted = np.concatenate([xy * across, np.full_like(length, Z_FLOOR)], axis=-1)
+    v[low] = np.where(length > 0, lifted, FLAT)
     return v
 
 
@@ -138,7 +141,8 @@ def decode(
         v = np.array(v, copy=True)
         nan = ~np.all(np.isfinite(v), axis=-1)
         v[nan] = FLAT
-    return to_hemisphere(v) if repair else normalize(v)
+    v = normalize(v)
+    return to_hemisphere(v) if repair else v
 
 
 def encode(
