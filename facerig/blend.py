@@ -203,14 +203,14 @@ def blend(
     if mask is None:
         if weight == 0:
             return b
-        return to_hemisphere(function(b, weighted(a, weight)))
+        return to_hemisphere(function(b, weighted(a, weight)), copy=False)
     mask = np.asarray(mask, dtype=np.float32)
     if mask.shape != b.shape[:2]:
         raise InputError(
             f"mask is {mask.shape[1]}x{mask.shape[0]} but the maps are {b.shape[1]}x{b.shape[0]}"
         )
     w = mask * np.float32(weight)
-    return np.where((w != 0)[..., None], to_hemisphere(function(b, weighted(a, w))), b)
+    return np.where((w != 0)[..., None], to_hemisphere(function(b, weighted(a, w)), copy=False), b)
 
 
 def blend_stack(

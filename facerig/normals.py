@@ -81,7 +81,7 @@ def invalid_texels(n: np.ndarray) -> np.ndarray:
     return ~finite | ~(n[..., 2] > 0)
 
 
-def to_hemisphere(n: np.ndarray) -> np.ndarray:
+def to_hemisphere(n: np.ndarray, *, copy: bool = True) -> np.ndarray:
     """Unit normals ``n`` with z at least :data:`Z_FLOOR`: lower ones are laid on the horizon.
 
     A composite of two steep tilts can point into the surface (compound's z is
@@ -89,12 +89,12 @@ def to_hemisphere(n: np.ndarray) -> np.ndarray:
     z = Z_FLOOR, so it stays a usable base for the next layer; one with no direction
     across (straight down) becomes U. Texels above the floor are left as they are; ``n``
     must be unit length (as every blend method returns) and is returned itself when no
-    texel is low.
+    texel is low; ``copy=False`` lifts the low texels of a float32 ``n`` in place.
     """
     low = n[..., 2] < Z_FLOOR
     if not np.any(low):
         return n
-    v = np.array(n, dtype=np.float32, copy=True)
+    v = np.array(n, dtype=np.float32, copy=copy)
     xy = v[low, :2]
     length = np.linalg.norm(xy, axis=-1, keepdims=True)
     across = np.sqrt(1.0 - Z_FLOOR**2) / np.where(length > 0, length, 1.0)
