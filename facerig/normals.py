@@ -87,7 +87,7 @@ def to_hemisphere(n: np.ndarray, *, copy: bool = True) -> np.ndarray:
     A composite of two steep tilts can point into the surface (compound's z is
     ``b.z + a.z - 1``). Such a texel keeps its direction across the surface and gets
     z = Z_FLOOR, so it stays a usable base for the next layer; one with no direction
-    across (straight down) becomes U. Texels above the floor are left as they are; ``n``
+    across (straight down, within Z_FLOOR) becomes U. Texels above the floor are left as they are; ``n``
     must be unit length (as every blend method returns) and is returned itself when no
     texel is low; ``copy=False`` lifts the low texels of a float32 ``n`` in place.
     """
@@ -97,9 +97,11 @@ def to_hemisphere(n: np.ndarray, *, copy: bool = True) -> np.ndarray:
     v = np.array(n, dtype=np.float32, copy=copy)
     xy = v[low, :2]
     length = np.linalg.norm(xy, axis=-1, keepdims=True)
-    across = np.sqrt(1.0 - Z_FLOOR**2) / np.where(length > 0, length, 1.0)
+    # below Z_FLOOR across, the direction is rounding noise: such a texel becomes U
+    has_direction = length > Z_FLOOR
+    across = np.sqrt(1.0 - Z_FLOOR**2) / np.where(has_direction, length, 1.0)
     lifted = np.concatenate([xy * across, np.full_like(length, Z_FLOOR)], axis=-1)
-    v[low] = np.where(length > 0, lifted, FLAT)
+    v[low] = np.where(has_direction, lifted, FLAT)
     return v
 
 

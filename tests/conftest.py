@@ -3,14 +3,22 @@ the storage type of a written file as OpenImageIO reads it."""
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import OpenImageIO as oiio
 import pytest
+from hypothesis import settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
+
+# CI runs the same examples every time; local runs explore new ones. No deadlines: the
+# suite shares two cores.
+settings.register_profile("ci", derandomize=True, deadline=None)
+settings.register_profile("dev", deadline=None)
+settings.load_profile("ci" if os.environ.get("CI") else "dev")
 
 
 def _tilted(tilt: np.ndarray, azimuth: np.ndarray, min_z: float) -> np.ndarray:

@@ -242,7 +242,10 @@ def test_weight_zero_is_the_identity(method, data, weight, normal_arrays):
     mask = (np.arange(b.shape[0] * b.shape[1]).reshape(b.shape[:2]) % 2).astype(np.float32)
     out = fb.blend(b, a, method, mask=mask)
     np.testing.assert_array_equal(out[mask == 0], b[mask == 0])
-    np.testing.assert_allclose(out[mask == 1], fb.blend(b, a, method)[mask == 1], atol=1e-6)
+    # a per-texel weight of 1 rounds differently from the scalar 1; where a composite is
+    # laid on the horizon its direction across is divided by a length down to Z_FLOOR,
+    # which scales that rounding by up to 1 / Z_FLOOR
+    np.testing.assert_allclose(out[mask == 1], fb.blend(b, a, method)[mask == 1], atol=2e-5)
     np.testing.assert_array_equal(fb.blend(b, a, method, weight=weight, mask=mask), b)
 
 
