@@ -25,6 +25,7 @@ from facerig.errors import InputError
 from facerig.files import write_text
 from facerig.imageio import read_image, write_image
 from facerig.mapfiles import read_mask, read_normals, write_normals
+from facerig.render import render_views
 from facerig.shading import diffuse, encoded_rgb
 from facerig.testmaps import uv_grid
 
@@ -96,44 +97,6 @@ def write_assets(out: Path, size: int, *, mesh_columns: int = 192, mesh_rows: in
     return record
 
 
-def _render_head(mesh_path: Path, albedo: np.ndarray, yaw_deg: float, size: int) -> np.ndarray:
-    """An orthographic Lambert render of the mesh (vertex colours from the albedo), 0..1 RGB."""
-    import matplotlib
-    matplotlib.use("Agg")
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.collections import PolyCollection
-    from matplotlib.figure import Figure
-
-    mesh = trimesh.load(mesh_path, process=False)
-    yaw = np.radians(yaw_deg)
-    rot = np.array([[np.cos(yaw), 0, np.sin(yaw)], [0, 1, 0], [-np.sin(yaw), 0, np.cos(yaw)]])
-    verts = mesh.vertices @ rot.T
-    normals = np.asarray(mesh.vertex_normals) @ rot.T
-    tris = verts[mesh.faces]
-    facing = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])[:, 2] > 0
-    order = np.argsort(tris[:, :, 2].mean(axis=1))
-    order = order[facing[order]]
-    uv = mesh.visual.uv
-    rows = np.clip(((1.0 - uv[:, 1]) * albedo.shape[0]).astype(int), 0, albedo.shape[0] - 1)
-    cols = np.clip((uv[:, 0] * albedo.shape[1]).astype(int), 0, albedo.shape[1] - 1)
-    light = np.array([-0.4, 0.5, 0.77]) / np.linalg.norm([-0.4, 0.5, 0.77])
-    shade = 0.15 + 0.85 * np.clip(normals @ light, 0, None)
-    colours = (albedo[rows, cols] * shade[:, None])[mesh.faces].mean(axis=1)[order]
-    fig = Figure(figsize=(size / 100, size / 100), dpi=100, facecolor=(0.12,) * 3)
-    ax = fig.add_axes((0, 0, 1, 1))
-    ax.add_collection(PolyCollection(tris[order][:, :, :2], facecolors=np.clip(colours, 0, 1),
-                                     edgecolors="none", antialiased=False))
-    lo, hi = verts[:, :2].min(axis=0), verts[:, :2].max(axis=0)
-    centre, half = (lo + hi) / 2, (hi - lo).max() / 2 * 1.04
-    ax.set_xlim(centre[0] - half, centre[0] + half)
-    ax.set_ylim(centre[1] - half, centre[1] + half)
-    ax.set_axis_off()
-    ax.set_facecolor((0.12,) * 3)
-    canvas = FigureCanvasAgg(fig)
-    canvas.draw()
-    return np.asarray(canvas.buffer_rgba(), dtype=np.float32)[..., :3] / 255.0
-
-
 def _outlined(image: np.ndarray, mask: np.ndarray) -> np.ndarray:
     """``image`` (RGB, or grey HxW) with the mask's 0.5 contour drawn in yellow."""
     out = np.array(image, dtype=np.float32, copy=True)
@@ -177,8 +140,9 @@ def preview(out: Path, path: Path, *, tile: int = 256) -> Path:
     creases = np.prod([read_image(out / "layers" / f"{n}_albedo.png")[..., :3]
                        for n in demoface.LAYERS], axis=0)
     cards = [
-        Card("head.obj (front, three-quarter, side) with base_albedo", [
-            _render_head(out / "head.obj", albedo, yaw, tile * 2) for yaw in (0, 35, 90)]),
+        Card("head.obj (front, three-quarter, side) with base_albedo and base_normal", render_views(
+            trimesh.load(out / "head.obj", process=False), albedo, normals=base,
+            yaws=(0, 35, 90), size=tile * 2)),
         Card("base_albedo with landmarks and face_region; base_normal; base_normal lit", [
             _outlined(marks, region), encoded_rgb(base), diffuse(base)]),
         Card("face: every layer compounded over the base (lit); layer albedo over base albedo", [
