@@ -6,12 +6,14 @@ import argparse
 from pathlib import Path
 
 import numpy as np
+import trimesh
 
 from facerig.cli.paper import add_output_options, run_compare, write_test_maps
 from facerig.contactsheet import Card, contact_sheet
 from facerig.files import ensure_folder
-from facerig.imageio import write_image
+from facerig.imageio import read_image, write_image
 from facerig.mapfiles import write_normals
+from facerig.render import render_views
 from facerig.rig import Rig, load_rig
 from facerig.rigmaps import pose_normals
 from facerig.shading import diffuse
@@ -29,21 +31,35 @@ _FPS = 24.0
 _ROOT = Path(__file__).resolve().parents[2]
 BUNDLED_RIG = _ROOT / "configs" / "arkit52.yaml"
 BUNDLED_TAKE = _ROOT / "configs" / "performances" / "demo.csv"
+_HEAD = _ROOT / "maps" / "head.obj"
 
 # The face in the demo UV layout (rows and columns as fractions of the map).
 _FACE_ROWS = (0.12, 0.72)
 _FACE_COLS = (0.2, 0.8)
+# The face in a head render framed as render_views frames it.
+_HEAD_ROWS = (0.14, 0.74)
+_HEAD_COLS = (0.2, 0.8)
 
 
-def _face(image: np.ndarray) -> np.ndarray:
-    rows, cols = image.shape[:2]
-    return image[int(rows * _FACE_ROWS[0]) : int(rows * _FACE_ROWS[1]),
-                 int(cols * _FACE_COLS[0]) : int(cols * _FACE_COLS[1])]
+def _crop(image: np.ndarray, rows: tuple[float, float], cols: tuple[float, float]) -> np.ndarray:
+    height, width = image.shape[:2]
+    return image[int(height * rows[0]) : int(height * rows[1]),
+                 int(width * cols[0]) : int(width * cols[1])]
 
 
-def pose_sheet(poses: dict[str, np.ndarray], *, tile: int = 256) -> np.ndarray:
-    """The face of each pose's normal map under a raking light, one card per pose."""
-    cards = [Card(name, [diffuse(_face(normals))]) for name, normals in poses.items()]
+def pose_sheet(rig: Rig, poses: dict[str, np.ndarray], *, tile: int = 256) -> np.ndarray:
+    """Each pose on the bundled head (pyrender, three-quarter view), with the rig's base
+    albedo, beside its face map under a raking light; a rig without an albedo of the
+    normal maps' size gets the lit map alone."""
+    mesh = trimesh.load(_HEAD, process=False)
+    albedo = read_image(rig.base["albedo"].path)[..., :3] if "albedo" in rig.base else None
+    cards = []
+    for name, normals in poses.items():
+        tiles = [diffuse(_crop(normals, _FACE_ROWS, _FACE_COLS))]
+        if albedo is not None and albedo.shape[:2] == normals.shape[:2]:
+            view = render_views(mesh, albedo, normals=normals, yaws=(20.0,), size=tile * 3)[0]
+            tiles.insert(0, _crop(view, _HEAD_ROWS, _HEAD_COLS))
+        cards.append(Card(name, tiles))
     return contact_sheet(cards, columns=4, tile=tile)
 
 
@@ -55,7 +71,7 @@ def run_rig_demo(folder: Path, rig: Rig, table: WeightTable, title: str) -> list
     poses = {name: pose_normals(rig, name) for name in rig.poses}
     written += [write_normals(folder / "poses" / f"{name}.png", normals, convention=rig.convention)
                 for name, normals in poses.items()]
-    written.append(write_image(folder / "poses.png", pose_sheet(poses), bits=8, colorspace="sRGB"))
+    written.append(write_image(folder / "poses.png", pose_sheet(rig, poses), bits=8, colorspace="sRGB"))
     return written
 
 
