@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # facerig set-up and entry points.
-#   ./run.sh demo   set up .venv, then write the paper's test maps and the method comparison into out/
+#   ./run.sh demo   set up .venv, then run the main job on the bundled defaults into out/
 #   ./run.sh test   set up .venv, then run the test suite
 #   ./run.sh setup  set up .venv only
 set -euo pipefail
@@ -16,14 +16,8 @@ missing_system_packages() {
     done
 }
 
-need_venv_package() {
-    python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || echo "python3-venv"
-}
-
-install_system_packages() {
-    local missing
-    missing="$(missing_system_packages)$(need_venv_package)"
-    [ -z "${missing// /}" ] && return 0
+apt_install() {
+    local missing="$*"
     if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
         echo "facerig: installing system packages: $missing" >&2
         DEBIAN_FRONTEND=noninteractive apt-get update -qq
@@ -36,9 +30,23 @@ install_system_packages() {
     fi
 }
 
+install_system_packages() {
+    local missing
+    missing="$(missing_system_packages)"
+    [ -z "${missing// /}" ] || apt_install "$missing"
+}
+
+make_venv() {
+    # Debian's python3 creates a venv only with python3-venv (ensurepip's wheels) installed
+    python3 -m venv .venv >/dev/null 2>&1 && return 0
+    rm -rf .venv
+    apt_install python3-venv
+    python3 -m venv .venv
+}
+
 setup_venv() {
     command -v python3 >/dev/null 2>&1 || { echo "facerig ERROR: setup: python3 not found; run: sudo apt-get install -y python3 python3-venv" >&2; exit 1; }
-    [ -x .venv/bin/python ] || python3 -m venv .venv
+    [ -x .venv/bin/python ] || make_venv
     local stamp
     stamp="$(sha256sum pyproject.toml | cut -d' ' -f1)"
     if [ "$(cat .venv/.facerig-stamp 2>/dev/null)" != "$stamp" ] || ! .venv/bin/python -c 'import facerig' >/dev/null 2>&1; then
