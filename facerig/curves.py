@@ -46,7 +46,6 @@ cycle, ``oscillate`` repeats back and forth.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -480,6 +479,9 @@ def _solve_monotone_cubic(coef: np.ndarray, s: np.ndarray) -> np.ndarray:
     return u
 
 
-def slope_angle(slope: float) -> float:
-    """The tangent angle in degrees (seconds-value plane) of a slope in value per second."""
-    return math.degrees(math.atan(slope))
+def slope_angle(slope: float | np.ndarray) -> float | np.ndarray:
+    """The tangent angle in degrees (seconds-value plane) of a slope in value per second.
+
+    Element-wise for arrays.
+    """
+    return np.degrees(np.arctan(slope))

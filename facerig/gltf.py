@@ -26,7 +26,7 @@ from urllib.parse import unquote
 
 import numpy as np
 
-from facerig.curves import Curve, CurveError, slope_angle
+from facerig.curves import Curve, slope_angle
 from facerig.errors import InputError
 
 __all__ = ["parse_gltf", "COMPONENT_TYPES", "INTERPOLATIONS"]
@@ -189,19 +189,17 @@ def _curves_of(times: np.ndarray, output: np.ndarray, mode: str, names: list[str
     values = output.reshape(count, per_key, targets)
     curves = {}
     for j, name in enumerate(names):
-        options: dict[str, Any] = {"in_types": "linear", "out_types": "linear"}
+        options: dict[str, Any]
         if mode == "STEP":
             options = {"in_types": "step", "out_types": "step"}
         elif mode == "CUBICSPLINE":
-            to_angle = np.vectorize(slope_angle, otypes=[float])
             options = {"in_types": "fixed", "out_types": "fixed",
-                       "in_angles": to_angle(values[:, 0, j]),
-                       "out_angles": to_angle(values[:, 2, j])}
-        try:
-            curves[name] = Curve(times, values[:, per_key // 2, j], name=f"{label}: {name}",
-                                 **options)
-        except CurveError as exc:
-            raise InputError(str(exc)) from None
+                       "in_angles": slope_angle(values[:, 0, j]),
+                       "out_angles": slope_angle(values[:, 2, j])}
+        else:
+            options = {"in_types": "linear", "out_types": "linear"}
+        curves[name] = Curve(times, values[:, per_key // 2, j], name=f"{label}: {name}",
+                             **options)
     return curves
 
 
