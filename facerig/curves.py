@@ -315,6 +315,8 @@ class Curve:
     def _resolve_tangents(self) -> tuple[np.ndarray, np.ndarray]:
         """Tangent vectors ``(x, y)`` per key, shape (n, 2): x in seconds, y in value units."""
         _, _, d_in, d_out = self._slopes()
+        kinds = (set(self.in_types) | set(self.out_types)) - {"fixed"}
+        rules = {kind: self.rule_slopes(kind) for kind in kinds}  # each gives in and out
         result = []
         for types, angles, weights, span, side in (
             (self.in_types, self.in_angles, self.in_weights, d_in, 0),
@@ -323,7 +325,7 @@ class Curve:
             slope = np.zeros(types.size)
             for kind in set(types) - {"fixed"}:
                 mask = types == kind
-                slope[mask] = self.rule_slopes(kind)[side][mask]
+                slope[mask] = rules[kind][side][mask]
             x = span.copy()
             fixed = types == "fixed"
             radians = np.radians(angles[fixed])
