@@ -22,7 +22,7 @@ from facerig import demoface
 from facerig.blend import blend_stack
 from facerig.contactsheet import Card, contact_sheet
 from facerig.errors import InputError
-from facerig.files import write_text
+from facerig.files import ensure_folder, write_text
 from facerig.imageio import read_image, write_image
 from facerig.mapfiles import read_mask, read_normals, write_normals
 from facerig.render import render_views
@@ -71,7 +71,7 @@ def write_assets(out: Path, size: int, *, mesh_columns: int = 192, mesh_rows: in
     if size < 16:
         raise InputError(f"--size {size}: expected at least 16 texels")
     for folder in (out, out / "layers", out / "masks", out / "metahuman"):
-        folder.mkdir(parents=True, exist_ok=True)
+        ensure_folder(folder)
     u, v = uv_grid(size)
     write_image(out / "face_region.png", demoface.face_region(u, v), bits=8)
     write_normals(out / "base_normal.png",

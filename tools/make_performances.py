@@ -21,7 +21,7 @@ import numpy as np
 
 from facerig.anim import write_anim
 from facerig.curves import Curve
-from facerig.files import write_text
+from facerig.files import ensure_folder, write_text
 from facerig.keyframes import format_keyframes
 from facerig.livelink import format_livelink
 from facerig.names import livelink_name
@@ -121,7 +121,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("configs/performances"))
     args = parser.parse_args()
-    args.out.mkdir(parents=True, exist_ok=True)
+    ensure_folder(args.out)
     arkit = beat_curves(ARKIT_POSES, SPLINE_CHANNELS)
     write_anim(args.out / "demo.anim", arkit, fps=FPS_ANIM, node="blendShape1")
     t, columns = capture(arkit)
