@@ -23,7 +23,7 @@ import numpy as np
 from facerig.curves import Curve
 from facerig.errors import InputError
 from facerig.names import ARKIT_BLENDSHAPES, did_you_mean, livelink_name
-from facerig.timing import format_timecode, split_timecode
+from facerig.timing import format_timecode, split_timecode, timecode_seconds
 
 __all__ = ["BLENDSHAPE_COLUMNS", "HEAD_COLUMNS", "COLUMNS", "parse_livelink", "format_livelink"]
 
@@ -95,8 +95,7 @@ def _seconds(rows: list[tuple[int, list[str]]], column: int, fps: float | None,
         line = rows[late[0]][0]
         raise InputError(f"{source}: line {line}: timecode frame {stamps[late[0], 3]:.0f} "
                          f"does not exist at {rate:g} fps")
-    hours, minutes, secs, frames, fraction = stamps.T
-    seconds = hours * 3600.0 + minutes * 60.0 + secs + (frames + fraction) / rate
+    seconds = timecode_seconds(*stamps.T, rate)
     late = np.flatnonzero(np.diff(seconds) <= 0)
     if late.size:
         (line, fields), (_, before) = rows[late[0] + 1], rows[late[0]]

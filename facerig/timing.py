@@ -24,6 +24,7 @@ __all__ = [
     "parse_frame_range",
     "split_timecode",
     "parse_timecode",
+    "timecode_seconds",
     "format_timecode",
 ]
 
@@ -133,6 +134,16 @@ def parse_timecode(text: str, fps: float) -> float:
     hours, minutes, seconds, frame, fraction = split_timecode(text)
     if frame >= fps:
         raise InputError(f"timecode {text!r}: frame {frame} does not exist at {fps:g} fps")
+    return timecode_seconds(hours, minutes, seconds, frame, fraction, fps)
+
+
+def timecode_seconds(hours: float | np.ndarray, minutes: float | np.ndarray,
+                     seconds: float | np.ndarray, frame: float | np.ndarray,
+                     fraction: float | np.ndarray, fps: float) -> float | np.ndarray:
+    """Seconds of the parts :func:`split_timecode` gives, at ``fps`` (numbers or arrays).
+
+    No drop-frame skipping; the parts are not checked (see :func:`parse_timecode`).
+    """
     return hours * 3600.0 + minutes * 60.0 + seconds + (frame + fraction) / fps
 
 

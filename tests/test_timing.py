@@ -15,6 +15,8 @@ from facerig.timing import (
     parse_frame_range,
     parse_timecode,
     rate_name,
+    split_timecode,
+    timecode_seconds,
 )
 
 
@@ -77,6 +79,13 @@ def test_frame_range_errors(text, message):
 ])
 def test_parse_timecode(text, fps, seconds):
     assert parse_timecode(text, fps) == pytest.approx(seconds, abs=1e-12)
+
+
+def test_timecode_seconds_of_arrays():
+    texts = ["00:00:00:00.000", "00:00:01:30.000", "01:02:03:12.500"]
+    parts = np.array([split_timecode(t) for t in texts], dtype=np.float64)
+    np.testing.assert_array_equal(timecode_seconds(*parts.T, 60.0),
+                                  [parse_timecode(t, 60.0) for t in texts])
 
 
 @pytest.mark.parametrize("text, fps, message", [
