@@ -48,7 +48,7 @@ FRAME_RATES: dict[str, float] = {
 }
 
 _FPS_SUFFIX = re.compile(r"\s*fps$", re.IGNORECASE)
-_NTSC = ("23.976", "29.97", "47.952", "59.94")
+_NTSC = tuple(name for name in FRAME_RATES if name[0].isdigit())  # the rates named by decimals
 
 
 def parse_fps(text: str | float) -> float:
