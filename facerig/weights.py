@@ -105,8 +105,7 @@ def rig_weights(
 
 def write_weights_csv(path: str | os.PathLike, table: WeightTable) -> Path:
     """Write ``frame,seconds,<layer>...``, one row per frame, atomically."""
-    columns = [table.seconds, *table.weights.values()]
-    values = np.column_stack(columns) if columns else np.empty((len(table.frames), 0))
+    values = np.column_stack([table.seconds, *table.weights.values()])
     out = io.StringIO()
     out.write(",".join(["frame", "seconds", *table.weights]) + "\n")
     for frame, row in zip(table.frames, values):
