@@ -84,6 +84,9 @@ def _load(text: str, source: str, is_json: bool) -> Any:
     loader = yaml.SafeLoader(text)
     try:
         node = loader.get_single_node()
+        if node is None:
+            raise InputError(f"{source}: is empty; expected keyframes with a 'channels' mapping")
+        return _from_node(loader, node)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
@@ -91,9 +94,6 @@ def _load(text: str, source: str, is_json: bool) -> Any:
         raise InputError(f"{source}: {where}not valid YAML ({problem})") from None
     finally:
         loader.dispose()
-    if node is None:
-        raise InputError(f"{source}: is empty; expected keyframes with a 'channels' mapping")
-    return _from_node(yaml.SafeLoader(""), node)
 
 
 class _Reader:

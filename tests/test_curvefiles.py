@@ -106,6 +106,8 @@ def test_bad_json_and_empty_files():
         parse_keyframes("", source="k.yaml")
     with pytest.raises(InputError, match="channels: expected a mapping"):
         parse_keyframes("fps: 24\n", source="k.yaml")
+    with pytest.raises(InputError, match="k.yaml: line 1, column 11: not valid YAML"):
+        parse_keyframes("channels: !!python/object:os.system x\n", source="k.yaml")
 
 
 def test_dispatcher_errors(tmp_path):
