@@ -45,8 +45,6 @@ from facerig.errors import InputError
 from facerig.mapfiles import CHANNEL_NAMES, parse_mask_spec
 from facerig.names import (
     ARKIT_BLENDSHAPES,
-    canonical_action_unit,
-    canonical_arkit,
     canonical_input,
     did_you_mean,
 )
@@ -474,7 +472,7 @@ class _Parser:
             name = self.string(name_node, "a custom input")
             if name is None:
                 continue
-            known = canonical_arkit(name) or canonical_action_unit(name)
+            known = canonical_input(name)
             if known is not None:
                 self.error(name_node, f"custom input {name!r} is the standard input {known!r}; "
                                       f"remove it from custom_inputs")
