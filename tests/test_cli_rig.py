@@ -12,8 +12,8 @@ import pytest
 
 from facerig.cli import main
 from facerig.imageio import read_image, write_image
+from facerig.livelink import format_livelink
 from facerig.mapfiles import read_normals, write_normals
-from facerig.names import ARKIT_BLENDSHAPES, livelink_name
 from facerig.rig import load_rig
 from facerig.rigmaps import pose_normals
 
@@ -84,14 +84,7 @@ def test_validate_missing_rig(tmp_path: Path, capsys) -> None:
 
 def livelink_take(path: Path, columns: dict[str, np.ndarray], rows: int) -> None:
     """A Live Link Face CSV at 60 fps: the 52 blendshapes (0 unless given)."""
-    names = [livelink_name(n) for n in ARKIT_BLENDSHAPES]
-    with path.open("w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(["Timecode", "BlendShapeCount", *names])
-        for i in range(rows):
-            stamp = f"00:00:{i // 60:02d}:{i % 60:02d}.000"
-            writer.writerow([stamp, 52, *(f"{columns[n][i]:.9f}" if n in columns else "0"
-                                          for n in names)])
+    path.write_text(format_livelink(np.arange(rows) / 60.0, columns, fps=60.0))
 
 
 def read_table(path: Path) -> tuple[list[str], np.ndarray]:
