@@ -29,7 +29,7 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from facerig.curves import INFINITY_TYPES, Curve, CurveError
+from facerig.curves import INFINITY_TYPES, Curve, CurveError, Key
 from facerig.errors import InputError
 from facerig.files import write_text
 from facerig.timing import FRAME_RATES, parse_fps, rate_name
@@ -220,21 +220,18 @@ def _read_block(parser: _Parser, block: _Statement, header: _Header, name: str) 
             angle_unit = _angle_unit(parser, value, line)
     if keys_block is None:
         raise parser.error(block.line, f"animData for {name} has no keys block")
-    columns, lines = _read_keys(parser, keys_block, header.version, fps,
-                                ANGULAR_UNITS[angle_unit])
+    keys, lines = _read_keys(parser, keys_block, header.version, fps, ANGULAR_UNITS[angle_unit])
     try:
-        return Curve(**columns, **options, name=name)
+        return Curve.from_keys(keys, **options, name=name)
     except CurveError as exc:
         line = lines[exc.index] if exc.index is not None else keys_block.line
         raise parser.error(line, str(exc)) from None
 
 
 def _read_keys(parser: _Parser, block: _Statement, version: float, fps: float,
-               degrees: float) -> tuple[dict[str, list], list[int]]:
+               degrees: float) -> tuple[list[Key], list[int]]:
     base = 7 if version >= 1.1 else 6
-    names = ("times", "values", "in_types", "out_types", "in_angles", "in_weights",
-             "out_angles", "out_weights", "tan_locked", "weight_locked", "breakdown")
-    columns: dict[str, list] = {n: [] for n in names}
+    keys: list[Key] = []
     lines = []
     for statement in block.body or []:
         words, line = statement.words, statement.line
@@ -253,19 +250,18 @@ def _read_keys(parser: _Parser, block: _Statement, version: float, fps: float,
         numbers = [_number(parser, x, line, "tangent angle/weight") for x in extra]
         in_angle, in_weight = numbers[:2] if in_fixed else (0.0, 1.0)
         out_angle, out_weight = numbers[-2:] if out_fixed else (0.0, 1.0)
-        columns["times"].append(_number(parser, words[0], line, "key time") / fps)
-        columns["values"].append(_number(parser, words[1], line, "key value"))
-        columns["in_types"].append(words[2])
-        columns["out_types"].append(words[3])
-        columns["in_angles"].append(in_angle * degrees)
-        columns["in_weights"].append(in_weight)
-        columns["out_angles"].append(out_angle * degrees)
-        columns["out_weights"].append(out_weight)
-        columns["tan_locked"].append(_flag(parser, words[4], line, "tanLocked"))
-        columns["weight_locked"].append(_flag(parser, words[5], line, "weightLocked"))
-        columns["breakdown"].append(base == 7 and _flag(parser, words[6], line, "breakdown"))
+        keys.append(Key(
+            time=_number(parser, words[0], line, "key time") / fps,
+            value=_number(parser, words[1], line, "key value"),
+            in_type=words[2], out_type=words[3],
+            in_angle=in_angle * degrees, in_weight=in_weight,
+            out_angle=out_angle * degrees, out_weight=out_weight,
+            tan_locked=_flag(parser, words[4], line, "tanLocked"),
+            weight_locked=_flag(parser, words[5], line, "weightLocked"),
+            breakdown=base == 7 and _flag(parser, words[6], line, "breakdown"),
+        ))
         lines.append(line)
-    return columns, lines
+    return keys, lines
 
 
 def _walk(parser: _Parser, statements: list[_Statement], header: _Header) -> Iterator[_Target]:

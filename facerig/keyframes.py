@@ -152,9 +152,7 @@ def _channel(reader: _Reader, name: str, spec: Any, line: int, defaults: dict[st
     if not isinstance(keys, _Seq) or not keys:
         raise reader.error(spec.lines.get("keys", spec.line), f"{path}.keys",
                            "expected a list of at least one key")
-    columns: dict[str, list[Any]] = {f: [] for f in ("times", "values", "in_types",
-                                                      "out_types", "in_angles", "in_weights",
-                                                      "out_angles", "out_weights")}
+    records: list[Key] = []
     for index, (key, key_line) in enumerate(zip(keys, keys.lines)):
         where = f"{path}.keys[{index}]"
         key = reader.mapping(key, key_line, where, _KEY)
@@ -171,15 +169,12 @@ def _channel(reader: _Reader, name: str, spec: Any, line: int, defaults: dict[st
                                    "keys in frames need 'fps' at the top of the file")
             number["time"] = number["frame"] / fps
         both = key.get("tangent", tangent)
-        columns["times"].append(number["time"])
-        columns["values"].append(number["value"])
-        columns["in_types"].append(key.get("in", both))
-        columns["out_types"].append(key.get("out", both))
-        for field, default in (("in_angle", 0.0), ("in_weight", 1.0), ("out_angle", 0.0),
-                               ("out_weight", 1.0)):
-            columns[f"{field}s"].append(number.get(field, default))
+        tangents = {f: number[f] for f in ("in_angle", "in_weight", "out_angle", "out_weight")
+                    if f in number}
+        records.append(Key(number["time"], number["value"], key.get("in", both),
+                           key.get("out", both), **tangents))
     try:
-        return Curve(**columns, **options, name=path)
+        return Curve.from_keys(records, **options, name=path)
     except CurveError as exc:
         at = keys.lines[exc.index] if exc.index is not None else keys.line
         raise reader.error(at, path, str(exc).removeprefix(f"{path}: ")) from None
