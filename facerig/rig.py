@@ -167,7 +167,8 @@ class Rig:
 
     @property
     def inputs(self) -> list[str]:
-        """The input channels the rig reads, in the order first referred to."""
+        """The input channels the rig reads, in the order first referred to by the drivers,
+        then by the layer weights in stack order."""
         graph = self.graph
         seen = dict.fromkeys(
             ref.name for expr in graph.values() for ref in references(expr)
@@ -177,7 +178,8 @@ class Rig:
 
     @property
     def files(self) -> list[Path]:
-        """Every file the rig names (maps and masks), once each, in the order named."""
+        """Every file the rig names (maps and masks), once each: the base's, then each layer's
+        in stack order."""
         assets = [*self.base.values()]
         for layer in self.layers:
             assets += [*layer.maps.values(), *([layer.mask.file] if layer.mask else [])]

@@ -112,6 +112,17 @@ def test_full_rig_by_hand() -> None:
     assert all(w == 0 for w in rig.pose_weights("neutral").values())
 
 
+def test_inputs_and_files_follow_the_stack_order() -> None:
+    rig = rig_of("""
+        base: {normal: base.png}
+        layers:
+          - {name: late, order: 1, maps: {normal: late.png}, weight: jawOpen}
+          - {name: early, maps: {normal: early.png}, weight: mouthClose}
+    """)
+    assert rig.inputs == ["mouthClose", "jawOpen"]
+    assert [path.name for path in rig.files] == ["base.png", "early.png", "late.png"]
+
+
 def test_weights_are_clipped_to_the_layer_range() -> None:
     rig = rig_of(MINIMAL)
     np.testing.assert_allclose(rig.evaluate({"browDownLeft": [3.0, -1.0]})["furrow"], [1.0, 0.0])
