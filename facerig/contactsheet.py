@@ -43,9 +43,11 @@ def resize(image: np.ndarray, size: int) -> np.ndarray:
     return np.clip(pixels, image.min(), image.max())
 
 
-def _draw_text(canvas: np.ndarray, x: int, y: int, text: str, size: int) -> None:
+def _draw_titles(canvas: np.ndarray, titles: Sequence[tuple[int, int, str]], size: int) -> None:
+    """Render each ``(x, y, text)`` onto ``canvas``: one copy into OpenImageIO and back."""
     buffer = oiio.ImageBuf(canvas)
-    oiio.ImageBufAlgo.render_text(buffer, x, y, text, size, "DroidSans", list(_TEXT))
+    for x, y, text in titles:
+        oiio.ImageBufAlgo.render_text(buffer, x, y, text, size, "DroidSans", list(_TEXT))
     canvas[...] = buffer.get_pixels(oiio.FLOAT).reshape(canvas.shape)
 
 
@@ -61,12 +63,14 @@ def contact_sheet(
     width = columns * card_w + (columns + 1) * gap * 2
     height = rows * card_h + (rows + 1) * gap * 2
     canvas = np.full((height, width, 3), _BACKGROUND, dtype=np.float32)
+    titles = []
     for index, card in enumerate(cards):
         row, col = divmod(index, columns)
         x0 = gap * 2 + col * (card_w + gap * 2)
         y0 = gap * 2 + row * (card_h + gap * 2)
-        _draw_text(canvas, x0, y0 + font, card.title, font)
+        titles.append((x0, y0 + font, card.title))
         for slot, image in enumerate(card.tiles):
             x = x0 + slot * (tile + gap)
             canvas[y0 + title : y0 + title + tile, x : x + tile] = resize(image, tile)
+    _draw_titles(canvas, titles, font)  # each title lies above its card's tiles
     return canvas
