@@ -80,7 +80,8 @@ def _table(rows: list[tuple[int, list[str]]], header: list[str],
 
 
 def _seconds(rows: list[tuple[int, list[str]]], column: int, fps: float | None,
-             source: str) -> tuple[np.ndarray, float]:
+             source: str) -> np.ndarray:
+    """Seconds from the first row; the timecode rate is ``fps``, else found from the frames."""
     parts = []
     for line, fields in rows:
         try:
@@ -102,7 +103,7 @@ def _seconds(rows: list[tuple[int, list[str]]], column: int, fps: float | None,
         raise InputError(f"{source}: line {line}: timecode {fields[column]} does not come "
                          f"after {before[column]} on the line before; samples must be in "
                          "increasing time order")
-    return seconds - seconds[0], rate
+    return seconds - seconds[0]
 
 
 def parse_livelink(data: bytes | str, *, source: str | os.PathLike = "<csv>",
@@ -126,7 +127,7 @@ def parse_livelink(data: bytes | str, *, source: str | os.PathLike = "<csv>",
         if len(fields) != len(header):
             raise InputError(f"{source}: line {line}: {len(fields)} fields for "
                              f"{len(header)} columns")
-    seconds, _ = _seconds(rows, header.index("Timecode"), fps, source)
+    seconds = _seconds(rows, header.index("Timecode"), fps, source)
     table = _table(rows, header, source)
     names = [n for n in header if n != "Timecode"]
     if "BlendShapeCount" in names:
