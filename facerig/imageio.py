@@ -106,7 +106,7 @@ def read_image(path: str | os.PathLike) -> np.ndarray:
         error = image.geterror()
     finally:
         image.close()
-    if pixels is None or (error and pixels is None):
+    if pixels is None:
         raise InputError(f"{path}: exists but its pixels cannot be read ({error})")
     pixels = np.asarray(pixels, dtype=np.float32)
     if pixels.ndim == 2:
