@@ -176,14 +176,22 @@ class Rig:
         )
         return list(seen)
 
+    def assets(self) -> list[tuple[str, str, Asset]]:
+        """Every file the rig names as ``(what, kind, asset)``: the base's maps, then each
+        layer's maps and mask in stack order; ``kind`` is a map kind or ``"mask"``."""
+        named = [(f"base {kind}", kind, asset) for kind, asset in self.base.items()]
+        for layer in self.layers:
+            named += [(f"layer {layer.name!r} {kind}", kind, asset)
+                      for kind, asset in layer.maps.items()]
+            if layer.mask is not None:
+                named.append((f"layer {layer.name!r} mask", "mask", layer.mask.file))
+        return named
+
     @property
     def files(self) -> list[Path]:
         """Every file the rig names (maps and masks), once each: the base's, then each layer's
         in stack order."""
-        assets = [*self.base.values()]
-        for layer in self.layers:
-            assets += [*layer.maps.values(), *([layer.mask.file] if layer.mask else [])]
-        return list(dict.fromkeys(asset.path for asset in assets))
+        return list(dict.fromkeys(asset.path for _, _, asset in self.assets()))
 
     def input_range(self, name: str) -> Interval:
         """The declared range of a custom input; 0..1 for ARKit and FACS inputs."""

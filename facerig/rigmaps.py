@@ -48,18 +48,10 @@ def check_files(rig: Rig) -> list[Problem]:
                 read[key] = str(exc)
         return read[key]
 
-    named: list[tuple[str, Asset, bool]] = [
-        (f"base {kind}", asset, kind == "normal") for kind, asset in rig.base.items()
-    ]
-    for layer in rig.layers:
-        named += [(f"layer {layer.name!r} {kind}", asset, kind == "normal")
-                  for kind, asset in layer.maps.items()]
-        if layer.mask is not None:
-            named.append((f"layer {layer.name!r} mask", layer.mask.file, False))
     reference = rig.base.get("normal")
     expected = shape_of(reference, True) if reference else None
-    for what, asset, normal in named:
-        shape = shape_of(asset, normal)
+    for what, kind, asset in rig.assets():
+        shape = shape_of(asset, kind == "normal")
         if isinstance(shape, str):
             report(asset.mark, shape)
         elif isinstance(expected, tuple) and shape[:2] != expected[:2]:
