@@ -354,14 +354,19 @@ def tilted(size: int, x: float) -> np.ndarray:
     return n
 
 
+def write_stack(folder: Path, size: int, base_tilt: float, masks: np.ndarray) -> None:
+    """The maps STACK names: a base, the layers raise and furrow, a 3-channel mask."""
+    write_normals(folder / "base.png", tilted(size, base_tilt))
+    write_normals(folder / "raise.png", tilted(size, -0.5))
+    write_normals(folder / "furrow.png", tilted(size, 0.6))
+    write_image(folder / "masks.png", masks, bits=8)
+
+
 @pytest.fixture
 def maps(tmp_path: Path) -> Path:
     """Small maps: a base, two layers, a 3-channel mask, one of another size."""
     rng = np.random.default_rng(3)
-    write_normals(tmp_path / "base.png", tilted(8, 0.2))
-    write_normals(tmp_path / "raise.png", tilted(8, -0.5))
-    write_normals(tmp_path / "furrow.png", tilted(8, 0.6))
-    write_image(tmp_path / "masks.png", rng.random((8, 8, 3)), bits=8)
+    write_stack(tmp_path, 8, 0.2, rng.random((8, 8, 3)))
     write_image(tmp_path / "small.png", rng.random((4, 4)), bits=8)
     return tmp_path
 
@@ -441,10 +446,7 @@ def test_all_zero_pose_leaves_the_base(method: str) -> None:
 
     with tempfile.TemporaryDirectory() as folder:
         folder = Path(folder)
-        write_normals(folder / "base.png", tilted(4, 0.3))
-        write_normals(folder / "raise.png", tilted(4, -0.5))
-        write_normals(folder / "furrow.png", tilted(4, 0.6))
-        write_image(folder / "masks.png", np.ones((4, 4, 3)), bits=8)
+        write_stack(folder, 4, 0.3, np.ones((4, 4, 3)))
         (folder / "rig.yaml").write_text(STACK.format(method=method))
         rig = load_rig(folder / "rig.yaml")
         np.testing.assert_array_equal(pose_normals(rig, "neutral"), read_normals(folder / "base.png"))
