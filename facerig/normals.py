@@ -121,8 +121,8 @@ def decode(
     """Turn stored pixel values (HxWx2 or HxWx3+, any float range) into unit OpenGL normals.
 
     Texels that are NaN or point into the surface (z <= 0) are refused with their count and
-    first location, unless ``repair`` is set: NaN texels then become U and z is raised to a
-    small positive floor before renormalising.
+    first location, unless ``repair`` is set: NaN texels then become U and, once renormalised,
+    texels with z below :data:`Z_FLOOR` are laid on the horizon (:func:`to_hemisphere`).
     """
     _check_choice("encoding", encoding, ENCODINGS)
     pixels = np.asarray(pixels, dtype=np.float32)
