@@ -130,7 +130,7 @@ def decode(
         raise InputError(
             f"{source}: expected 2 or 3 channels (X, Y[, Z]), got shape {pixels.shape}"
         )
-    v = pixels[..., :3] if pixels.shape[2] >= 3 else pixels[..., :2]
+    v = pixels[..., :3]  # X, Y or X, Y, Z
     if encoding == "encoded":
         v = v * 2.0 - 1.0
     if v.shape[2] == 2:
@@ -144,7 +144,7 @@ def decode(
         nan = ~np.all(np.isfinite(v), axis=-1)
         v[nan] = FLAT
     v = normalize(v)
-    return to_hemisphere(v) if repair else v
+    return to_hemisphere(v, copy=False) if repair else v
 
 
 def encode(
