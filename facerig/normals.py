@@ -153,9 +153,7 @@ def encode(
     """Turn unit OpenGL normals into the values a file holds (float32, 0..1 when encoded)."""
     _check_choice("encoding", encoding, ENCODINGS)
     v = to_convention(np.asarray(n, dtype=np.float32), convention)
-    if encoding == "encoded":
-        return (v * 0.5 + 0.5).astype(np.float32)
-    return v.astype(np.float32, copy=False)
+    return v * 0.5 + 0.5 if encoding == "encoded" else v
 
 
 def slopes(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
