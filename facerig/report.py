@@ -13,7 +13,7 @@ from facerig.contactsheet import Card, contact_sheet
 from facerig.files import ensure_folder, write_text
 from facerig.imageio import write_image
 from facerig.shading import diffuse, encoded_rgb, heatmap
-from facerig.testmaps import TestGeometry, TestMaps
+from facerig.testmaps import TestMaps
 
 __all__ = ["HEAT_LIMIT", "markdown_table", "report_record", "report_picture", "write_report"]
 
@@ -43,11 +43,11 @@ def markdown_table(results: Sequence[Result]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def report_record(results: Sequence[Result], size: int, geometry: TestGeometry) -> dict:
-    """Everything the table says, as plain data."""
+def report_record(maps: TestMaps, results: Sequence[Result]) -> dict:
+    """Everything the table says, as plain data, with the size and geometry of ``maps``."""
     return {
-        "size": size,
-        "geometry": geometry.as_dict(),
+        "size": maps.size,
+        "geometry": maps.geometry.as_dict(),
         "units": "degrees",
         "results": [
             {"name": r.name, "kind": r.kind, "cross": r.cross.as_dict(),
@@ -72,19 +72,17 @@ def report_picture(maps: TestMaps, results: Sequence[Result], *, tile: int = 160
     return contact_sheet(cards, columns=2, tile=tile)
 
 
-def write_report(
-    folder: Path, maps: TestMaps, results: Sequence[Result], size: int, geometry: TestGeometry
-) -> list[Path]:
+def write_report(folder: Path, maps: TestMaps, results: Sequence[Result]) -> list[Path]:
     """Write ``comparison.md``, ``comparison.json`` and ``comparison.png`` into ``folder``."""
     ensure_folder(folder)
     heading = (
         f"# Combining normal maps: angular error against geometric truth\n\n"
-        f"Test maps {size}x{size}; the cross region is the cross's footprint "
+        f"Test maps {maps.size}x{maps.size}; the cross region is the cross's footprint "
         f"({maps.cross_region.mean() * 100:.1f}% of the map). Heat maps: black 0°, "
         f"white {HEAT_LIMIT:.0f}° or more.\n\n"
     )
     paths = [folder / "comparison.md", folder / "comparison.json", folder / "comparison.png"]
     write_text(paths[0], heading + markdown_table(results))
-    write_text(paths[1], json.dumps(report_record(results, size, geometry), indent=2) + "\n")
+    write_text(paths[1], json.dumps(report_record(maps, results), indent=2) + "\n")
     write_image(paths[2], report_picture(maps, results), bits=8, colorspace="sRGB")
     return paths

@@ -42,7 +42,8 @@ class TestGeometry:
 
 @dataclass(frozen=True)
 class TestMaps:
-    """Decoded unit normals (float32 HxWx3) of the test, and the cross's footprint."""
+    """Decoded unit normals (float32 HxWx3) of the test, the cross's footprint, and the
+    geometry they were computed from."""
 
     __test__ = False
 
@@ -51,6 +52,12 @@ class TestMaps:
     truth: np.ndarray
     undesired: np.ndarray
     cross_region: np.ndarray  # bool HxW: texels the cross covers
+    geometry: TestGeometry
+
+    @property
+    def size(self) -> int:
+        """The maps' width and height in texels."""
+        return self.cross_region.shape[0]
 
 
 def uv_grid(size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -127,4 +134,4 @@ def make_test_maps(size: int = 512, geometry: TestGeometry | None = None) -> Tes
     base, cross, truth, undesired = (
         n.astype(np.float32) for n in (base, cross, truth, undesired)
     )
-    return TestMaps(base, cross, truth, undesired, region)
+    return TestMaps(base, cross, truth, undesired, region, g)

@@ -9,7 +9,7 @@ from facerig.compare import compare_methods
 from facerig.files import ensure_folder
 from facerig.mapfiles import write_normals
 from facerig.report import write_report
-from facerig.testmaps import TestGeometry, make_test_maps
+from facerig.testmaps import make_test_maps
 
 __all__ = ["register", "add_output_options", "write_test_maps", "run_compare"]
 
@@ -26,10 +26,9 @@ def write_test_maps(folder: Path, size: int, ext: str = "png") -> list[Path]:
 
 def run_compare(folder: Path, size: int, quiet: bool = False) -> list[Path]:
     """Blend the test maps with every method and write the comparison report."""
-    geometry = TestGeometry()
-    maps = make_test_maps(size, geometry)
+    maps = make_test_maps(size)
     results = compare_methods(maps)
-    paths = write_report(folder, maps, results, size, geometry)
+    paths = write_report(folder, maps, results)
     if not quiet:
         width = max(len(r.name) for r in results)
         for r in sorted(results, key=lambda r: (r.kind != "method", r.cross.mean)):
