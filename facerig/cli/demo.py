@@ -17,6 +17,7 @@ from facerig.render import render_views
 from facerig.rig import Rig, load_rig
 from facerig.rigmaps import pose_normals
 from facerig.shading import diffuse
+from facerig.testmaps import make_test_maps
 from facerig.weights import (
     WeightTable,
     load_curves,
@@ -80,9 +81,10 @@ def _demo(args: argparse.Namespace) -> None:
     rig = load_rig(args.rig)
     take = Path(args.curves)
     table = rig_weights(rig, load_curves(take, _FPS), _FPS, source=str(take))
+    maps = make_test_maps(args.size)
     out = Path(args.output)
-    written = write_test_maps(out / "testmaps", args.size)
-    written += run_compare(out / "compare", args.size, args.quiet)
+    written = write_test_maps(out / "testmaps", maps)
+    written += run_compare(out / "compare", maps, args.quiet)
     written += run_rig_demo(out / "rig", rig, table, f"{take.name} through {rig.name}")
     if not args.quiet:
         print("\n".join(str(p) for p in written))

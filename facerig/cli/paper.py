@@ -9,24 +9,22 @@ from facerig.compare import compare_methods
 from facerig.files import ensure_folder
 from facerig.mapfiles import write_normals
 from facerig.report import write_report
-from facerig.testmaps import make_test_maps
+from facerig.testmaps import TestMaps, make_test_maps
 
 __all__ = ["register", "add_output_options", "write_test_maps", "run_compare"]
 
 TEST_MAP_FILES = ("base", "cross", "truth", "undesired")
 
 
-def write_test_maps(folder: Path, size: int, ext: str = "png") -> list[Path]:
+def write_test_maps(folder: Path, maps: TestMaps, ext: str = "png") -> list[Path]:
     """Write the four test maps (16-bit PNG, or half EXR / 16-bit TIFF by ``ext``)."""
-    maps = make_test_maps(size)
     ensure_folder(folder)
     return [write_normals(folder / f"{name}.{ext}", getattr(maps, name))
             for name in TEST_MAP_FILES]
 
 
-def run_compare(folder: Path, size: int, quiet: bool = False) -> list[Path]:
+def run_compare(folder: Path, maps: TestMaps, quiet: bool = False) -> list[Path]:
     """Blend the test maps with every method and write the comparison report."""
-    maps = make_test_maps(size)
     results = compare_methods(maps)
     paths = write_report(folder, maps, results)
     if not quiet:
@@ -37,13 +35,13 @@ def run_compare(folder: Path, size: int, quiet: bool = False) -> list[Path]:
 
 
 def _testmaps(args: argparse.Namespace) -> None:
-    for path in write_test_maps(Path(args.output), args.size, args.ext):
+    for path in write_test_maps(Path(args.output), make_test_maps(args.size), args.ext):
         if not args.quiet:
             print(path)
 
 
 def _compare(args: argparse.Namespace) -> None:
-    for path in run_compare(Path(args.output), args.size, args.quiet):
+    for path in run_compare(Path(args.output), make_test_maps(args.size), args.quiet):
         if not args.quiet:
             print(path)
 
