@@ -57,13 +57,23 @@ class _Seq(list):
     lines: list[int]
 
 
+def _scalar(loader: yaml.SafeLoader, node: yaml.Node) -> Any:
+    """A scalar's value; a value its tag cannot hold (``!!int abc``) is a YAML error at it."""
+    try:
+        return loader.construct_object(node)
+    except (ValueError, TypeError) as exc:
+        raise yaml.constructor.ConstructorError(
+            None, None, f"{node.value!r} is not a valid {node.tag.rsplit(':', 1)[-1]} ({exc})",
+            node.start_mark) from None
+
+
 def _from_node(loader: yaml.SafeLoader, node: yaml.Node) -> Any:
     line = node.start_mark.line + 1
     if isinstance(node, yaml.MappingNode):
         result = _Map()
         result.line, result.lines = line, {}
         for key_node, value_node in node.value:
-            key = loader.construct_object(key_node)
+            key = _scalar(loader, key_node)
             result[str(key)] = _from_node(loader, value_node)
             result.lines[str(key)] = key_node.start_mark.line + 1
         return result
@@ -71,7 +81,7 @@ def _from_node(loader: yaml.SafeLoader, node: yaml.Node) -> Any:
         items = _Seq(_from_node(loader, item) for item in node.value)
         items.line, items.lines = line, [item.start_mark.line + 1 for item in node.value]
         return items
-    return loader.construct_object(node)
+    return _scalar(loader, node)
 
 
 def _load(text: str, source: str, is_json: bool) -> Any:

@@ -108,6 +108,10 @@ def test_bad_json_and_empty_files():
         parse_keyframes("fps: 24\n", source="k.yaml")
     with pytest.raises(InputError, match="k.yaml: line 1, column 11: not valid YAML"):
         parse_keyframes("channels: !!python/object:os.system x\n", source="k.yaml")
+    # a value its own tag cannot hold is placed like any other YAML error
+    with pytest.raises(InputError, match=r"k.yaml: line 2, column 15: not valid YAML \('abc' is "
+                                         r"not a valid int"):
+        parse_keyframes("channels:\n  AU1: {keys: !!int abc}\n", source="k.yaml")
 
 
 def test_dispatcher_errors(tmp_path):
