@@ -15,7 +15,9 @@ from facerig.imageio import write_image
 from facerig.shading import diffuse, encoded_rgb, heatmap
 from facerig.testmaps import TestMaps
 
-__all__ = ["HEAT_LIMIT", "markdown_table", "report_record", "report_picture", "write_report"]
+__all__ = [
+    "HEAT_LIMIT", "ordered", "markdown_table", "report_record", "report_picture", "write_report",
+]
 
 #: Angular error (degrees) shown as white in the heat maps.
 HEAT_LIMIT = 10.0
@@ -23,7 +25,8 @@ HEAT_LIMIT = 10.0
 _KIND_ORDER = {"method": 0, "failure": 1, "reference": 2}
 
 
-def _ordered(results: Sequence[Result]) -> list[Result]:
+def ordered(results: Sequence[Result]) -> list[Result]:
+    """Methods best first (by mean error on the cross), then the failures, then the reference."""
     return sorted(results, key=lambda r: (_KIND_ORDER[r.kind], r.cross.mean))
 
 
@@ -34,7 +37,7 @@ def markdown_table(results: Sequence[Result]) -> str:
         "| whole max ° |",
         "|---|---|---:|---:|---:|---:|---:|---:|",
     ]
-    for r in _ordered(results):
+    for r in ordered(results):
         c, w = r.cross, r.whole
         lines.append(
             f"| {r.name} | {r.kind} | {c.mean:.2f} | {c.p99:.2f} | {c.max:.2f} "
@@ -52,7 +55,7 @@ def report_record(maps: TestMaps, results: Sequence[Result]) -> dict:
         "results": [
             {"name": r.name, "kind": r.kind, "cross": r.cross.as_dict(),
              "whole": r.whole.as_dict()}
-            for r in _ordered(results)
+            for r in ordered(results)
         ],
     }
 
@@ -64,7 +67,7 @@ def report_picture(maps: TestMaps, results: Sequence[Result], *, tile: int = 160
         Card("addition: embossed cross", [encoded_rgb(maps.cross), diffuse(maps.cross)]),
         Card("ground truth (from geometry)", [encoded_rgb(maps.truth), diffuse(maps.truth)]),
     ]
-    for r in _ordered(results):
+    for r in ordered(results):
         cards.append(Card(
             f"{r.name}: {r.cross.mean:.2f}° on the cross",
             [encoded_rgb(r.normals), heatmap(r.error, HEAT_LIMIT), diffuse(r.normals)],

@@ -8,7 +8,7 @@ from pathlib import Path
 from facerig.compare import compare_methods
 from facerig.files import ensure_folder
 from facerig.mapfiles import write_normals
-from facerig.report import write_report
+from facerig.report import ordered, write_report
 from facerig.testmaps import TestMaps, make_test_maps
 
 __all__ = ["register", "add_output_options", "write_test_maps", "run_compare"]
@@ -29,7 +29,7 @@ def run_compare(folder: Path, maps: TestMaps, quiet: bool = False) -> list[Path]
     paths = write_report(folder, maps, results)
     if not quiet:
         width = max(len(r.name) for r in results)
-        for r in sorted(results, key=lambda r: (r.kind != "method", r.cross.mean)):
+        for r in ordered(results):
             print(f"{r.name:<{width}}  cross mean {r.cross.mean:6.2f}°  whole mean {r.whole.mean:6.2f}°")
     return paths
 
