@@ -150,3 +150,12 @@ def test_compare_into_a_file_fails_cleanly(tmp_path):
     assert proc.returncode == 2
     assert proc.stderr.startswith(f"facerig ERROR: compare: {blocker / 'sub'}: cannot create")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["taken"]
+
+
+def test_compare_verb_prints_the_results_in_the_table_order(tmp_path, capsys):
+    assert main(["compare", "-o", str(tmp_path), "--size", "32"]) == 0
+    printed = [line.split("  cross mean")[0].strip()
+               for line in capsys.readouterr().out.splitlines() if "cross mean" in line]
+    table = (tmp_path / "comparison.md").read_text().splitlines()
+    rows = [line.split("|")[1].strip() for line in table if line.startswith("| ")][1:]
+    assert printed == rows
