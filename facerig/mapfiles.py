@@ -11,7 +11,10 @@ from facerig.errors import InputError
 from facerig.imageio import read_image, write_image
 from facerig.normals import Convention, Encoding, decode, encode
 
-__all__ = ["CHANNEL_NAMES", "read_normals", "write_normals", "read_mask", "parse_mask_spec"]
+__all__ = [
+    "CHANNEL_NAMES", "read_normals", "write_normals", "read_mask", "parse_mask_spec",
+    "check_same_size",
+]
 
 CHANNEL_NAMES = ("R", "G", "B", "A")
 
@@ -74,3 +77,15 @@ def parse_mask_spec(spec: str) -> tuple[str, str | None]:
     if sep and head and (tail.upper() in CHANNEL_NAMES or tail.isdigit()):
         return head, tail
     return spec, None
+
+
+def check_same_size(
+    path: str | os.PathLike, pixels: np.ndarray, reference: str, shape: tuple[int, ...]
+) -> None:
+    """Refuse a map or mask read from ``path`` whose width and height are not ``shape``'s.
+
+    ``reference`` names what it must match (``"base.png"``) and is quoted as given.
+    """
+    if pixels.shape[:2] != shape[:2]:
+        raise InputError(f"{path} is {pixels.shape[1]}x{pixels.shape[0]} but {reference} is "
+                         f"{shape[1]}x{shape[0]}")

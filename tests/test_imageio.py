@@ -12,7 +12,9 @@ import pytest
 
 from facerig.errors import InputError
 from facerig.imageio import BIT_DEPTHS, read_image, resolve_bits, write_image
-from facerig.mapfiles import parse_mask_spec, read_mask, read_normals, write_normals
+from facerig.mapfiles import (
+    check_same_size, parse_mask_spec, read_mask, read_normals, write_normals,
+)
 
 # (suffix, bits asked for, OIIO type on disk, largest absolute error of a 0..1 value)
 HALF_ULP_AT_1 = 2.0**-12  # half has 11 significant bits: half an ulp in [0.5, 1) is 2^-12
@@ -161,6 +163,12 @@ def test_mask_with_nan_is_refused(tmp_path):
 ])
 def test_parse_mask_spec(spec, expected):
     assert parse_mask_spec(spec) == expected
+
+
+def test_check_same_size_names_both_files_width_first():
+    check_same_size("m.png", np.zeros((3, 5)), "base.png", (3, 5, 3))
+    with pytest.raises(InputError, match=r"^m.png is 4x3 but base.png is 5x3$"):
+        check_same_size("m.png", np.zeros((3, 4, 3)), "base.png", (3, 5, 3))
 
 
 def _png_chunks(path: Path) -> list[str]:

@@ -7,7 +7,13 @@ import argparse
 from facerig.blend import blend_stack, describe, method_names, resolve, ALIASES
 from facerig.errors import InputError
 from facerig.imageio import resolve_bits
-from facerig.mapfiles import parse_mask_spec, read_mask, read_normals, write_normals
+from facerig.mapfiles import (
+    check_same_size,
+    parse_mask_spec,
+    read_mask,
+    read_normals,
+    write_normals,
+)
 from facerig.normals import CONVENTIONS, ENCODINGS
 
 __all__ = ["register", "add_map_options"]
@@ -53,13 +59,8 @@ def _blend(args: argparse.Namespace) -> None:
     base = read_normals(args.base, **options)
     layers = []
     for path in args.layers:
-        layer = read_normals(path, **options)
-        if layer.shape != base.shape:
-            raise InputError(
-                f"{path} is {layer.shape[1]}x{layer.shape[0]} but {args.base} is "
-                f"{base.shape[1]}x{base.shape[0]}"
-            )
-        layers.append(layer)
+        layers.append(read_normals(path, **options))
+        check_same_size(path, layers[-1], args.base, base.shape)
     weights = _parse_weights(args.weights, len(layers))
     masks = []
     for spec in _split_list(args.masks, len(layers), "masks") or [""] * len(layers):
@@ -67,13 +68,8 @@ def _blend(args: argparse.Namespace) -> None:
             masks.append(None)
             continue
         path, channel = parse_mask_spec(spec)
-        mask = read_mask(path, channel)
-        if mask.shape != base.shape[:2]:
-            raise InputError(
-                f"{path} is {mask.shape[1]}x{mask.shape[0]} but {args.base} is "
-                f"{base.shape[1]}x{base.shape[0]}"
-            )
-        masks.append(mask)
+        masks.append(read_mask(path, channel))
+        check_same_size(path, masks[-1], args.base, base.shape)
     result = blend_stack(base, layers, method, weights=weights, masks=masks)
     write_normals(args.output, result, convention=args.convention, encoding=args.encoding,
                   bits=bits)
