@@ -4,7 +4,7 @@ The baseline copies the same bytes (the base and the layer, float32 HxWx3) into
 preallocated outputs with ``np.copyto``, in the same process, so the last column reads as
 "this method costs N copies of its inputs". Prints a Markdown table.
 
-    .venv/bin/python tools/bench_blend.py [--sizes 2048,4096] [--repeats 3]
+    .venv/bin/python tools/bench_blend.py [--sizes 2048,4096] [--repeats 5]
 """
 
 from __future__ import annotations
