@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from facerig.normals import encode
+
 __all__ = ["raking_light", "diffuse", "heatmap", "encoded_rgb"]
 
 
@@ -39,5 +41,5 @@ def heatmap(error: np.ndarray, limit: float) -> np.ndarray:
 
 
 def encoded_rgb(normals: np.ndarray) -> np.ndarray:
-    """The familiar lilac picture of a normal map: ``n * 0.5 + 0.5``."""
-    return (np.asarray(normals, dtype=np.float32) * 0.5 + 0.5).clip(0.0, 1.0)
+    """The familiar lilac picture of a normal map: its encoded values, ``n * 0.5 + 0.5``."""
+    return encode(normals).clip(0.0, 1.0)
