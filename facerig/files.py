@@ -1,4 +1,5 @@
-"""Atomic writes: a file on disk is whole or absent."""
+"""Files at the edges: readable checks that tell a missing file from an unreadable one,
+output folders, and atomic writes (a file on disk is whole or absent)."""
 
 from __future__ import annotations
 
