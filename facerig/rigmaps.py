@@ -1,4 +1,4 @@
-"""The files a rig names: checking them all, and compounding the normal map of a pose.
+"""The files a rig names: checking them all, and compounding the normal maps of its poses.
 
 :func:`check_files` reads every map and mask a rig names (so "readable" means the pixels
 decode, not only the header) and reports, at the line and column where the file is named,
@@ -9,6 +9,7 @@ the file lacks, and a size that differs from the base normal map.
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -17,10 +18,10 @@ from facerig.blend import blend_stack
 from facerig.drivers import Mark
 from facerig.errors import InputError
 from facerig.imageio import read_image
-from facerig.mapfiles import CHANNEL_NAMES, read_mask, read_normals
-from facerig.rig import Asset, Problem, Rig, load_rig
+from facerig.mapfiles import CHANNEL_NAMES, check_same_size, read_mask, read_normals
+from facerig.rig import Asset, Layer, Problem, Rig, load_rig
 
-__all__ = ["check_files", "validate_rig", "pose_normals"]
+__all__ = ["check_files", "validate_rig", "poses_normals", "pose_normals"]
 
 
 def _size(shape: tuple[int, ...]) -> str:
@@ -72,30 +73,45 @@ def validate_rig(path: str | os.PathLike) -> Rig:
     return load_rig(path, check=check_files)
 
 
-def pose_normals(rig: Rig, pose: str, *, repair: bool = False) -> np.ndarray:
-    """The compounded normal map of a named pose: the base with each layer over it, in stack
-    order, weighted by the pose's layer weight times the layer's mask, with the rig's method.
-    """
-    weights = rig.pose_weights(pose)
+def poses_normals(
+    rig: Rig, poses: Sequence[str], *, repair: bool = False
+) -> dict[str, np.ndarray]:
+    """The compounded normal map of each named pose: the base with each layer over it, in
+    stack order, weighted by the pose's layer weight times the layer's mask, with the rig's
+    method. Every map is read once, however many poses use it."""
+    weights = {pose: rig.pose_weights(pose) for pose in poses}
     if "normal" not in rig.base:
         raise InputError(f"{rig.path}: the base has no normal map")
     base_path = rig.base["normal"].path
     base = read_normals(base_path, convention=rig.convention, repair=repair)
-    layers, masks, used = [], [], []
-    for layer in rig.layers:
-        weight = weights[layer.name]
-        if weight == 0:  # a zero weight changes nothing, whichever method: skip the reads
-            continue
-        normal = read_normals(layer.maps["normal"].path, convention=rig.convention, repair=repair)
-        mask = None if layer.mask is None else read_mask(layer.mask.file.path, layer.mask.channel)
-        read = [(layer.maps["normal"].path, normal)]
-        if mask is not None:
-            read.append((layer.mask.file.path, mask))
-        for path, pixels in read:
-            if pixels.shape[:2] != base.shape[:2]:
-                raise InputError(f"{path} is {_size(pixels.shape)} but the base normal map "
-                                 f"{base_path} is {_size(base.shape)}")
-        layers.append(normal)
-        masks.append(mask)
-        used.append(weight)
-    return blend_stack(base, layers, rig.method, weights=used, masks=masks)
+    reference = f"the base normal map {base_path}"
+    read: dict[str, tuple[np.ndarray, np.ndarray | None]] = {}
+
+    def layer_maps(layer: Layer) -> tuple[np.ndarray, np.ndarray | None]:
+        if layer.name not in read:
+            path = layer.maps["normal"].path
+            normal = read_normals(path, convention=rig.convention, repair=repair)
+            check_same_size(path, normal, reference, base.shape)
+            mask = None
+            if layer.mask is not None:
+                mask = read_mask(layer.mask.file.path, layer.mask.channel)
+                check_same_size(layer.mask.file.path, mask, reference, base.shape)
+            read[layer.name] = (normal, mask)
+        return read[layer.name]
+
+    composites = {}
+    for pose, pose_weights in weights.items():
+        # a zero weight changes nothing, whichever method: such layers are not even read
+        used = [layer for layer in rig.layers if pose_weights[layer.name] != 0]
+        maps = [layer_maps(layer) for layer in used]
+        composites[pose] = blend_stack(
+            base, [normal for normal, _ in maps], rig.method,
+            weights=[pose_weights[layer.name] for layer in used],
+            masks=[mask for _, mask in maps],
+        )
+    return composites
+
+
+def pose_normals(rig: Rig, pose: str, *, repair: bool = False) -> np.ndarray:
+    """The compounded normal map of one named pose (see :func:`poses_normals`)."""
+    return poses_normals(rig, [pose], repair=repair)[pose]

@@ -17,7 +17,7 @@ from facerig.imageio import read_image, write_image
 from facerig.mapfiles import read_normals, write_normals
 from facerig.names import ARKIT_BLENDSHAPES
 from facerig.rig import Rig, RigError, load_rig, parse_rig
-from facerig.rigmaps import check_files, pose_normals, validate_rig
+from facerig.rigmaps import check_files, pose_normals, poses_normals, validate_rig
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 WRINKLE_LAYERS = ["forehead_raise", "brow_furrow", "crows_feet_L", "crows_feet_R", "nose_wrinkle",
@@ -437,6 +437,11 @@ def test_pose_matches_blend_stack(maps: Path) -> None:
     )
     np.testing.assert_allclose(got, expected, atol=1e-6)
     assert not np.allclose(got, read_normals(maps / "base.png"), atol=1e-3)
+    # all poses at once, each map read once, give each pose's own map
+    together = poses_normals(rig, list(rig.poses))
+    assert list(together) == list(rig.poses)
+    for pose, normals in together.items():
+        np.testing.assert_array_equal(normals, pose_normals(rig, pose))
 
 
 @settings(max_examples=9, deadline=None)

@@ -15,7 +15,7 @@ from facerig.imageio import read_image, write_image
 from facerig.mapfiles import write_normals
 from facerig.render import render_views
 from facerig.rig import Rig, load_rig
-from facerig.rigmaps import pose_normals
+from facerig.rigmaps import poses_normals
 from facerig.shading import diffuse
 from facerig.testmaps import make_test_maps
 from facerig.weights import (
@@ -69,7 +69,7 @@ def run_rig_demo(folder: Path, rig: Rig, table: WeightTable, title: str) -> list
     ensure_folder(folder / "poses")
     written = [write_weights_csv(folder / "weights.csv", table),
                plot_weights(folder / "weights.png", table, title=title)]
-    poses = {name: pose_normals(rig, name) for name in rig.poses}
+    poses = poses_normals(rig, list(rig.poses))
     written += [write_normals(folder / "poses" / f"{name}.png", normals, convention=rig.convention)
                 for name, normals in poses.items()]
     written.append(write_image(folder / "poses.png", pose_sheet(rig, poses), bits=8, colorspace="sRGB"))
