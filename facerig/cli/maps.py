@@ -16,7 +16,7 @@ from facerig.mapfiles import (
 )
 from facerig.normals import CONVENTIONS, ENCODINGS
 
-__all__ = ["register", "add_map_options"]
+__all__ = ["register", "add_map_options", "add_repair_option", "add_bits_option"]
 
 
 def add_map_options(parser: argparse.ArgumentParser) -> None:
@@ -25,8 +25,19 @@ def add_map_options(parser: argparse.ArgumentParser) -> None:
                         help="green channel: gl (+Y up, default) or dx (+Y down)")
     parser.add_argument("--encoding", choices=ENCODINGS, default="encoded",
                         help="encoded (0..1, default) or signed (-1..1 float files)")
+    add_repair_option(parser)
+
+
+def add_repair_option(parser: argparse.ArgumentParser) -> None:
+    """``--repair``: fix unusable texels of the maps read instead of refusing them."""
     parser.add_argument("--repair", action="store_true",
                         help="fix NaN and z <= 0 texels instead of refusing them")
+
+
+def add_bits_option(parser: argparse.ArgumentParser) -> None:
+    """``--bits``: the output's depth, where its format offers a choice."""
+    parser.add_argument("--bits", choices=("8", "16", "32"),
+                        help="bit depth (default: PNG/TIFF 16, EXR half, TGA 8)")
 
 
 def _split_list(text: str | None, count: int, what: str) -> list[str] | None:
@@ -96,8 +107,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_map_options(p)
     p.add_argument("-o", "--output", required=True, metavar="OUT")
     p.add_argument("--float", action="store_true", help="write full float (EXR, TIFF)")
-    p.add_argument("--bits", choices=("8", "16", "32"),
-                   help="bit depth (default: PNG/TIFF 16, EXR half, TGA 8)")
+    add_bits_option(p)
     p.set_defaults(func=_blend)
 
     p = subparsers.add_parser("methods", help="list the blend methods and their sources")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from facerig.cli.maps import add_bits_option, add_repair_option
 from facerig.imageio import resolve_bits
 from facerig.mapfiles import write_normals
 from facerig.rig import load_rig
@@ -90,8 +91,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("rig", metavar="RIG")
     p.add_argument("name", metavar="NAME")
     p.add_argument("-o", "--output", required=True, metavar="OUT")
-    p.add_argument("--bits", choices=("8", "16", "32"),
-                   help="bit depth (default: PNG/TIFF 16, EXR half, TGA 8)")
-    p.add_argument("--repair", action="store_true",
-                   help="fix NaN and z <= 0 texels instead of refusing them")
+    add_bits_option(p)
+    add_repair_option(p)
     p.set_defaults(func=_pose)
