@@ -27,6 +27,8 @@ from facerig.errors import InputError
 from facerig.normals import from_slopes
 
 __all__ = [
+    "FACE_WINDOW",
+    "face_crop",
     "LANDMARKS",
     "LAYERS",
     "METAHUMAN_MAPS",
@@ -48,6 +50,19 @@ __all__ = [
 ]
 
 #: Landmark UV positions (u, v) of the layout; _L is the character's left (u > 0.5).
+#: The square of the UV layout that frames the face: left u, top v, side (u 0.12..0.88,
+#: v 0.1..0.86).
+FACE_WINDOW = (0.12, 0.86, 0.76)
+
+
+def face_crop(image: np.ndarray) -> np.ndarray:
+    """The :data:`FACE_WINDOW` of a square map in this UV layout (rows grow downward)."""
+    size = image.shape[0]
+    u0, v1, side = FACE_WINDOW
+    r0, c0, n = int((1.0 - v1) * size), int(u0 * size), int(side * size)
+    return image[r0:r0 + n, c0:c0 + n]
+
+
 LANDMARKS: dict[str, tuple[float, float]] = {
     "crown": (0.5, 1.0),
     "hairline": (0.5, 0.84),

@@ -19,6 +19,7 @@ import trimesh
 from trimesh.exchange.obj import export_obj
 
 from facerig import demoface
+from facerig.demoface import face_crop
 from facerig.blend import blend_stack
 from facerig.contactsheet import Card, contact_sheet
 from facerig.errors import InputError
@@ -107,17 +108,6 @@ def _outlined(image: np.ndarray, mask: np.ndarray) -> np.ndarray:
     return out
 
 
-# The face crop of the preview tiles: u 0.12..0.88, v 0.1..0.86 (square).
-_CROP = (0.12, 0.86, 0.76)
-
-
-def _face(image: np.ndarray) -> np.ndarray:
-    size = image.shape[0]
-    u0, v1, side = _CROP
-    r0, c0, n = int((1.0 - v1) * size), int(u0 * size), int(side * size)
-    return image[r0:r0 + n, c0:c0 + n]
-
-
 def _packed_rgb(rgba: np.ndarray) -> np.ndarray:
     """A viewable picture of a packed RGBA mask: RGB as colour, alpha added as yellow."""
     return np.clip(rgba[..., :3] + rgba[..., 3:4] * np.array([1.0, 1.0, 0.0]), 0, 1)
@@ -146,19 +136,20 @@ def preview(out: Path, path: Path, *, tile: int = 256) -> Path:
         Card("base_albedo with landmarks and face_region; base_normal; base_normal lit", [
             _outlined(marks, region), encoded_rgb(base), diffuse(base)]),
         Card("face: every layer compounded over the base (lit); layer albedo over base albedo", [
-            _face(diffuse(blend_stack(base, layers, "compound"))), _face(albedo * creases)]),
+            face_crop(diffuse(blend_stack(base, layers, "compound"))),
+            face_crop(albedo * creases)]),
     ]
     for start in range(0, len(demoface.LAYERS), 5):
         names = demoface.LAYERS[start:start + 5]
         group = range(start, start + len(names))
         cards.append(Card(f"layers, lit, with mask outline: {', '.join(names)}", [
-            _face(_outlined(diffuse(layers[i]), masks[i])) for i in group]))
-        cards.append(Card("their masks", [_face(masks[i]) for i in group]))
+            face_crop(_outlined(diffuse(layers[i]), masks[i])) for i in group]))
+        cards.append(Card("their masks", [face_crop(masks[i]) for i in group]))
     cards.append(Card("metahuman wm1, wm2, wm3 normal maps, lit", [
-        _face(diffuse(read_normals(out / "metahuman" / f"{wm}_normal.png")))
+        face_crop(diffuse(read_normals(out / "metahuman" / f"{wm}_normal.png")))
         for wm in demoface.METAHUMAN_MAPS]))
     cards.append(Card(f"metahuman {', '.join(demoface.METAHUMAN_MASKS)} (RGB; A in yellow)", [
-        _face(_packed_rgb(read_image(out / "metahuman" / f"{m}.png")))
+        face_crop(_packed_rgb(read_image(out / "metahuman" / f"{m}.png")))
         for m in demoface.METAHUMAN_MASKS]))
     sheet = contact_sheet(cards, columns=1, tile=tile)
     return write_image(path, sheet, bits=8, colorspace="sRGB")

@@ -10,6 +10,7 @@ import trimesh
 
 from facerig.cli.paper import add_output_options, run_compare, write_test_maps
 from facerig.contactsheet import Card, contact_sheet
+from facerig.demoface import face_crop
 from facerig.files import ensure_folder
 from facerig.imageio import read_image, write_image
 from facerig.mapfiles import write_normals
@@ -34,9 +35,6 @@ BUNDLED_RIG = _ROOT / "configs" / "arkit52.yaml"
 BUNDLED_TAKE = _ROOT / "configs" / "performances" / "demo.csv"
 _HEAD = _ROOT / "maps" / "head.obj"
 
-# The face in the demo UV layout (rows and columns as fractions of the map).
-_FACE_ROWS = (0.12, 0.72)
-_FACE_COLS = (0.2, 0.8)
 # The face in a head render framed as render_views frames it.
 _HEAD_ROWS = (0.14, 0.74)
 _HEAD_COLS = (0.2, 0.8)
@@ -56,7 +54,7 @@ def pose_sheet(rig: Rig, poses: dict[str, np.ndarray], *, tile: int = 256) -> np
     albedo = read_image(rig.base["albedo"].path)[..., :3] if "albedo" in rig.base else None
     cards = []
     for name, normals in poses.items():
-        tiles = [diffuse(_crop(normals, _FACE_ROWS, _FACE_COLS))]
+        tiles = [diffuse(face_crop(normals))]
         if albedo is not None and albedo.shape[:2] == normals.shape[:2]:
             view = render_views(mesh, albedo, normals=normals, yaws=(20.0,), size=tile * 3)[0]
             tiles.insert(0, _crop(view, _HEAD_ROWS, _HEAD_COLS))
@@ -72,7 +70,8 @@ def run_rig_demo(folder: Path, rig: Rig, table: WeightTable, title: str) -> list
     poses = poses_normals(rig, list(rig.poses))
     written += [write_normals(folder / "poses" / f"{name}.png", normals, convention=rig.convention)
                 for name, normals in poses.items()]
-    written.append(write_image(folder / "poses.png", pose_sheet(rig, poses), bits=8, colorspace="sRGB"))
+    sheet = pose_sheet(rig, poses)
+    written.append(write_image(folder / "poses.png", sheet, bits=8, colorspace="sRGB"))
     return written
 
 
