@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from facerig.anim import format_anim, parse_anim, write_anim
-from facerig.curvefiles import read_curves
-from facerig.curves import INFINITY_TYPES, TANGENT_TYPES, Curve
+from facerig.curves.readers.anim import format_anim, parse_anim, write_anim
+from facerig.curves.readers import read_curves
+from facerig.curves.curve import INFINITY_TYPES, TANGENT_TYPES, Curve
 from facerig.errors import InputError
 
 HEADER = """animVersion 1.1;

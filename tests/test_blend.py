@@ -11,9 +11,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from facerig import blend as fb
+from facerig.maps import blend as fb
 from facerig.errors import InputError
-from facerig.normals import FLAT, slopes
+from facerig.maps.normals import FLAT, slopes
 
 ALL = fb.method_names()
 # Methods where a flat layer (or a flat base) changes nothing, by the arithmetic below.

@@ -10,10 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from facerig.blend import blend_stack, describe, method_names
+from facerig.maps.blend import blend_stack, describe, method_names
 from facerig.cli import main
-from facerig.imageio import read_image, write_image
-from facerig.mapfiles import read_mask, read_normals, write_normals
+from facerig.io.images import read_image, write_image
+from facerig.io.mapfiles import read_mask, read_normals, write_normals
 
 FACERIG = Path(sys.executable).with_name("facerig")
 SIZE = (12, 10)  # rows, columns

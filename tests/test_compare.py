@@ -11,14 +11,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from facerig.blend import method_names
+from facerig.maps.blend import method_names
 from facerig.cli import main
-from facerig.compare import angular_error, compare_methods, error_stats
-from facerig.failures import FAILURES, daisy_chain, encoded_subtractions, layered_texture
-from facerig.imageio import read_image
-from facerig.normals import FLAT, normalize
-from facerig.report import markdown_table, report_picture
-from facerig.testmaps import make_test_maps
+from facerig.paper.compare import angular_error, compare_methods, error_stats
+from facerig.paper.failures import FAILURES, daisy_chain, encoded_subtractions, layered_texture
+from facerig.io.images import read_image
+from facerig.maps.normals import FLAT, normalize
+from facerig.paper.report import markdown_table, report_picture
+from facerig.paper.testmaps import make_test_maps
 
 
 @pytest.fixture(scope="module")

@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from facerig.curvefiles import READERS, formats, read_curves
+from facerig.curves.readers import READERS, formats, read_curves
 from facerig.errors import InputError
-from facerig.keyframes import format_keyframes, parse_keyframes
-from facerig.livelink import BLENDSHAPE_COLUMNS, HEAD_COLUMNS
-from facerig.names import canonical_action_unit, canonical_arkit
+from facerig.curves.readers.keyframes import format_keyframes, parse_keyframes
+from facerig.curves.readers.livelink import BLENDSHAPE_COLUMNS, HEAD_COLUMNS
+from facerig.curves.names import canonical_action_unit, canonical_arkit
 
 ROOT = Path(__file__).resolve().parents[1]
 PERFORMANCES = ROOT / "configs" / "performances"

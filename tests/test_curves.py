@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from facerig.curves import TANGENT_TYPES, Curve, CurveError, Key
+from facerig.curves.curve import TANGENT_TYPES, Curve, CurveError, Key
 from facerig.errors import InputError
 
 TOL = 1e-6

@@ -15,10 +15,10 @@ import trimesh
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from facerig import demoface
-from facerig.imageio import read_image
-from facerig.mapfiles import read_mask
-from facerig.testmaps import uv_grid
+from facerig.demo import face as demoface
+from facerig.io.images import read_image
+from facerig.io.mapfiles import read_mask
+from facerig.paper.testmaps import uv_grid
 
 ROOT = Path(__file__).resolve().parents[1]
 MAPS = ROOT / "maps"

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from facerig.drivers import (
+from facerig.rig.drivers import (
     Chain,
     Combine,
     Const,

@@ -9,9 +9,9 @@ import struct
 import numpy as np
 import pytest
 
-from facerig.curvefiles import read_curves
+from facerig.curves.readers import read_curves
 from facerig.errors import InputError
-from facerig.gltf import parse_gltf
+from facerig.curves.readers.gltf import parse_gltf
 
 
 class Builder:

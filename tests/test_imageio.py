@@ -11,8 +11,8 @@ import OpenImageIO as oiio
 import pytest
 
 from facerig.errors import InputError
-from facerig.imageio import BIT_DEPTHS, read_image, resolve_bits, write_image
-from facerig.mapfiles import (
+from facerig.io.images import BIT_DEPTHS, read_image, resolve_bits, write_image
+from facerig.io.mapfiles import (
     check_same_size, parse_mask_spec, read_mask, read_normals, write_normals,
 )
 

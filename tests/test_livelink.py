@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from facerig.curvefiles import read_curves
+from facerig.curves.readers import read_curves
 from facerig.errors import InputError
-from facerig.livelink import BLENDSHAPE_COLUMNS, COLUMNS, format_livelink, parse_livelink
-from facerig.names import ARKIT_BLENDSHAPES
+from facerig.curves.readers.livelink import BLENDSHAPE_COLUMNS, COLUMNS, format_livelink, parse_livelink
+from facerig.curves.names import ARKIT_BLENDSHAPES
 
 
 def take(rows: int = 61, fps: float = 60.0, **columns: np.ndarray) -> str:

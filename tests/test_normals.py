@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from facerig.errors import InputError
-from facerig.normals import (
+from facerig.maps.normals import (
     FLAT, decode, encode, from_slopes, invalid_texels, normalize, reconstruct_z, slopes,
     to_convention, weighted,
 )

@@ -7,8 +7,8 @@ import pytest
 import trimesh
 
 from facerig.errors import InputError
-from facerig.normals import FLAT, normalize
-from facerig.render import BACKGROUND, render_views
+from facerig.maps.normals import FLAT, normalize
+from facerig.review.render import BACKGROUND, render_views
 
 SIZE = 96
 

@@ -11,13 +11,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from facerig.blend import blend_stack, method_names
+from facerig.maps.blend import blend_stack, method_names
 from facerig.errors import InputError
-from facerig.imageio import read_image, write_image
-from facerig.mapfiles import read_normals, write_normals
-from facerig.names import ARKIT_BLENDSHAPES
-from facerig.rig import Rig, RigError, load_rig, parse_rig
-from facerig.rigmaps import check_files, pose_normals, poses_normals, validate_rig
+from facerig.io.images import read_image, write_image
+from facerig.io.mapfiles import read_normals, write_normals
+from facerig.curves.names import ARKIT_BLENDSHAPES
+from facerig.rig.parse import Rig, RigError, load_rig, parse_rig
+from facerig.engine.rigfiles import check_files, pose_normals, poses_normals, validate_rig
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 WRINKLE_LAYERS = ["forehead_raise", "brow_furrow", "crows_feet_L", "crows_feet_R", "nose_wrinkle",

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 import trimesh
 
-from facerig.compare import angular_error
+from facerig.paper.compare import angular_error
 from facerig.errors import InputError
-from facerig.testmaps import TestGeometry, make_test_maps, uv_grid
+from facerig.paper.testmaps import TestGeometry, make_test_maps, uv_grid
 
 SIZE = 128
 G = TestGeometry()

@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from facerig.errors import InputError
-from facerig.timing import (
+from facerig.curves.timing import (
     FRAME_RATES,
     format_timecode,
     parse_fps,

@@ -15,8 +15,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from facerig.blend import blend, method_names
-from facerig.normals import from_slopes
+from facerig.maps.blend import blend, method_names
+from facerig.maps.normals import from_slopes
 
 __all__ = ["best_of", "bumps", "bench_pair", "main"]
 

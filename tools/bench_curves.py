@@ -1,6 +1,6 @@
 """Curve evaluation speed: 52 keyframed curves of 500 keys each, over 100,000 frames.
 
-Prints samples per second of :meth:`facerig.curves.Curve.evaluate` called once per curve
+Prints samples per second of :meth:`facerig.curves.curve.Curve.evaluate` called once per curve
 on every frame at once (the frames spread over the curve's keys), beside the same method called once per sample (on a slice of
 the frames, the rate extrapolated), for auto-tangent curves and for weighted curves
 whose every span needs the Bezier time solve.
@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-from facerig.curves import Curve
+from facerig.curves.curve import Curve
 
 _CURVES = 52
 _FPS = 24.0

@@ -1,6 +1,6 @@
 """Rig evaluation speed: a rig reading all 52 ARKit inputs, over 100,000 frames.
 
-Prints frames per second of :meth:`facerig.rig.Rig.evaluate` (numpy, every frame at once)
+Prints frames per second of :meth:`facerig.rig.parse.Rig.evaluate` (numpy, every frame at once)
 beside a pure-Python loop that walks the same driver trees one frame at a time, the
 ratio between them, and the largest difference between their weights.
 
@@ -16,9 +16,9 @@ import time
 
 import numpy as np
 
-from facerig.drivers import Chain, Combine, Const, Expr, Ref
-from facerig.names import ARKIT_BLENDSHAPES
-from facerig.rig import Rig, parse_rig
+from facerig.rig.drivers import Chain, Combine, Const, Expr, Ref
+from facerig.curves.names import ARKIT_BLENDSHAPES
+from facerig.rig.parse import Rig, parse_rig
 
 
 def bench_rig_text() -> str:

@@ -3,7 +3,7 @@
     .venv/bin/python tools/make_demo_assets.py --out maps --size 1024 --preview docs/assets.png
 
 Deterministic: the same arguments write the same bytes. The layout is documented in
-``facerig.demoface`` (LANDMARKS, REGIONS) and written to ``<out>/layout.json``.
+``facerig.demo.face`` (LANDMARKS, REGIONS) and written to ``<out>/layout.json``.
 """
 
 from __future__ import annotations
@@ -18,17 +18,17 @@ import numpy as np
 import trimesh
 from trimesh.exchange.obj import export_obj
 
-from facerig import demoface
-from facerig.demoface import face_crop
-from facerig.blend import blend_stack
-from facerig.contactsheet import Card, contact_sheet
+from facerig.demo import face as demoface
+from facerig.demo.face import face_crop
+from facerig.maps.blend import blend_stack
+from facerig.review.contactsheet import Card, contact_sheet
 from facerig.errors import InputError
-from facerig.files import ensure_folder, write_text
-from facerig.imageio import read_image, write_image
-from facerig.mapfiles import read_mask, read_normals, write_normals
-from facerig.render import render_views
-from facerig.shading import diffuse, encoded_rgb
-from facerig.testmaps import uv_grid
+from facerig.io.files import ensure_folder, write_text
+from facerig.io.images import read_image, write_image
+from facerig.io.mapfiles import read_mask, read_normals, write_normals
+from facerig.review.render import render_views
+from facerig.review.shading import diffuse, encoded_rgb
+from facerig.paper.testmaps import uv_grid
 
 __all__ = ["write_assets", "preview", "main"]
 

@@ -19,12 +19,12 @@ from pathlib import Path
 
 import numpy as np
 
-from facerig.anim import write_anim
-from facerig.curves import Curve
-from facerig.files import ensure_folder, write_text
-from facerig.keyframes import format_keyframes
-from facerig.livelink import format_livelink
-from facerig.names import livelink_name
+from facerig.curves.readers.anim import write_anim
+from facerig.curves.curve import Curve
+from facerig.io.files import ensure_folder, write_text
+from facerig.curves.readers.keyframes import format_keyframes
+from facerig.curves.readers.livelink import format_livelink
+from facerig.curves.names import livelink_name
 
 FPS_ANIM, FPS_CAPTURE, SECONDS = 24.0, 60.0, 10.0
 SEED = 20260314

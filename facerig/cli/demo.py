@@ -9,17 +9,17 @@ import numpy as np
 import trimesh
 
 from facerig.cli.paper import add_output_options, run_compare, write_test_maps
-from facerig.contactsheet import Card, contact_sheet
-from facerig.demoface import face_crop
-from facerig.files import ensure_folder
-from facerig.imageio import read_image, write_image
-from facerig.mapfiles import write_normals
-from facerig.render import render_views
-from facerig.rig import Rig, load_rig
-from facerig.rigmaps import poses_normals
-from facerig.shading import diffuse
-from facerig.testmaps import make_test_maps
-from facerig.weights import (
+from facerig.review.contactsheet import Card, contact_sheet
+from facerig.demo.face import face_crop
+from facerig.io.files import ensure_folder
+from facerig.io.images import read_image, write_image
+from facerig.io.mapfiles import write_normals
+from facerig.review.render import render_views
+from facerig.rig.parse import Rig, load_rig
+from facerig.engine.rigfiles import poses_normals
+from facerig.review.shading import diffuse
+from facerig.paper.testmaps import make_test_maps
+from facerig.rig.weights import (
     WeightTable,
     load_curves,
     plot_weights,

@@ -4,17 +4,17 @@ from __future__ import annotations
 
 import argparse
 
-from facerig.blend import blend_stack, describe, method_names, resolve, ALIASES
+from facerig.maps.blend import blend_stack, describe, method_names, resolve, ALIASES
 from facerig.errors import InputError
-from facerig.imageio import resolve_bits
-from facerig.mapfiles import (
+from facerig.io.images import resolve_bits
+from facerig.io.mapfiles import (
     check_same_size,
     parse_mask_spec,
     read_mask,
     read_normals,
     write_normals,
 )
-from facerig.normals import CONVENTIONS, ENCODINGS
+from facerig.maps.normals import CONVENTIONS, ENCODINGS
 
 __all__ = ["register", "add_map_options", "add_repair_option", "add_bits_option"]
 

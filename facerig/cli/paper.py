@@ -5,11 +5,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from facerig.compare import compare_methods
-from facerig.files import ensure_folder
-from facerig.mapfiles import write_normals
-from facerig.report import ordered, write_report
-from facerig.testmaps import TestMaps, make_test_maps
+from facerig.paper.compare import compare_methods
+from facerig.io.files import ensure_folder
+from facerig.io.mapfiles import write_normals
+from facerig.paper.report import ordered, write_report
+from facerig.paper.testmaps import TestMaps, make_test_maps
 
 __all__ = ["register", "add_output_options", "write_test_maps", "run_compare"]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from facerig.normals import encode
+from facerig.maps.normals import encode
 
 __all__ = ["raking_light", "diffuse", "heatmap", "encoded_rgb"]
 

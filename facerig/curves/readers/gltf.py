@@ -26,7 +26,7 @@ from urllib.parse import unquote
 
 import numpy as np
 
-from facerig.curves import Curve, slope_angle
+from facerig.curves.curve import Curve, slope_angle
 from facerig.errors import InputError
 
 __all__ = ["parse_gltf", "COMPONENT_TYPES", "INTERPOLATIONS"]

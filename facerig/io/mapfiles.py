@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 
 from facerig.errors import InputError
-from facerig.imageio import read_image, write_image
-from facerig.normals import Convention, Encoding, decode, encode
+from facerig.io.images import read_image, write_image
+from facerig.maps.normals import Convention, Encoding, decode, encode
 
 __all__ = [
     "CHANNEL_NAMES", "read_normals", "write_normals", "read_mask", "parse_mask_spec",

@@ -18,7 +18,7 @@ The schema (every field but ``channels`` and each key's value and time is option
           - {frame: 48, value: 0, in: fixed, in_angle: -20, in_weight: 1}
 
 A key gives its time as ``frame`` (at ``fps``) or ``time`` (seconds), never both. Tangent
-types and their rules are those of :mod:`facerig.curves`; ``*_angle`` is in degrees. JSON
+types and their rules are those of :mod:`facerig.curves.curve`; ``*_angle`` is in degrees. JSON
 files hold the same structure. Errors name the file, the line and the field path.
 """
 
@@ -31,9 +31,9 @@ from typing import Any
 
 import yaml
 
-from facerig.curves import INFINITY_TYPES, Curve, CurveError, Key
+from facerig.curves.curve import INFINITY_TYPES, Curve, CurveError, Key
 from facerig.errors import InputError
-from facerig.timing import parse_fps
+from facerig.curves.timing import parse_fps
 
 __all__ = ["parse_keyframes", "format_keyframes"]
 

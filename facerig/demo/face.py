@@ -24,7 +24,7 @@ from scipy import ndimage
 from scipy.interpolate import PchipInterpolator
 
 from facerig.errors import InputError
-from facerig.normals import from_slopes
+from facerig.maps.normals import from_slopes
 
 __all__ = [
     "FACE_WINDOW",

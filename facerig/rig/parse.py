@@ -4,10 +4,10 @@ A rig file is read with :func:`yaml.compose`, which keeps every node's line and 
 and is checked as a whole: each problem (an unknown key or input, a layer with no normal
 map, a driver cycle, a weight that can leave its range, ...) is collected with its
 position, and all of them are raised together in one :class:`RigError`. The README's
-"Rig files" section documents the schema; :mod:`facerig.drivers` evaluates it.
+"Rig files" section documents the schema; :mod:`facerig.rig.drivers` evaluates it.
 
 This module reads only the YAML text; the files a rig names are checked by
-:mod:`facerig.rigmaps`.
+:mod:`facerig.engine.rigfiles`.
 """
 
 from __future__ import annotations
@@ -22,9 +22,9 @@ import numpy as np
 import yaml
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from facerig.blend import resolve
-from facerig.files import read_bytes
-from facerig.drivers import (
+from facerig.maps.blend import resolve
+from facerig.io.files import read_bytes
+from facerig.rig.drivers import (
     COMBINERS,
     OPS,
     SIDES,
@@ -42,13 +42,13 @@ from facerig.drivers import (
     references,
 )
 from facerig.errors import InputError
-from facerig.mapfiles import CHANNEL_NAMES, parse_mask_spec
-from facerig.names import (
+from facerig.io.mapfiles import CHANNEL_NAMES, parse_mask_spec
+from facerig.curves.names import (
     ARKIT_BLENDSHAPES,
     canonical_input,
     did_you_mean,
 )
-from facerig.normals import CONVENTIONS
+from facerig.maps.normals import CONVENTIONS
 
 __all__ = [
     "MAP_KINDS",
@@ -693,7 +693,7 @@ Check = Callable[["Rig"], list[Problem]]
 def parse_rig(text: str, path: str | os.PathLike = "<rig>", *, check: Check | None = None) -> Rig:
     """A rig from YAML text; ``path`` names it in errors and anchors its relative paths.
 
-    ``check`` adds problems of its own (:func:`facerig.rigmaps.check_files` checks the
+    ``check`` adds problems of its own (:func:`facerig.engine.rigfiles.check_files` checks the
     files the rig names), so one :class:`RigError` lists every problem, each with its
     line and column.
     """

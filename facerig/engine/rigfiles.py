@@ -14,12 +14,12 @@ from pathlib import Path
 
 import numpy as np
 
-from facerig.blend import blend_stack
-from facerig.drivers import Mark
+from facerig.maps.blend import blend_stack
+from facerig.rig.drivers import Mark
 from facerig.errors import InputError
-from facerig.imageio import read_image
-from facerig.mapfiles import CHANNEL_NAMES, check_same_size, read_mask, read_normals
-from facerig.rig import Asset, Layer, Problem, Rig, load_rig
+from facerig.io.images import read_image
+from facerig.io.mapfiles import CHANNEL_NAMES, check_same_size, read_mask, read_normals
+from facerig.rig.parse import Asset, Layer, Problem, Rig, load_rig
 
 __all__ = ["check_files", "validate_rig", "poses_normals", "pose_normals"]
 

@@ -8,12 +8,12 @@ from pathlib import Path
 
 import numpy as np
 
-from facerig.compare import Result
-from facerig.contactsheet import Card, contact_sheet
-from facerig.files import ensure_folder, write_text
-from facerig.imageio import write_image
-from facerig.shading import diffuse, encoded_rgb, heatmap
-from facerig.testmaps import TestMaps
+from facerig.paper.compare import Result
+from facerig.review.contactsheet import Card, contact_sheet
+from facerig.io.files import ensure_folder, write_text
+from facerig.io.images import write_image
+from facerig.review.shading import diffuse, encoded_rgb, heatmap
+from facerig.paper.testmaps import TestMaps
 
 __all__ = [
     "HEAT_LIMIT", "ordered", "markdown_table", "report_record", "report_picture", "write_report",

@@ -14,7 +14,7 @@ import numpy as np
 import trimesh
 
 from facerig.errors import FacerigError, InputError
-from facerig.normals import encode
+from facerig.maps.normals import encode
 
 __all__ = ["BACKGROUND", "render_views"]
 

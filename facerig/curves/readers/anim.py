@@ -29,10 +29,10 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from facerig.curves import INFINITY_TYPES, Curve, CurveError, Key
+from facerig.curves.curve import INFINITY_TYPES, Curve, CurveError, Key
 from facerig.errors import InputError
-from facerig.files import write_text
-from facerig.timing import FRAME_RATES, parse_fps, rate_name
+from facerig.io.files import write_text
+from facerig.curves.timing import FRAME_RATES, parse_fps, rate_name
 
 __all__ = ["parse_anim", "format_anim", "write_anim", "ANGULAR_UNITS"]
 

@@ -6,9 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from facerig.blend import blend, method_names
-from facerig.failures import FAILURES
-from facerig.testmaps import TestMaps
+from facerig.maps.blend import blend, method_names
+from facerig.paper.failures import FAILURES
+from facerig.paper.testmaps import TestMaps
 
 __all__ = ["ErrorStats", "Result", "angular_error", "error_stats", "compare_methods"]
 

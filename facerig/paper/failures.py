@@ -13,8 +13,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from facerig.blend import overlay
-from facerig.normals import FLAT, from_slopes, normalize
+from facerig.maps.blend import overlay
+from facerig.maps.normals import FLAT, from_slopes, normalize
 
 __all__ = ["FAILURES", "layered_texture", "daisy_chain", "encoded_subtractions"]
 

@@ -15,7 +15,7 @@ import numpy as np
 import OpenImageIO as oiio
 
 from facerig.errors import InputError
-from facerig.files import atomic_target, check_readable
+from facerig.io.files import atomic_target, check_readable
 
 __all__ = ["BitDepth", "BIT_DEPTHS", "FORMATS", "read_image", "write_image", "resolve_bits"]
 

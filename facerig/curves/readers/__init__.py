@@ -14,13 +14,13 @@ from collections.abc import Callable
 from functools import partial
 from pathlib import Path
 
-from facerig.anim import parse_anim
-from facerig.curves import Curve
+from facerig.curves.readers.anim import parse_anim
+from facerig.curves.curve import Curve
 from facerig.errors import InputError
-from facerig.files import read_bytes
-from facerig.gltf import parse_gltf
-from facerig.keyframes import parse_keyframes
-from facerig.livelink import parse_livelink
+from facerig.io.files import read_bytes
+from facerig.curves.readers.gltf import parse_gltf
+from facerig.curves.readers.keyframes import parse_keyframes
+from facerig.curves.readers.livelink import parse_livelink
 
 __all__ = ["READERS", "read_curves", "formats"]
 

@@ -7,7 +7,7 @@ clamp, ease, gamma, curve, side). Evaluation is vectorised: every value is a flo
 array over frames, so a whole performance is one pass over the tree. :func:`bounds` runs
 the same tree on intervals, which is how a rig proves its weights stay in range.
 
-The tree knows nothing of YAML; :mod:`facerig.rig` builds it and records where each node
+The tree knows nothing of YAML; :mod:`facerig.rig.parse` builds it and records where each node
 came from (``mark``), so errors can name the line and column.
 """
 

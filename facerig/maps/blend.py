@@ -21,7 +21,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from facerig.errors import InputError
-from facerig.normals import normalize, slopes, to_hemisphere, weighted
+from facerig.maps.normals import normalize, slopes, to_hemisphere, weighted
 
 __all__ = ["METHODS", "ALIASES", "method_names", "describe", "resolve", "blend", "blend_stack"]
 
@@ -191,7 +191,7 @@ def blend(
     The weight scales the layer's slopes (DESIGN.md); where it is 0 the base is returned
     unchanged, for every method, even those (average, overlay) that alter a flat layer's base.
     Where two steep tilts add up past the horizon the result is raised to it
-    (:func:`~facerig.normals.to_hemisphere`), so a composite is always a valid base.
+    (:func:`~facerig.maps.normals.to_hemisphere`), so a composite is always a valid base.
     """
     function = METHODS[resolve(method)]
     b = np.asarray(b, dtype=np.float32)

@@ -16,10 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from facerig.curves import Curve
+from facerig.curves.curve import Curve
 from facerig.errors import InputError
-from facerig.files import atomic_target, write_text
-from facerig.rig import Rig
+from facerig.io.files import atomic_target, write_text
+from facerig.rig.parse import Rig
 
 __all__ = [
     "WeightTable",
@@ -51,7 +51,7 @@ def load_curves(path: str | os.PathLike, fps: float) -> dict[str, Curve]:
     A Live Link Face take keeps the timecode rate it is recorded at (found from its
     timecodes): the rate the weights are sampled at is not the rate of the capture.
     """
-    from facerig.curvefiles import read_curves
+    from facerig.curves.readers import read_curves
 
     is_take = Path(path).suffix.lower() == ".csv"
     return read_curves(path, fps=None if is_take else fps)
