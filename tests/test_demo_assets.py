@@ -353,12 +353,3 @@ def test_crease_albedo_is_white_unless_below_the_surface(values: list[float]) ->
         srgb = 1.055 * linear ** (1 / 2.4) - 0.055
         assert np.allclose(albedo.reshape(-1, 3)[order[0]], srgb, atol=1e-6)
 
-
-def test_height_normals_follow_the_slope_convention() -> None:
-    """h = 0.1 u - 0.2 v has slopes (0.1, -0.2): normal ∝ (-0.1, 0.2, 1); v grows up the rows."""
-    u, v = uv_grid(16)
-    n = demoface.height_normals(0.1 * u - 0.2 * v)
-    expected = np.array([-0.1, 0.2, 1.0]) / np.linalg.norm([-0.1, 0.2, 1.0])
-    assert np.abs(n - expected).max() < 1e-6
-    flat = demoface.height_normals(0.1 * u, region=np.zeros_like(u))
-    assert np.all(flat == np.array([0.0, 0.0, 1.0], dtype=np.float32))

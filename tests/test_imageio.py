@@ -11,10 +11,9 @@ import OpenImageIO as oiio
 import pytest
 
 from facerig.errors import InputError
-from facerig.io.images import BIT_DEPTHS, read_image, resolve_bits, write_image
-from facerig.io.mapfiles import (
-    check_same_size, parse_mask_spec, read_mask, read_normals, write_normals,
-)
+from facerig.io.images import read_image, resolve_bits, write_image
+from facerig.io.mapfiles import check_same_size, read_mask, read_normals, write_normals
+from facerig.maps.channels import parse_mask_spec
 
 # (suffix, bits asked for, OIIO type on disk, largest absolute error of a 0..1 value)
 HALF_ULP_AT_1 = 2.0**-12  # half has 11 significant bits: half an ulp in [0.5, 1) is 2^-12
@@ -106,12 +105,6 @@ def test_impossible_depths_and_types_are_refused(name, bits, expected, tmp_path)
     with pytest.raises(InputError, match=f"x.*{expected.replace('(', '.').replace(')', '.')}"):
         write_image(tmp_path / name, np.zeros((2, 2, 3)), bits=bits)
     assert list(tmp_path.iterdir()) == []
-
-
-def test_bit_depth_table_steps():
-    assert BIT_DEPTHS["8"].step == pytest.approx(1 / 255)
-    assert BIT_DEPTHS["16"].step == pytest.approx(1 / 65535)
-    assert BIT_DEPTHS["half"].step == 0 and BIT_DEPTHS["32"].step == 0
 
 
 def test_signed_float_files(random_normals, tmp_path):

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from facerig.errors import InputError
 from facerig.maps.normals import (
-    FLAT, decode, encode, from_slopes, invalid_texels, normalize, reconstruct_z, slopes,
+    FLAT, decode, encode, from_heights, from_slopes, invalid_texels, normalize, reconstruct_z, slopes,
     to_convention, weighted,
 )
 
@@ -203,3 +203,13 @@ def test_weight_edge_values():
     np.testing.assert_array_equal(weighted(n, 1.0), n)
     np.testing.assert_allclose(weighted(n, -1.0), [[[-0.6, 0.0, 0.8]]], atol=1e-7)  # inverted
     np.testing.assert_allclose(weighted(n, 2.0), normalize([[[1.2, 0.0, 0.8]]]), atol=1e-7)
+
+
+def test_from_heights_follow_the_slope_convention() -> None:
+    """h = 0.1 u - 0.2 v has slopes (0.1, -0.2): normal ∝ (-0.1, 0.2, 1); v grows up the rows."""
+    u, v = np.meshgrid((np.arange(16) + 0.5) / 16, 1.0 - (np.arange(16) + 0.5) / 16)
+    n = from_heights(0.1 * u - 0.2 * v)
+    expected = np.array([-0.1, 0.2, 1.0]) / np.linalg.norm([-0.1, 0.2, 1.0])
+    assert np.abs(n - expected).max() < 1e-6
+    flat = from_heights(0.1 * u, region=np.zeros_like(u))
+    assert np.all(flat == np.array([0.0, 0.0, 1.0], dtype=np.float32))

@@ -506,3 +506,25 @@ def test_configs_files_when_the_demo_maps_exist(name: str) -> None:
     if not (CONFIGS.parent / "maps" / "base_normal.png").exists():
         pytest.skip("demo maps not generated")
     assert check_files(load_rig(CONFIGS / f"{name}.yaml")) == []
+
+
+def test_layer_modes_parse_and_default_to_multiply():
+    rig = parse_rig(
+        "base: {normal: a.png}\n"
+        "layers:\n"
+        "  - {name: x, maps: {normal: b.png, albedo: c.png}, weight: jawOpen,\n"
+        "     modes: {albedo: lerp, cavity: add}}\n"
+        "  - {name: y, maps: {normal: b.png}, weight: jawOpen}\n"
+    )
+    x, y = rig.layers
+    assert (x.mode("albedo"), x.mode("cavity"), x.mode("roughness")) == ("lerp", "add", "multiply")
+    assert y.mode("albedo") == "multiply"
+
+
+def test_unknown_layer_mode_is_placed_with_a_suggestion():
+    with pytest.raises(RigError) as info:
+        parse_rig("base: {normal: a.png}\nlayers:\n"
+                  "  - {name: x, maps: {normal: b.png}, weight: jawOpen, modes: {albedo: lerpp}}\n")
+    (problem,) = info.value.problems
+    assert (problem.line, problem.column) == (3, 71)
+    assert "mode 'lerpp' is not one of multiply, lerp, overlay, add; did you mean 'lerp'?" in problem.message

@@ -21,6 +21,7 @@ from trimesh.exchange.obj import export_obj
 from facerig.demo import face as demoface
 from facerig.demo.face import face_crop
 from facerig.maps.blend import blend_stack
+from facerig.maps.normals import from_heights
 from facerig.review.contactsheet import Card, contact_sheet
 from facerig.errors import InputError
 from facerig.io.files import ensure_folder, write_text
@@ -62,7 +63,7 @@ def _layout_record(size: int) -> dict:
 
 
 def _write_layer(folder: Path, stem: str, height: np.ndarray, region: np.ndarray) -> None:
-    write_normals(folder / f"{stem}_normal.png", demoface.height_normals(height, region), bits=16)
+    write_normals(folder / f"{stem}_normal.png", from_heights(height, region), bits=16)
     albedo = demoface.crease_albedo(height * (region > 0))
     write_image(folder / f"{stem}_albedo.png", albedo, bits=8, colorspace="sRGB")
 
@@ -76,7 +77,7 @@ def write_assets(out: Path, size: int, *, mesh_columns: int = 192, mesh_rows: in
     u, v = uv_grid(size)
     write_image(out / "face_region.png", demoface.face_region(u, v), bits=8)
     write_normals(out / "base_normal.png",
-                  demoface.height_normals(demoface.skin_height(size)), bits=16)
+                  from_heights(demoface.skin_height(size)), bits=16)
     write_image(out / "base_albedo.png", demoface.skin_albedo(u, v), bits=8, colorspace="sRGB")
     heights = {name: demoface.wrinkle_height(name, u, v) for name in demoface.REGIONS}
     for name in demoface.LAYERS:

@@ -9,11 +9,11 @@ from facerig.errors import InputError
 from facerig.io.images import resolve_bits
 from facerig.io.mapfiles import (
     check_same_size,
-    parse_mask_spec,
     read_mask,
     read_normals,
     write_normals,
 )
+from facerig.maps.channels import parse_mask_spec
 from facerig.maps.normals import CONVENTIONS, ENCODINGS
 
 __all__ = ["register", "add_map_options", "add_repair_option", "add_bits_option"]

@@ -24,7 +24,8 @@ from scipy import ndimage
 from scipy.interpolate import PchipInterpolator
 
 from facerig.errors import InputError
-from facerig.maps.normals import from_slopes
+from facerig.maps.colour import linear_to_srgb, srgb_to_linear
+from facerig.maps.ramps import smoothstep
 
 __all__ = [
     "FACE_WINDOW",
@@ -42,7 +43,6 @@ __all__ = [
     "face_region",
     "region_mask",
     "wrinkle_height",
-    "height_normals",
     "crease_albedo",
     "skin_height",
     "skin_albedo",
@@ -124,11 +124,6 @@ _NECK = {"z": -0.12, "radius": 0.5, "top": -0.4, "bottom": -1.65}
 _NECK_BLEND = 0.08  # smooth-union width where head meets neck
 
 
-def _smoothstep(edge0: float, edge1: float, x: np.ndarray) -> np.ndarray:
-    t = np.clip((x - edge0) / (edge1 - edge0), 0.0, 1.0)
-    return t * t * (3.0 - 2.0 * t)
-
-
 def _gauss(u: np.ndarray, v: np.ndarray, centre: tuple[float, float], su: float,
            sv: float) -> np.ndarray:
     return np.exp(-(((u - centre[0]) / su) ** 2 + ((v - centre[1]) / sv) ** 2))
@@ -190,11 +185,11 @@ def _relief(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     lm = LANDMARKS
     side = np.abs(u - 0.5)
     out = 0.07 * np.exp(-((v - 0.69 + 1.2 * (side - 0.1) ** 2) / 0.018) ** 2) \
-        * (1.0 - _smoothstep(0.13, 0.2, side))  # brow ridge
+        * (1.0 - smoothstep(side, 0.13, 0.2))  # brow ridge
     tip, root = lm["nose_tip"][1], lm["nose_bridge"][1] + 0.03
     along = np.clip((root - v) / (root - tip), 0.0, 1.0)  # 0 at the root, 1 at the tip
-    nose_height = (0.04 + 0.15 * along ** 1.6) * _smoothstep(lm["subnasale"][1], tip, v) \
-        * (1.0 - _smoothstep(root - 0.02, root + 0.01, v))
+    nose_height = (0.04 + 0.15 * along ** 1.6) * smoothstep(v, lm["subnasale"][1], tip) \
+        * (1.0 - smoothstep(v, root - 0.02, root + 0.01))
     nose_width = 0.011 + 0.016 * along
     out += nose_height * np.exp(-((side / nose_width) ** 2)) \
         + 0.08 * _gauss(u, v, lm["nose_tip"], 0.024, 0.018)
@@ -307,10 +302,10 @@ class Region:
         x = (u - cu) * np.cos(a) + (v - cv) * np.sin(a)
         y = -(u - cu) * np.sin(a) + (v - cv) * np.cos(a)
         rho = np.hypot(x / self.radii[0], y / self.radii[1])
-        out = 1.0 - _smoothstep(1.0 - self.edge, 1.0, rho)
+        out = 1.0 - smoothstep(rho, 1.0 - self.edge, 1.0)
         if self.hole is not None:
             inner = np.hypot(x / self.hole[0], y / self.hole[1])
-            out = out * _smoothstep(1.0, 1.0 + self.edge, inner)
+            out = out * smoothstep(inner, 1.0, 1.0 + self.edge)
         return out
 
 
@@ -357,7 +352,7 @@ def region_mask(name: str, u: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 def _left(u: np.ndarray) -> np.ndarray:
     """Weight of the character's left half; the right half is 1 minus it."""
-    return _smoothstep(0.49, 0.51, u)
+    return smoothstep(u, 0.49, 0.51)
 
 
 def metahuman_masks(u: np.ndarray, v: np.ndarray) -> dict[str, np.ndarray]:
@@ -367,8 +362,8 @@ def metahuman_masks(u: np.ndarray, v: np.ndarray) -> dict[str, np.ndarray]:
     """
     left = _left(u)
     side = np.abs(u - 0.5)
-    brow_inner = 1.0 - _smoothstep(0.04, 0.08, side)
-    cheek_inner = 1.0 - _smoothstep(0.095, 0.125, side)
+    brow_inner = 1.0 - smoothstep(side, 0.04, 0.08)
+    cheek_inner = 1.0 - smoothstep(side, 0.095, 0.125)
     forehead = region_mask("forehead_raise", u, v)
     furrow = region_mask("brow_furrow", u, v)
     nose = region_mask("nose_wrinkle", u, v)
@@ -430,7 +425,7 @@ def _lines(offset: np.ndarray, levels: tuple[float, ...], width: float, slope: f
 def _crows_feet(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     corner = LANDMARKS["eye_outer_L"]
     reach = np.hypot(u - corner[0], v - corner[1])
-    return _fan(u, v, corner, 34, 1.0, 0.0032, 0.9, 1.0) * _smoothstep(0.006, 0.018, reach)
+    return _fan(u, v, corner, 34, 1.0, 0.0032, 0.9, 1.0) * smoothstep(reach, 0.006, 0.018)
 
 
 def _nasolabial(u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -443,7 +438,7 @@ def _nasolabial(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     t = du * axis[1] - dv * axis[0]  # positive towards the cheek (outward, +u)
     d = t - 0.009 * 4.0 * s * (1.0 - s)
     fold = _crease(d, 0.0045, 1.1) + 0.0025 * np.exp(-(((d - 0.009) / 0.007) ** 2))
-    return fold * _smoothstep(-0.15, 0.1, s) * (1.0 - _smoothstep(0.9, 1.2, s))
+    return fold * smoothstep(s, -0.15, 0.1) * (1.0 - smoothstep(s, 0.9, 1.2))
 
 
 def _squint_inner(u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -529,32 +524,7 @@ def wrinkle_height(name: str, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     texels short of where the mask reaches zero.
     """
     mask = region_mask(name, u, v)
-    return _pattern(name, u, v) * _smoothstep(0.25, 0.9, mask)
-
-
-def height_normals(height: np.ndarray, region: np.ndarray | None = None) -> np.ndarray:
-    """Unit OpenGL normals of a height field in UV units over the whole 0..1 map.
-
-    ``region`` (HxW, > 0 inside) keeps the map exactly flat wherever it is 0, at any size.
-    """
-    rows, cols = height.shape
-    h_u = np.gradient(height, 1.0 / cols, axis=1)
-    h_v = -np.gradient(height, 1.0 / rows, axis=0)  # v grows towards row 0
-    if region is not None:
-        inside = region > 0
-        h_u, h_v = h_u * inside, h_v * inside
-    return from_slopes(h_u, h_v)
-
-
-def _to_srgb(linear: np.ndarray) -> np.ndarray:
-    linear = np.clip(linear, 0.0, 1.0)
-    srgb = np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * linear ** (1 / 2.4) - 0.055)
-    return np.clip(srgb, 0.0, 1.0).astype(np.float32)  # float32 also rounds 1 - 1e-16 to 1
-
-
-def _to_linear(srgb: np.ndarray) -> np.ndarray:
-    srgb = np.asarray(srgb, dtype=np.float64)
-    return np.where(srgb <= 0.04045, srgb / 12.92, ((srgb + 0.055) / 1.055) ** 2.4)
+    return _pattern(name, u, v) * smoothstep(mask, 0.25, 0.9)
 
 
 _CREASE_TINT = np.array([0.75, 1.0, 1.0])  # creases darken less in red: they look warmer
@@ -568,7 +538,7 @@ def crease_albedo(height: np.ndarray, strength: float = 0.45) -> np.ndarray:
     depth = np.clip(-height, 0.0, None)
     deepest = depth.max()
     cavity = depth / deepest if deepest > 0 else depth
-    return _to_srgb(1.0 - strength * cavity[..., None] * _CREASE_TINT)
+    return linear_to_srgb(1.0 - strength * cavity[..., None] * _CREASE_TINT)
 
 
 # ---------------------------------------------------------------- base skin
@@ -599,20 +569,20 @@ def _line_kernel(angle: float, *, length: float, width: float) -> np.ndarray:
     a = np.radians(angle)
     along = x * np.cos(a) + y * np.sin(a)
     across = -x * np.sin(a) + y * np.cos(a)
-    ends = 1.0 - _smoothstep(length / 2 - 1.5, length / 2, np.abs(along))
+    ends = 1.0 - smoothstep(np.abs(along), length / 2 - 1.5, length / 2)
     kernel = np.exp(-0.5 * (across / width) ** 2) * ends
     return kernel / kernel.max()
 
 
-_SKIN = _to_linear([0.87, 0.67, 0.57])
-_LIPS = _to_linear([0.74, 0.40, 0.40])
-_FLUSH = _to_linear([0.85, 0.52, 0.48])
-_FRECKLE = _to_linear([0.62, 0.42, 0.30])
-_MOLE = _to_linear([0.36, 0.22, 0.16])
-_HAIR = _to_linear([0.22, 0.15, 0.11])
-_BROW = _to_linear([0.30, 0.20, 0.14])
-_SCLERA = _to_linear([0.88, 0.86, 0.84])
-_IRIS = _to_linear([0.30, 0.42, 0.50])
+_SKIN = srgb_to_linear([0.87, 0.67, 0.57])
+_LIPS = srgb_to_linear([0.74, 0.40, 0.40])
+_FLUSH = srgb_to_linear([0.85, 0.52, 0.48])
+_FRECKLE = srgb_to_linear([0.62, 0.42, 0.30])
+_MOLE = srgb_to_linear([0.36, 0.22, 0.16])
+_HAIR = srgb_to_linear([0.22, 0.15, 0.11])
+_BROW = srgb_to_linear([0.30, 0.20, 0.14])
+_SCLERA = srgb_to_linear([0.88, 0.86, 0.84])
+_IRIS = srgb_to_linear([0.30, 0.42, 0.50])
 
 
 def _paint(image: np.ndarray, colour: np.ndarray, amount: np.ndarray) -> None:
@@ -629,7 +599,7 @@ def _spots(u: np.ndarray, v: np.ndarray, centres: np.ndarray, radii: np.ndarray)
         rows = slice(max(r0 - reach, 0), r0 + reach + 1)
         cols = slice(max(c0 - reach, 0), c0 + reach + 1)
         d = np.hypot(u[rows, cols] - cu, v[rows, cols] - cv) / r
-        out[rows, cols] = np.maximum(out[rows, cols], 1.0 - _smoothstep(0.6, 1.3, d))
+        out[rows, cols] = np.maximum(out[rows, cols], 1.0 - smoothstep(d, 0.6, 1.3))
     return out
 
 
@@ -650,21 +620,21 @@ def skin_albedo(u: np.ndarray, v: np.ndarray, seed: int = 11) -> np.ndarray:
         socket = _gauss(u, v, eye, 0.06, 0.04)
         image *= (1.0 - 0.12 * socket[..., None] * np.array([0.8, 1.0, 0.9]))
         opening = np.hypot((u - eye[0]) / 0.05, (v - eye[1]) / 0.02)
-        _paint(image, _SCLERA, 1.0 - _smoothstep(0.85, 1.05, opening))
+        _paint(image, _SCLERA, 1.0 - smoothstep(opening, 0.85, 1.05))
         iris = np.hypot(u - eye[0], (v - eye[1]) * 1.25) / 0.017
-        _paint(image, _IRIS, (1.0 - _smoothstep(0.85, 1.0, iris)) * (opening < 1.0))
-        _paint(image, np.zeros(3), (1.0 - _smoothstep(0.3, 0.42, iris)) * (opening < 1.0))
+        _paint(image, _IRIS, (1.0 - smoothstep(iris, 0.85, 1.0)) * (opening < 1.0))
+        _paint(image, np.zeros(3), (1.0 - smoothstep(iris, 0.3, 0.42)) * (opening < 1.0))
         brow_curve = v - (0.694 - 2.2 * (np.abs(u - 0.5) - 0.1) ** 2)
-        brow = np.exp(-((brow_curve / 0.008) ** 2)) * _smoothstep(0.035, 0.055, np.abs(u - 0.5)) \
-            * (1.0 - _smoothstep(0.14, 0.17, np.abs(u - 0.5))) * ((u > 0.5) == (s == "L"))
+        brow = np.exp(-((brow_curve / 0.008) ** 2)) * smoothstep(np.abs(u - 0.5), 0.035, 0.055) \
+            * (1.0 - smoothstep(np.abs(u - 0.5), 0.14, 0.17)) * ((u > 0.5) == (s == "L"))
         _paint(image, _BROW, 0.85 * brow)
         nostril = (0.5 + 0.6 * (lm[f"nose_wing_{s}"][0] - 0.5), lm["subnasale"][1] + 0.007)
         _paint(image, _MOLE, 0.9 * _gauss(u, v, nostril, 0.007, 0.004))
     _paint(image, _FLUSH, 0.45 * flush)
-    lips = 1.0 - _smoothstep(0.8, 1.05, np.hypot((u - 0.5) / 0.052, (v - 0.456) / 0.021))
+    lips = 1.0 - smoothstep(np.hypot((u - 0.5) / 0.052, (v - 0.456) / 0.021), 0.8, 1.05)
     _paint(image, _LIPS, lips)
-    hairline = 0.84 - 0.32 * _smoothstep(0.24, 0.42, np.abs(u - 0.5))
-    _paint(image, _HAIR, _smoothstep(hairline, hairline + 0.02, v))
+    hairline = 0.84 - 0.32 * smoothstep(np.abs(u - 0.5), 0.24, 0.42)
+    _paint(image, _HAIR, smoothstep(v, hairline, hairline + 0.02))
     count = 320
     centre = np.array([0.5, 0.57])
     freckles = centre + rng.normal(size=(count, 2)) * (0.07, 0.03)
@@ -672,4 +642,4 @@ def skin_albedo(u: np.ndarray, v: np.ndarray, seed: int = 11) -> np.ndarray:
     _paint(image, _FRECKLE, 0.55 * freckle)
     moles = rng.uniform((0.32, 0.12), (0.68, 0.8), size=(14, 2))
     _paint(image, _MOLE, 0.8 * _spots(u, v, moles, rng.uniform(0.0025, 0.0045, 14)))
-    return _to_srgb(image)
+    return linear_to_srgb(image)

@@ -18,7 +18,8 @@ from facerig.maps.blend import blend_stack
 from facerig.rig.drivers import Mark
 from facerig.errors import InputError
 from facerig.io.images import read_image
-from facerig.io.mapfiles import CHANNEL_NAMES, check_same_size, read_mask, read_normals
+from facerig.io.mapfiles import check_same_size, read_mask, read_normals
+from facerig.maps.channels import channel_list
 from facerig.rig.parse import Asset, Layer, Problem, Rig, load_rig
 
 __all__ = ["check_files", "validate_rig", "poses_normals", "pose_normals"]
@@ -62,9 +63,9 @@ def check_files(rig: Rig) -> list[Problem]:
         mask = layer.mask
         shape = None if mask is None else read[(mask.file.path, False)]
         if isinstance(shape, tuple) and mask.index >= shape[2]:
-            names = ", ".join(CHANNEL_NAMES[: shape[2]]) if shape[2] <= 4 else f"0..{shape[2] - 1}"
             report(mask.channel_mark, f"layer {layer.name!r} mask channel {mask.channel!r} does "
-                                      f"not exist: {mask.file.path} has {shape[2]} ({names})")
+                                      f"not exist: {mask.file.path} has {shape[2]} "
+                                      f"({channel_list(shape[2])})")
     return problems
 
 

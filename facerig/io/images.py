@@ -28,11 +28,6 @@ class BitDepth:
     oiio_type: str
     levels: int  # largest integer code; 0 for floating point
 
-    @property
-    def step(self) -> float:
-        """The quantisation step of a 0..1 value (0 for floating point, where it is relative)."""
-        return 1.0 / self.levels if self.levels else 0.0
-
 
 BIT_DEPTHS: dict[str, BitDepth] = {
     "8": BitDepth("8", "uint8", 255),

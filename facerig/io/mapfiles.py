@@ -9,15 +9,12 @@ import numpy as np
 
 from facerig.errors import InputError
 from facerig.io.images import read_image, write_image
+from facerig.maps.channels import channel_index
 from facerig.maps.normals import Convention, Encoding, decode, encode
 
 __all__ = [
-    "CHANNEL_NAMES", "read_normals", "write_normals", "read_mask", "parse_mask_spec",
-    "check_same_size",
+    "read_normals", "write_normals", "read_mask", "check_same_size",
 ]
-
-CHANNEL_NAMES = ("R", "G", "B", "A")
-
 
 def read_normals(
     path: str | os.PathLike,
@@ -44,39 +41,14 @@ def write_normals(
     return write_image(path, encode(normals, convention=convention, encoding=encoding), bits=bits)
 
 
-def _channel_index(path: Path, channel: str | int, count: int) -> int:
-    if isinstance(channel, str) and channel.upper() in CHANNEL_NAMES:
-        index = CHANNEL_NAMES.index(channel.upper())
-    else:
-        try:
-            index = int(channel)
-        except ValueError:
-            raise InputError(
-                f"{path}: mask channel {channel!r} is not one of R, G, B, A or an index"
-            ) from None
-    if not 0 <= index < count:
-        names = ", ".join(CHANNEL_NAMES[:count]) if count <= 4 else f"0..{count - 1}"
-        raise InputError(f"{path}: mask channel {channel!r} does not exist; it has {names}")
-    return index
-
-
 def read_mask(path: str | os.PathLike, channel: str | int | None = None) -> np.ndarray:
     """Read one channel of a mask file (the first unless named) as float32 HxW in 0..1."""
     path = Path(path)
     pixels = read_image(path)
-    index = 0 if channel is None else _channel_index(path, channel, pixels.shape[2])
-    mask = pixels[..., index]
+    mask = pixels[..., channel_index(channel, pixels.shape[2], str(path))]
     if not np.all(np.isfinite(mask)):
         raise InputError(f"{path}: mask holds NaN or infinite values")
     return np.clip(mask, 0.0, 1.0)
-
-
-def parse_mask_spec(spec: str) -> tuple[str, str | None]:
-    """Split ``FILE`` or ``FILE:CHANNEL`` (channel R, G, B, A or an index)."""
-    head, sep, tail = spec.rpartition(":")
-    if sep and head and (tail.upper() in CHANNEL_NAMES or tail.isdigit()):
-        return head, tail
-    return spec, None
 
 
 def check_same_size(

@@ -21,7 +21,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from facerig.errors import InputError
-from facerig.maps.normals import normalize, slopes, to_hemisphere, weighted
+from facerig.maps.normals import encode, normalize, slopes, to_hemisphere, weighted
 
 __all__ = ["METHODS", "ALIASES", "method_names", "describe", "resolve", "blend", "blend_stack"]
 
@@ -45,8 +45,7 @@ def overlay(b: np.ndarray, a: np.ndarray) -> np.ndarray:
 
     X and Y come out roughly right, but Z saturates to 1: depth is lost.
     """
-    eb = b * 0.5 + 0.5
-    ea = a * 0.5 + 0.5
+    eb, ea = encode(b), encode(a)
     mixed = np.where(eb < 0.5, 2.0 * eb * ea, 1.0 - 2.0 * (1.0 - eb) * (1.0 - ea))
     return normalize(mixed * 2.0 - 1.0)
 

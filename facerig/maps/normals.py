@@ -27,6 +27,7 @@ __all__ = [
     "to_hemisphere",
     "slopes",
     "from_slopes",
+    "from_heights",
     "weighted",
 ]
 
@@ -166,6 +167,20 @@ def from_slopes(h_u: np.ndarray, h_v: np.ndarray) -> np.ndarray:
     h_u = np.asarray(h_u, dtype=np.float32)
     h_v = np.asarray(h_v, dtype=np.float32)
     return normalize(np.stack([-h_u, -h_v, np.ones_like(h_u)], axis=-1))
+
+
+def from_heights(height: np.ndarray, region: np.ndarray | None = None) -> np.ndarray:
+    """Unit OpenGL normals of a height field (HxW, UV units) spread over the whole 0..1 map.
+
+    ``region`` (HxW, > 0 inside) keeps the map exactly flat wherever it is 0, at any size.
+    """
+    rows, cols = height.shape
+    h_u = np.gradient(height, 1.0 / cols, axis=1)
+    h_v = -np.gradient(height, 1.0 / rows, axis=0)  # v grows towards row 0
+    if region is not None:
+        inside = region > 0
+        h_u, h_v = h_u * inside, h_v * inside
+    return from_slopes(h_u, h_v)
 
 
 def weighted(n: np.ndarray, weight: float | np.ndarray) -> np.ndarray:

@@ -14,7 +14,7 @@ from collections.abc import Callable
 import numpy as np
 
 from facerig.maps.blend import overlay
-from facerig.maps.normals import FLAT, from_slopes, normalize
+from facerig.maps.normals import FLAT, encode, from_heights, normalize
 
 __all__ = ["FAILURES", "layered_texture", "daisy_chain", "encoded_subtractions"]
 
@@ -28,12 +28,8 @@ def layered_texture(b: np.ndarray, a: np.ndarray, *, bump_depth: float = 0.05) -
     The overlay composite of the two encoded maps is read as a height (its luma times
     ``bump_depth`` UV units) and turned into a normal by its gradient, as bump2d does.
     """
-    composite = overlay(b, a) * 0.5 + 0.5
-    height = (composite @ _LUMA).astype(np.float64) * bump_depth
-    size_v, size_u = height.shape
-    d_row, d_col = np.gradient(height)
-    # rows grow downward while v grows upward; one texel is 1/size in UV units
-    return from_slopes(d_col * size_u, -d_row * size_v)
+    composite = encode(overlay(b, a))
+    return from_heights((composite @ _LUMA).astype(np.float64) * bump_depth)
 
 
 def daisy_chain(b: np.ndarray, a: np.ndarray) -> np.ndarray:
@@ -47,9 +43,8 @@ def encoded_subtractions(b: np.ndarray, a: np.ndarray) -> np.ndarray:
     The intermediate U - A is negative wherever the layer tilts towards +X or +Y, and the
     clamp to 0..1 drops those tilts: the "dead" regions.
     """
-    encoded_flat = FLAT * 0.5 + 0.5
-    intermediate = np.clip(encoded_flat - (a * 0.5 + 0.5), 0.0, 1.0)
-    result = np.clip((b * 0.5 + 0.5) - intermediate, 0.0, 1.0)
+    intermediate = np.clip(encode(FLAT) - encode(a), 0.0, 1.0)
+    result = np.clip(encode(b) - intermediate, 0.0, 1.0)
     return normalize(result * 2.0 - 1.0)
 
 

@@ -16,6 +16,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from facerig.errors import InputError
+from facerig.maps.ramps import smoothstep
 
 __all__ = ["TestGeometry", "TestMaps", "uv_grid", "make_test_maps"]
 
@@ -79,11 +80,6 @@ def _bowl(geometry: TestGeometry, u: np.ndarray, v: np.ndarray) -> tuple[np.ndar
     return height, scale * du, scale * dv
 
 
-def _smoothstep(x: np.ndarray) -> np.ndarray:
-    x = np.clip(x, 0.0, 1.0)
-    return x * x * (3.0 - 2.0 * x)
-
-
 def _cross(geometry: TestGeometry, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Height of the embossed cross: a plateau with smooth bevels of the given width."""
     x, y = np.abs(u - 0.5), np.abs(v - 0.5)
@@ -91,7 +87,7 @@ def _cross(geometry: TestGeometry, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     across = np.minimum(w - y, length - x)  # inside distance of the horizontal arm
     along = np.minimum(w - x, length - y)  # inside distance of the vertical arm
     inside = np.maximum(across, along)
-    return geometry.cross_height * _smoothstep(inside / geometry.bevel_width)
+    return geometry.cross_height * smoothstep(inside / geometry.bevel_width)
 
 
 def _normal_of(position, u: np.ndarray, v: np.ndarray) -> np.ndarray:

@@ -19,6 +19,8 @@ from functools import reduce
 
 import numpy as np
 
+from facerig.maps.ramps import smoothstep
+
 __all__ = [
     "Mark",
     "Const",
@@ -101,11 +103,6 @@ def _remap(x: np.ndarray, a: float, b: float, c: float, d: float) -> np.ndarray:
     return c + t * (d - c)
 
 
-def _smoothstep(x: np.ndarray, e0: float, e1: float) -> np.ndarray:
-    t = np.clip((x - e0) / (e1 - e0), 0.0, 1.0)
-    return t * t * (3.0 - 2.0 * t)
-
-
 def _gamma(x: np.ndarray, g: float) -> np.ndarray:
     return np.sign(x) * np.abs(x) ** g
 
@@ -154,7 +151,7 @@ OPS: dict[str, OpSpec] = {
     "offset": _op(lambda x, c: x + c, "add c"),
     "remap": _op(_remap, "map [a, b] linearly onto [c, d], clamped at the ends"),
     "clamp": _op(lambda x, lo, hi: np.clip(x, lo, hi), "limit to [lo, hi]"),
-    "ease": _op(_smoothstep, "smoothstep from edge e0 (0) to edge e1 (1)"),
+    "ease": _op(smoothstep, "smoothstep from edge e0 (0) to edge e1 (1)"),
     "gamma": _op(_gamma, "sign(x) |x|^g"),
     "curve": _op(_curve, "piecewise-linear through [x, y] points, constant beyond", _curve_bounds),
     "side": _op(_side, "positive part, or magnitude of the negative part"),

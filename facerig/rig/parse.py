@@ -42,7 +42,8 @@ from facerig.rig.drivers import (
     references,
 )
 from facerig.errors import InputError
-from facerig.io.mapfiles import CHANNEL_NAMES, parse_mask_spec
+from facerig.maps.modes import DEFAULT_MODE, MODES
+from facerig.maps.channels import CHANNEL_NAMES, channel_value, parse_mask_spec
 from facerig.curves.names import (
     ARKIT_BLENDSHAPES,
     canonical_input,
@@ -69,7 +70,7 @@ MAP_KINDS = ("normal", "albedo", "roughness", "cavity")
 STANDARD_RANGE: Interval = (0.0, 1.0)
 
 _TOP_KEYS = ("name", "method", "convention", "base", "custom_inputs", "drivers", "layers", "poses")
-_LAYER_KEYS = ("name", "maps", "mask", "weight", "range", "order")
+_LAYER_KEYS = ("name", "maps", "mask", "weight", "range", "order", "modes")
 _MASK_KEYS = ("file", "channel")
 _SOURCES = ("input", "value", *COMBINERS)
 _TOLERANCE = 1e-9
@@ -126,11 +127,9 @@ class Mask:
     @property
     def index(self) -> int:
         """The channel as an index (R, G, B, A are 0..3)."""
-        if self.channel is None:
-            return 0
         if isinstance(self.channel, str):
             return CHANNEL_NAMES.index(self.channel)
-        return self.channel
+        return self.channel or 0
 
 
 @dataclass(frozen=True)
@@ -143,6 +142,11 @@ class Layer:
     weight: Expr
     range: Interval = STANDARD_RANGE
     order: int = 0
+    modes: dict[str, str] = field(default_factory=dict)
+
+    def mode(self, kind: str) -> str:
+        """How this layer's ``kind`` map (albedo, roughness, cavity) applies: its mode."""
+        return self.modes.get(kind, DEFAULT_MODE)
 
 
 @dataclass(frozen=True)
@@ -548,7 +552,23 @@ class _Parser:
         else:
             self.error(node, f"{what} has no 'weight'")
             weight = Const(0.0, _mark(node))
-        return Layer(name, maps, mask, weight, span, order)
+        modes = self.modes(items["modes"][1], what) if "modes" in items else {}
+        return Layer(name, maps, mask, weight, span, order, modes)
+
+    def modes(self, node: Node, what: str) -> dict[str, str]:
+        """``modes: {albedo: multiply, roughness: lerp}``: how each colour channel applies."""
+        modes = {}
+        kinds = tuple(kind for kind in MAP_KINDS if kind != "normal")
+        for kind, (_, value) in (self.mapping(node, f"{what} modes", kinds) or {}).items():
+            mode = self.string(value, f"{what} {kind} mode")
+            if mode is None:
+                continue
+            if mode not in MODES:
+                self.error(value, f"{what} {kind} mode {mode!r} is not one of "
+                                  f"{', '.join(MODES)}{did_you_mean(mode, MODES)}")
+                continue
+            modes[kind] = mode
+        return modes
 
     def mask(self, node: Node, what: str) -> Mask | None:
         """``mask: FILE``, ``mask: FILE:CHANNEL`` or ``mask: {file: FILE, channel: R}``."""
@@ -561,7 +581,7 @@ class _Parser:
             if channel is not None and node.style is None:  # plain scalar: point at the channel
                 mark = Mark(mark.line, mark.column + text.rindex(":") + 1)
             return Mask(Asset(self.resolve(path), _mark(node)),
-                        channel and self.channel_value(channel), mark)
+                        channel and channel_value(channel), mark)
         items = self.mapping(node, f"{what} mask", _MASK_KEYS, required=("file",))
         if not items or "file" not in items:
             return None
@@ -569,22 +589,14 @@ class _Parser:
         channel_node = items.get("channel", (None, None))[1]
         channel = None
         if channel_node is not None:
-            channel = self.channel_value(channel_node.value if isinstance(channel_node, ScalarNode)
-                                         else None)
+            channel = channel_value(channel_node.value if isinstance(channel_node, ScalarNode)
+                                    else None)
             if channel is None:
                 self.error(channel_node, f"{what} mask channel must be R, G, B, A or an index "
                                          f"0, 1, ..., not {_describe(channel_node)}")
         if asset is None:
             return None
         return Mask(asset, channel, _mark(channel_node) if channel_node else asset.mark)
-
-    @staticmethod
-    def channel_value(text: str | None) -> str | int | None:
-        if text is None:
-            return None
-        if text.upper() in CHANNEL_NAMES:
-            return text.upper()
-        return int(text) if text.isdigit() else None
 
     def poses(self, node: Node) -> dict[str, dict[str, float]]:
         items = self.mapping(node, "poses", ())

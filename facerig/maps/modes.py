@@ -1,0 +1,59 @@
+"""How a layer's colour, roughness or cavity map applies over what lies beneath it.
+
+Each mode is ``mode(base, layer, w) -> result``: arrays of one shape (HxW or HxWxC, linear
+values), ``w`` the layer's weight times its mask (broadcast against them). Weight 0
+returns the base exactly and weight 1 the full effect, for every mode (DESIGN.md,
+"Colour and other channels"). A multiply map is white where it changes nothing.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from facerig.errors import InputError
+
+__all__ = ["MODES", "DEFAULT_MODE", "apply_mode", "resolve_mode"]
+
+ModeFunction = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+
+
+def multiply(base: np.ndarray, layer: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Darken by the layer: ``base * (1 + w (layer - 1))``; white changes nothing."""
+    return base * (1.0 + w * (layer - 1.0))
+
+
+def lerp(base: np.ndarray, layer: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Replace by the layer: ``base + w (layer - base)``."""
+    return base + w * (layer - base)
+
+
+def add(base: np.ndarray, layer: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Add the layer: ``base + w layer``; black changes nothing."""
+    return base + w * layer
+
+
+def overlay(base: np.ndarray, layer: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Photoshop overlay of the layer, faded by ``w``; mid grey (0.5) changes nothing."""
+    mixed = np.where(base < 0.5, 2.0 * base * layer, 1.0 - 2.0 * (1.0 - base) * (1.0 - layer))
+    return base + w * (mixed - base)
+
+
+#: Every mode by name; a layer that names none multiplies.
+MODES: dict[str, ModeFunction] = {"multiply": multiply, "lerp": lerp, "overlay": overlay,
+                                  "add": add}
+DEFAULT_MODE = "multiply"
+
+
+def resolve_mode(name: str) -> str:
+    """The mode's name as the registry holds it; the error lists every valid one."""
+    key = str(name).strip().lower()
+    if key not in MODES:
+        raise InputError(f"unknown layer mode {name!r}; valid modes: {', '.join(MODES)}")
+    return key
+
+
+def apply_mode(mode: str, base: np.ndarray, layer: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """``base`` with ``layer`` applied by ``mode`` at weight ``w`` (float32 out)."""
+    return MODES[resolve_mode(mode)](base, layer, w).astype(np.float32, copy=False)
