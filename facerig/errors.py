@@ -1,8 +1,12 @@
-"""The exceptions facerig raises for bad input, each carrying the exit code the CLI uses."""
+"""The exceptions facerig raises, each carrying the exit code the CLI uses, and the way
+messages place a problem (``FILE:LINE:COLUMN``) and suggest a name."""
 
 from __future__ import annotations
 
-__all__ = ["FacerigError", "InputError"]
+import difflib
+from collections.abc import Iterable
+
+__all__ = ["FacerigError", "InputError", "located", "did_you_mean"]
 
 
 class FacerigError(Exception):
@@ -18,3 +22,21 @@ class InputError(FacerigError, ValueError):
     """
 
     exit_code = 2
+
+
+def located(source: object, line: int | None = None, column: int | None = None) -> str:
+    """Where a problem is, as every message in facerig writes it: ``FILE:LINE:COLUMN``,
+    with the line and column left off when unknown (the compiler convention editors read)."""
+    where = str(source)
+    if line:
+        where += f":{line}"
+        if column:
+            where += f":{column}"
+    return where
+
+
+def did_you_mean(name: str, candidates: Iterable[str]) -> str:
+    """A ``; did you mean X?`` hint for an unknown name (any case), or an empty string."""
+    pool = {c.lower(): c for c in candidates}
+    close = difflib.get_close_matches(name.lower(), list(pool), n=1, cutoff=0.6)
+    return f"; did you mean {pool[close[0]]!r}?" if close else ""

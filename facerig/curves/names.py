@@ -7,7 +7,6 @@ them in PascalCase (``BrowInnerUp``) and ARKit's raw strings use ``_L`` / ``_R``
 
 from __future__ import annotations
 
-import difflib
 import re
 from collections.abc import Iterable
 
@@ -18,7 +17,6 @@ __all__ = [
     "canonical_input",
     "livelink_name",
     "apple_raw_name",
-    "did_you_mean",
 ]
 
 #: ARKit's 52 blendshape locations, in the order ARKit and Live Link Face list them.
@@ -84,9 +82,3 @@ def canonical_input(name: str, custom: Iterable[str] = ()) -> str | None:
         return name
     return canonical_arkit(name) or canonical_action_unit(name)
 
-
-def did_you_mean(name: str, candidates: Iterable[str]) -> str:
-    """A ``; did you mean X?`` hint for an unknown name, or an empty string."""
-    pool = {c.lower(): c for c in candidates}
-    close = difflib.get_close_matches(name.lower(), list(pool), n=1, cutoff=0.6)
-    return f"; did you mean {pool[close[0]]!r}?" if close else ""

@@ -41,14 +41,10 @@ from facerig.rig.drivers import (
     evaluation_order,
     references,
 )
-from facerig.errors import InputError
-from facerig.maps.modes import DEFAULT_MODE, MODES
+from facerig.curves.names import ARKIT_BLENDSHAPES, canonical_input
+from facerig.errors import InputError, did_you_mean
 from facerig.maps.channels import CHANNEL_NAMES, channel_value, parse_mask_spec
-from facerig.curves.names import (
-    ARKIT_BLENDSHAPES,
-    canonical_input,
-    did_you_mean,
-)
+from facerig.maps.modes import DEFAULT_MODE, MODES
 from facerig.maps.normals import CONVENTIONS
 
 __all__ = [

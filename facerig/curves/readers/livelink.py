@@ -21,8 +21,8 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from facerig.curves.curve import Curve
-from facerig.errors import InputError
-from facerig.curves.names import ARKIT_BLENDSHAPES, did_you_mean, livelink_name
+from facerig.errors import InputError, did_you_mean
+from facerig.curves.names import ARKIT_BLENDSHAPES, livelink_name
 from facerig.curves.timing import format_timecode, split_timecode, timecode_seconds
 
 __all__ = ["BLENDSHAPE_COLUMNS", "HEAD_COLUMNS", "COLUMNS", "parse_livelink", "format_livelink"]
