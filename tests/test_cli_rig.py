@@ -14,7 +14,7 @@ from facerig.cli import main
 from facerig.io.images import read_image, write_image
 from facerig.curves.readers.livelink import format_livelink
 from facerig.io.mapfiles import read_normals, write_normals
-from facerig.rig.parse import load_rig
+from facerig.rig import load_rig
 from facerig.engine.rigfiles import pose_normals
 
 RIG = """

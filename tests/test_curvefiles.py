@@ -75,41 +75,41 @@ def test_keyframes_round_trip():
 def test_fps_from_the_caller_when_the_file_has_none():
     text = "channels:\n  a:\n    keys:\n      - {frame: 30, value: 1}\n"
     assert parse_keyframes(text, fps=60)["a"].start == 0.5
-    with pytest.raises(InputError, match="line 4: channels.a.keys\\[0\\].frame: keys in frames"):
+    with pytest.raises(InputError, match=":4:\\d+: channels.a.keys\\[0\\].frame: keys in frames"):
         parse_keyframes(text, source="k.yaml")
 
 
 @pytest.mark.parametrize("old, new, message", [
-    ("tangent: linear}", "tangent: lnear}", "line 6: channels.AU12_L: key 0 has unknown in"),
-    ("{frame: 12,", "{frame: 30,", "line 8: channels.AU12_L: key 2 at 1 s does not come after key 1"),
-    ("{time: 1.0, value: 0.2", "{time: 1.0, value: high", "line 8: .*keys\\[2\\].value: 'high'"),
-    ("{time: 1.0,", "{time: 1.0, frame: 24,", "line 8: .*keys\\[2\\]: give exactly one"),
-    ("{time: 0, value: 1}", "{time: 0}", "line 12: channels.AU4.keys\\[0\\]: has no 'value'"),
-    ("post_infinity: cycle", "post_infinity: loop", "line 4: .*unknown infinity 'loop'"),
-    ("post_infinity: cycle", "post_infinty: cycle", "line 4: channels.AU12_L.post_infinty: unknown"),
-    ("fps: 24", "fps: fast", "line 1: fps: frame rate 'fast'"),
-    ("      - {time: 0, value: 1}\n", "", "line 11: channels.AU4.keys: expected a list"),
-    ("channels:", "channel:", "line 2: channel: unknown field"),
+    ("tangent: linear}", "tangent: lnear}", ":6:\\d+: channels.AU12_L: key 0 has unknown in"),
+    ("{frame: 12,", "{frame: 30,", ":8:\\d+: channels.AU12_L: key 2 at 1 s does not come after key 1"),
+    ("{time: 1.0, value: 0.2", "{time: 1.0, value: high", ":8:\\d+: .*keys\\[2\\].value: 'high'"),
+    ("{time: 1.0,", "{time: 1.0, frame: 24,", ":8:\\d+: .*keys\\[2\\]: give exactly one"),
+    ("{time: 0, value: 1}", "{time: 0}", ":12:\\d+: channels.AU4.keys\\[0\\]: has no 'value'"),
+    ("post_infinity: cycle", "post_infinity: loop", ":4:\\d+: .*unknown infinity 'loop'"),
+    ("post_infinity: cycle", "post_infinty: cycle", ":4:\\d+: channels.AU12_L.post_infinty: unknown"),
+    ("fps: 24", "fps: fast", ":1:\\d+: fps: frame rate 'fast'"),
+    ("      - {time: 0, value: 1}\n", "", ":11:\\d+: channels.AU4.keys: expected a list"),
+    ("channels:", "channel:", ":2:\\d+: channel: unknown field"),
     ("    keys:\n      - {frame: 0", "    keys:\n    - {frame: 0", "not valid YAML"),
 ])
 def test_keyframe_errors_name_the_line(old, new, message):
     assert old in KEYFRAMES
     with pytest.raises(InputError, match=message) as info:
         parse_keyframes(KEYFRAMES.replace(old, new), source="k.yaml")
-    assert str(info.value).startswith("k.yaml: ")
+    assert str(info.value).startswith("k.yaml:")
 
 
 def test_bad_json_and_empty_files():
-    with pytest.raises(InputError, match="line 1, column 2: not valid JSON"):
+    with pytest.raises(InputError, match="k.json:1:2: not valid JSON"):
         parse_keyframes("{channels", source="k.json", is_json=True)
     with pytest.raises(InputError, match="is empty"):
         parse_keyframes("", source="k.yaml")
     with pytest.raises(InputError, match="channels: expected a mapping"):
         parse_keyframes("fps: 24\n", source="k.yaml")
-    with pytest.raises(InputError, match="k.yaml: line 1, column 11: not valid YAML"):
+    with pytest.raises(InputError, match="k.yaml:1:11: not valid YAML"):
         parse_keyframes("channels: !!python/object:os.system x\n", source="k.yaml")
     # a value its own tag cannot hold is placed like any other YAML error
-    with pytest.raises(InputError, match=r"k.yaml: line 2, column 15: not valid YAML \('abc' is "
+    with pytest.raises(InputError, match=r"k.yaml:2:15: not valid YAML \('abc' is "
                                          r"not a valid int"):
         parse_keyframes("channels:\n  AU1: {keys: !!int abc}\n", source="k.yaml")
 

@@ -11,7 +11,7 @@ from facerig.cli.demo import BUNDLED_RIG
 from facerig.paper.compare import angular_error
 from facerig.io.images import read_image
 from facerig.io.mapfiles import read_normals
-from facerig.rig.parse import load_rig
+from facerig.rig import load_rig
 
 
 def test_demo_writes_every_output(tmp_path):

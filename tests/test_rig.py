@@ -16,7 +16,7 @@ from facerig.errors import InputError
 from facerig.io.images import read_image, write_image
 from facerig.io.mapfiles import read_normals, write_normals
 from facerig.curves.names import ARKIT_BLENDSHAPES
-from facerig.rig.parse import Rig, RigError, load_rig, parse_rig
+from facerig.rig import Rig, RigError, load_rig, parse_rig
 from facerig.engine.rigfiles import check_files, pose_normals, poses_normals, validate_rig
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"

@@ -18,7 +18,7 @@ import numpy as np
 
 from facerig.rig.drivers import Chain, Combine, Const, Expr, Ref
 from facerig.curves.names import ARKIT_BLENDSHAPES
-from facerig.rig.parse import Rig, parse_rig
+from facerig.rig import Rig, parse_rig
 
 
 def bench_rig_text() -> str:

@@ -15,7 +15,7 @@ from facerig.io.files import ensure_folder
 from facerig.io.images import read_image, write_image
 from facerig.io.mapfiles import write_normals
 from facerig.review.render import render_views
-from facerig.rig.parse import Rig, load_rig
+from facerig.rig import Rig, load_rig
 from facerig.engine.rigfiles import poses_normals
 from facerig.review.shading import diffuse
 from facerig.paper.testmaps import make_test_maps

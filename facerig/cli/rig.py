@@ -8,7 +8,7 @@ from pathlib import Path
 from facerig.cli.maps import add_bits_option, add_repair_option
 from facerig.io.images import resolve_bits
 from facerig.io.mapfiles import write_normals
-from facerig.rig.parse import load_rig
+from facerig.rig import load_rig
 from facerig.engine.rigfiles import pose_normals, validate_rig
 from facerig.curves.timing import parse_fps, parse_frame_range
 from facerig.rig.weights import (

@@ -19,6 +19,7 @@ from functools import reduce
 
 import numpy as np
 
+from facerig.io.yamltree import Mark
 from facerig.maps.ramps import smoothstep
 
 __all__ = [
@@ -41,13 +42,6 @@ __all__ = [
 
 Interval = tuple[float, float]
 
-
-@dataclass(frozen=True)
-class Mark:
-    """Where a node was written: 1-based line and column in its source file."""
-
-    line: int
-    column: int
 
 
 @dataclass(frozen=True)
@@ -138,23 +132,22 @@ class OpSpec:
 
     apply: Callable[..., np.ndarray]
     image: Callable[..., Interval]
-    doc: str
 
 
-def _op(function: Callable, doc: str, image: Callable | None = None) -> OpSpec:
-    return OpSpec(function, image or _monotone(function), doc)
+def _op(function: Callable, image: Callable | None = None) -> OpSpec:
+    return OpSpec(function, image or _monotone(function))
 
 
 #: The chain operations by name, in the order the README documents them.
 OPS: dict[str, OpSpec] = {
-    "gain": _op(lambda x, k: x * k, "multiply by k"),
-    "offset": _op(lambda x, c: x + c, "add c"),
-    "remap": _op(_remap, "map [a, b] linearly onto [c, d], clamped at the ends"),
-    "clamp": _op(lambda x, lo, hi: np.clip(x, lo, hi), "limit to [lo, hi]"),
-    "ease": _op(smoothstep, "smoothstep from edge e0 (0) to edge e1 (1)"),
-    "gamma": _op(_gamma, "sign(x) |x|^g"),
-    "curve": _op(_curve, "piecewise-linear through [x, y] points, constant beyond", _curve_bounds),
-    "side": _op(_side, "positive part, or magnitude of the negative part"),
+    "gain": _op(lambda x, k: x * k),  # multiply by k
+    "offset": _op(lambda x, c: x + c),  # add c
+    "remap": _op(_remap),  # [a, b] linearly onto [c, d], clamped at the ends
+    "clamp": _op(lambda x, lo, hi: np.clip(x, lo, hi)),  # limit to [lo, hi]
+    "ease": _op(smoothstep),  # smoothstep from edge e0 (0) to edge e1 (1)
+    "gamma": _op(_gamma),  # sign(x) |x|^g
+    "curve": _op(_curve, _curve_bounds),  # piecewise linear through [x, y], constant beyond
+    "side": _op(_side),  # positive part, or the magnitude of the negative part
 }
 
 SIDES = ("positive", "negative")

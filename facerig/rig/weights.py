@@ -19,7 +19,7 @@ import numpy as np
 from facerig.curves.curve import Curve
 from facerig.errors import InputError
 from facerig.io.files import atomic_target, write_text
-from facerig.rig.parse import Rig
+from facerig.rig.schema import Rig
 
 __all__ = [
     "WeightTable",

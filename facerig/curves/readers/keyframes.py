@@ -25,15 +25,19 @@ files hold the same structure. Errors name the file, the line and the field path
 from __future__ import annotations
 
 import json
+import math
 import os
 from collections.abc import Mapping
 from typing import Any
 
 import yaml
 
+from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+
 from facerig.curves.curve import INFINITY_TYPES, Curve, CurveError, Key
-from facerig.errors import InputError
 from facerig.curves.timing import parse_fps
+from facerig.errors import InputError, did_you_mean, located
+from facerig.io.yamltree import FLOAT, INT, STR, TreeReader, compose, describe
 
 __all__ = ["parse_keyframes", "format_keyframes"]
 
@@ -41,182 +45,152 @@ _TOP = ("fps", "weighted", "tangent", "channels")
 _CHANNEL = ("pre_infinity", "post_infinity", "weighted", "tangent", "keys")
 _KEY = ("frame", "time", "value", "tangent", "in", "out", "in_angle", "in_weight",
         "out_angle", "out_weight")
+_NUMBERS = ("frame", "time", "value", "in_angle", "in_weight", "out_angle", "out_weight")
 
 
-class _Map(dict):
-    """A mapping that remembers the line of each of its keys (0 when unknown)."""
+class _Reader(TreeReader):
+    """Reads the keyframe schema, naming each field by its path (``channels.AU4.keys[0]``)."""
 
-    line = 0
-    lines: dict[str, int]
+    def field(self, node: Node, path: str, message: str) -> None:
+        self.error(node, f"{path}: {message}")
 
-
-class _Seq(list):
-    """A sequence that remembers the line of each item."""
-
-    line = 0
-    lines: list[int]
-
-
-def _scalar(loader: yaml.SafeLoader, node: yaml.Node) -> Any:
-    """A scalar's value; a value its tag cannot hold (``!!int abc``) is a YAML error at it."""
-    try:
-        return loader.construct_object(node)
-    except (ValueError, TypeError) as exc:
-        raise yaml.constructor.ConstructorError(
-            None, None, f"{node.value!r} is not a valid {node.tag.rsplit(':', 1)[-1]} ({exc})",
-            node.start_mark) from None
-
-
-def _from_node(loader: yaml.SafeLoader, node: yaml.Node) -> Any:
-    line = node.start_mark.line + 1
-    if isinstance(node, yaml.MappingNode):
-        result = _Map()
-        result.line, result.lines = line, {}
+    def fields(self, node: Node, path: str, allowed: tuple[str, ...]) -> dict[str, Node] | None:
+        if not isinstance(node, MappingNode):
+            self.field(node, path or "the file", f"expected a mapping, not {describe(node)}")
+            return None
+        found: dict[str, Node] = {}
         for key_node, value_node in node.value:
-            key = _scalar(loader, key_node)
-            result[str(key)] = _from_node(loader, value_node)
-            result.lines[str(key)] = key_node.start_mark.line + 1
-        return result
-    if isinstance(node, yaml.SequenceNode):
-        items = _Seq(_from_node(loader, item) for item in node.value)
-        items.line, items.lines = line, [item.start_mark.line + 1 for item in node.value]
-        return items
-    return _scalar(loader, node)
-
-
-def _load(text: str, source: str, is_json: bool) -> Any:
-    if is_json:
-        try:
-            json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise InputError(f"{source}: line {exc.lineno}, column {exc.colno}: not valid "
-                             f"JSON ({exc.msg})") from None
-    loader = yaml.SafeLoader(text)
-    try:
-        node = loader.get_single_node()
-        if node is None:
-            raise InputError(f"{source}: is empty; expected keyframes with a 'channels' mapping")
-        return _from_node(loader, node)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise InputError(f"{source}: {where}not valid YAML ({problem})") from None
-    finally:
-        loader.dispose()
-
-
-class _Reader:
-    def __init__(self, source: str) -> None:
-        self.source = source
-
-    def error(self, line: int, path: str, message: str) -> InputError:
-        where = f"line {line}: " if line else ""
-        return InputError(f"{self.source}: {where}{path}: {message}")
-
-    def mapping(self, value: Any, line: int, path: str, allowed: tuple[str, ...]) -> _Map:
-        if not isinstance(value, _Map):
-            raise self.error(line, path, f"expected a mapping, got {type(value).__name__}")
-        for key in value:
+            key = str(key_node.value)
             if key not in allowed:
-                raise self.error(value.lines[key], f"{path}.{key}" if path else key,
-                                 f"unknown field; expected one of {', '.join(allowed)}")
-        return value
+                self.field(key_node, f"{path}.{key}" if path else key,
+                           f"unknown field; expected one of {', '.join(allowed)}"
+                           f"{did_you_mean(key, allowed)}")
+            else:
+                found[key] = value_node
+        return found
 
-    def number(self, value: Any, line: int, path: str) -> float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise self.error(line, path, f"{value!r} is not a number")
-        return float(value)
+    def real(self, node: Node, path: str) -> float | None:
+        if isinstance(node, ScalarNode) and node.tag in (INT, FLOAT):
+            value = float(self.value(node))
+            if math.isfinite(value):
+                return value
+        self.field(node, path, f"{describe(node)} is not a finite number")
+        return None
 
-    def boolean(self, value: Any, line: int, path: str) -> bool:
-        if not isinstance(value, bool):
-            raise self.error(line, path, f"{value!r} is not true or false")
-        return value
+    def truth(self, node: Node, path: str) -> bool | None:
+        flag = self.flag(node)
+        if flag is None:
+            self.field(node, path, f"{describe(node)} is not true or false")
+        return flag
 
-    def word(self, value: Any, line: int, path: str) -> str:
-        if not isinstance(value, str):
-            raise self.error(line, path, f"{value!r} is not a name")
-        return value
+    def word(self, node: Node, path: str) -> str | None:
+        if isinstance(node, ScalarNode) and node.tag == STR:
+            return node.value
+        self.field(node, path, f"{describe(node)} is not a name")
+        return None
 
+    def channel(self, name: str, node: Node, defaults: dict[str, Any],
+                fps: float | None) -> Curve | None:
+        path = f"channels.{name}"
+        spec = self.fields(node, path, _CHANNEL)
+        if spec is None:
+            return None
+        options: dict[str, Any] = {"weighted": defaults["weighted"]}
+        for field in ("pre_infinity", "post_infinity"):
+            if field in spec:
+                kind = self.word(spec[field], f"{path}.{field}")
+                if kind is not None and kind not in INFINITY_TYPES:
+                    self.field(spec[field], f"{path}.{field}", f"unknown infinity {kind!r}; "
+                                                              f"expected one of {', '.join(INFINITY_TYPES)}")
+                elif kind is not None:
+                    options[field] = kind
+        if "weighted" in spec:
+            options["weighted"] = self.truth(spec["weighted"], f"{path}.weighted")
+        tangent = defaults["tangent"]
+        if "tangent" in spec:
+            tangent = self.word(spec["tangent"], f"{path}.tangent") or tangent
+        keys = spec.get("keys")
+        if not isinstance(keys, SequenceNode) or not keys.value:
+            self.field(keys or node, f"{path}.keys", "expected a list of at least one key")
+            return None
+        records = [self.key(item, f"{path}.keys[{index}]", tangent, fps)
+                   for index, item in enumerate(keys.value)]
+        if any(record is None for record in records):
+            return None
+        try:
+            return Curve.from_keys(records, **options, name=path)
+        except CurveError as exc:
+            at = keys.value[exc.index] if exc.index is not None else keys
+            self.field(at, path, str(exc).removeprefix(f"{path}: "))
+            return None
 
-def _channel(reader: _Reader, name: str, spec: Any, line: int, defaults: dict[str, Any],
-             fps: float | None) -> Curve:
-    path = f"channels.{name}"
-    spec = reader.mapping(spec, line, path, _CHANNEL)
-    options: dict[str, Any] = {"weighted": defaults["weighted"]}
-    tangent = defaults["tangent"]
-    for field in ("pre_infinity", "post_infinity"):
-        if field in spec:
-            kind = reader.word(spec[field], spec.lines[field], f"{path}.{field}")
-            if kind not in INFINITY_TYPES:
-                raise reader.error(spec.lines[field], f"{path}.{field}",
-                                   f"unknown infinity {kind!r}; expected one of "
-                                   f"{', '.join(INFINITY_TYPES)}")
-            options[field] = kind
-    if "weighted" in spec:
-        options["weighted"] = reader.boolean(spec["weighted"], spec.lines["weighted"],
-                                             f"{path}.weighted")
-    if "tangent" in spec:
-        tangent = reader.word(spec["tangent"], spec.lines["tangent"], f"{path}.tangent")
-    keys = spec.get("keys")
-    if not isinstance(keys, _Seq) or not keys:
-        raise reader.error(spec.lines.get("keys", spec.line), f"{path}.keys",
-                           "expected a list of at least one key")
-    records: list[Key] = []
-    for index, (key, key_line) in enumerate(zip(keys, keys.lines)):
-        where = f"{path}.keys[{index}]"
-        key = reader.mapping(key, key_line, where, _KEY)
+    def key(self, node: Node, where: str, tangent: str, fps: float | None) -> Key | None:
+        key = self.fields(node, where, _KEY)
+        if key is None:
+            return None
         if ("frame" in key) == ("time" in key):
-            raise reader.error(key_line, where, "give exactly one of 'frame' or 'time'")
+            self.field(node, where, "give exactly one of 'frame' or 'time'")
+            return None
         if "value" not in key:
-            raise reader.error(key_line, where, "has no 'value'")
-        number = {f: reader.number(key[f], key.lines[f], f"{where}.{f}")
-                  for f in ("frame", "time", "value", "in_angle", "in_weight", "out_angle",
-                            "out_weight") if f in key}
+            self.field(node, where, "has no 'value'")
+            return None
+        number = {f: self.real(key[f], f"{where}.{f}") for f in _NUMBERS if f in key}
+        if any(value is None for value in number.values()):
+            return None
         if "frame" in number:
             if fps is None:
-                raise reader.error(key.lines["frame"], f"{where}.frame",
-                                   "keys in frames need 'fps' at the top of the file")
+                self.field(key["frame"], f"{where}.frame",
+                           "keys in frames need 'fps' at the top of the file")
+                return None
             number["time"] = number["frame"] / fps
-        both = key.get("tangent", tangent)
-        tangents = {f: number[f] for f in ("in_angle", "in_weight", "out_angle", "out_weight")
-                    if f in number}
-        records.append(Key(number["time"], number["value"], key.get("in", both),
-                           key.get("out", both), **tangents))
+        both = self.word(key["tangent"], f"{where}.tangent") if "tangent" in key else tangent
+        sides = {side: self.word(key[side], f"{where}.{side}") if side in key else both
+                 for side in ("in", "out")}
+        tangents = {f: number[f] for f in _NUMBERS[3:] if f in number}
+        return Key(number["time"], number["value"], sides["in"], sides["out"], **tangents)
+
+
+def _check_json(text: str, source: str) -> None:
     try:
-        return Curve.from_keys(records, **options, name=path)
-    except CurveError as exc:
-        at = keys.lines[exc.index] if exc.index is not None else keys.line
-        raise reader.error(at, path, str(exc).removeprefix(f"{path}: ")) from None
+        json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{located(source, exc.lineno, exc.colno)}: not valid JSON "
+                         f"({exc.msg})") from None
 
 
 def parse_keyframes(data: bytes | str, *, source: str | os.PathLike = "<keyframes>",
                     fps: float | None = None, is_json: bool = False) -> dict[str, Curve]:
     """Curves of a YAML (or, with ``is_json``, JSON) keyframes file, keyed by channel name.
 
-    ``fps`` applies when the file gives none.
+    ``fps`` applies when the file gives none. Every problem is reported at once, each at
+    its line and column.
     """
     source = str(source)
     text = data.decode("utf-8-sig", errors="replace") if isinstance(data, bytes) else data
+    if is_json:
+        _check_json(text, source)
+    root = compose(text, source, empty="is empty; expected keyframes with a 'channels' mapping")
     reader = _Reader(source)
-    top = reader.mapping(_load(text, source, is_json), 1, "", _TOP)
+    top = reader.fields(root, "", _TOP)
+    reader.raise_problems()
     if "fps" in top:
         try:
-            fps = parse_fps(top["fps"])
+            fps = parse_fps(reader.value(top["fps"]))
         except InputError as exc:
-            raise reader.error(top.lines["fps"], "fps", str(exc)) from None
-    defaults = {"weighted": False, "tangent": "auto"}
+            reader.field(top["fps"], "fps", str(exc))
+    defaults: dict[str, Any] = {"weighted": False, "tangent": "auto"}
     if "weighted" in top:
-        defaults["weighted"] = reader.boolean(top["weighted"], top.lines["weighted"],
-                                              "weighted")
+        defaults["weighted"] = reader.truth(top["weighted"], "weighted")
     if "tangent" in top:
-        defaults["tangent"] = reader.word(top["tangent"], top.lines["tangent"], "tangent")
+        defaults["tangent"] = reader.word(top["tangent"], "tangent") or "auto"
     channels = top.get("channels")
-    if not isinstance(channels, _Map) or not channels:
-        raise reader.error(top.lines.get("channels", 1), "channels",
-                           "expected a mapping of channel names to keys")
-    return {name: _channel(reader, name, spec, channels.lines[name], defaults, fps)
-            for name, spec in channels.items()}
+    if not isinstance(channels, MappingNode) or not channels.value:
+        reader.field(channels or root, "channels", "expected a mapping of channel names to keys")
+    reader.raise_problems()  # the channels are read only with settings that are sound
+    curves = {str(name.value): reader.channel(str(name.value), spec, defaults, fps)
+              for name, spec in channels.value}
+    reader.raise_problems()
+    return curves
 
 
 def _key_record(key: Key, fps: float | None) -> dict[str, Any]:

@@ -1,0 +1,163 @@
+"""What a rig is once read: its layers, their maps and masks, named drivers and poses.
+
+These are plain frozen records; :mod:`facerig.rig.parse` builds them from YAML and
+:mod:`facerig.rig.drivers` evaluates their expressions.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from facerig.curves.names import canonical_input
+from facerig.errors import InputError, did_you_mean
+from facerig.io.yamltree import Mark, ProblemsError
+from facerig.maps.channels import CHANNEL_NAMES
+from facerig.maps.modes import DEFAULT_MODE
+from facerig.rig.drivers import Expr, Interval, evaluate_graph, references
+
+__all__ = ["MAP_KINDS", "STANDARD_RANGE", "RigError", "Asset", "Mask", "Layer", "Rig"]
+
+#: The maps a layer or the base may name; ``normal`` is required.
+MAP_KINDS = ("normal", "albedo", "roughness", "cavity")
+#: The range of every ARKit and FACS input, and of a layer weight unless declared.
+STANDARD_RANGE: Interval = (0.0, 1.0)
+
+
+class RigError(ProblemsError):
+    """A rig file with problems; ``problems`` lists every one, in file order."""
+
+
+@dataclass(frozen=True)
+class Asset:
+    """A file the rig names, resolved against the rig's folder, and where it was named."""
+
+    path: Path
+    mark: Mark = field(compare=False)
+
+
+@dataclass(frozen=True)
+class Mask:
+    """A layer's region mask: a file and one of its channels (None: the first)."""
+
+    file: Asset
+    channel: str | int | None = None
+    channel_mark: Mark | None = field(default=None, compare=False)
+
+    @property
+    def index(self) -> int:
+        """The channel as an index (R, G, B, A are 0..3)."""
+        if isinstance(self.channel, str):
+            return CHANNEL_NAMES.index(self.channel)
+        return self.channel or 0
+
+
+@dataclass(frozen=True)
+class Layer:
+    """A wrinkle layer: its maps, region mask, weight expression and weight range."""
+
+    name: str
+    maps: dict[str, Asset]
+    mask: Mask | None
+    weight: Expr
+    range: Interval = STANDARD_RANGE
+    order: int = 0
+    modes: dict[str, str] = field(default_factory=dict)
+
+    def mode(self, kind: str) -> str:
+        """How this layer's ``kind`` map (albedo, roughness, cavity) applies: its mode."""
+        return self.modes.get(kind, DEFAULT_MODE)
+
+
+@dataclass(frozen=True)
+class Rig:
+    """A parsed, valid rig. ``layers`` are in stack order, coarse to fine."""
+
+    path: Path
+    name: str
+    method: str
+    convention: str
+    base: dict[str, Asset]
+    custom_inputs: dict[str, Interval]
+    drivers: dict[str, Expr]
+    layers: tuple[Layer, ...]
+    poses: dict[str, dict[str, float]]
+    order: tuple[str, ...] = field(repr=False)
+
+    @property
+    def graph(self) -> dict[str, Expr]:
+        """Every named expression: the named drivers and each layer's weight."""
+        return {**self.drivers, **{layer.name: layer.weight for layer in self.layers}}
+
+    @property
+    def inputs(self) -> list[str]:
+        """The input channels the rig reads, in the order first referred to by the drivers,
+        then by the layer weights in stack order."""
+        graph = self.graph
+        seen = dict.fromkeys(
+            ref.name for expr in graph.values() for ref in references(expr)
+            if ref.name not in graph
+        )
+        return list(seen)
+
+    def assets(self) -> list[tuple[str, str, Asset]]:
+        """Every file the rig names as ``(what, kind, asset)``: the base's maps, then each
+        layer's maps and mask in stack order; ``kind`` is a map kind or ``"mask"``."""
+        named = [(f"base {kind}", kind, asset) for kind, asset in self.base.items()]
+        for layer in self.layers:
+            named += [(f"layer {layer.name!r} {kind}", kind, asset)
+                      for kind, asset in layer.maps.items()]
+            if layer.mask is not None:
+                named.append((f"layer {layer.name!r} mask", "mask", layer.mask.file))
+        return named
+
+    @property
+    def files(self) -> list[Path]:
+        """Every file the rig names (maps and masks), once each: the base's, then each layer's
+        in stack order."""
+        return list(dict.fromkeys(asset.path for _, _, asset in self.assets()))
+
+    def input_range(self, name: str) -> Interval:
+        """The declared range of a custom input; 0..1 for ARKit and FACS inputs."""
+        return self.custom_inputs.get(name, STANDARD_RANGE)
+
+    def canonical(self, name: str) -> str | None:
+        """The canonical spelling of an input in any of its spellings, or None."""
+        return canonical_input(name, self.custom_inputs)
+
+    def evaluate(self, inputs: Mapping[str, np.ndarray | float]) -> dict[str, np.ndarray]:
+        """Each layer's weight per frame (stack order) from input values per frame.
+
+        Input names may be in any spelling; names that are not inputs of this rig are
+        ignored, inputs absent from ``inputs`` are 0. Weights are clipped to each layer's
+        range.
+        """
+        values: dict[str, np.ndarray] = {}
+        for name, value in inputs.items():
+            key = self.canonical(name)
+            if key is None:
+                continue
+            if key in values:
+                raise InputError(f"input {key!r} is given twice (as {name!r} and another spelling)")
+            values[key] = np.atleast_1d(np.asarray(value, dtype=np.float64))
+        lengths = {len(v) for v in values.values()}
+        if len(lengths) > 1:
+            raise InputError(f"inputs have different frame counts: {sorted(lengths)}")
+        frames = lengths.pop() if lengths else 1
+        limits = {layer.name: layer.range for layer in self.layers}
+        computed = evaluate_graph(self.graph, list(self.order), values, frames, limits)
+        return {layer.name: computed[layer.name] for layer in self.layers}
+
+    def pose_weights(self, pose: str) -> dict[str, float]:
+        """Each layer's weight in a named pose; the error for an unknown pose lists them all."""
+        if pose not in self.poses:
+            valid = ", ".join(self.poses) or "(none)"
+            raise InputError(
+                f"{self.path}: unknown pose {pose!r} (poses: {valid})"
+                f"{did_you_mean(pose, self.poses)}"
+            )
+        return {name: float(w[0]) for name, w in self.evaluate(self.poses[pose]).items()}
+

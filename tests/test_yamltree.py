@@ -1,0 +1,53 @@
+"""The position-keeping YAML reader shared by rigs and keyframes."""
+
+from __future__ import annotations
+
+import pytest
+
+from facerig.io.yamltree import Mark, ProblemsError, TreeReader, compose, mark_of
+
+
+def test_nodes_keep_their_line_and_column():
+    root = compose("a: 1\nb:\n  - x\n  -   y\n", "f.yaml")
+    (_, a), (_, b) = root.value
+    assert mark_of(a) == Mark(1, 4)
+    assert [mark_of(item) for item in b.value] == [Mark(3, 5), Mark(4, 7)]
+
+
+@pytest.mark.parametrize("text, where, reason", [
+    ("a: [1, 2\n", "f.yaml:2:1", "not valid YAML: expected ',' or ']'"),
+    ("a: !!python/object:os.system x\n", "f.yaml:1:4", "tag 'tag:yaml.org,2002:python/object:os.system' is not allowed"),
+    ("a:\n  b: !!int abc\n", "f.yaml:2:6", "'abc' is not a valid int"),
+    ("a: 1\nb: \x07\n", "f.yaml:2:4", "not valid YAML: special characters are not allowed"),
+])
+def test_every_yaml_error_is_placed(text, where, reason):
+    with pytest.raises(ProblemsError) as info:
+        compose(text, "f.yaml")
+    message = str(info.value)
+    assert message.startswith(where + ": ") and reason in message
+
+
+def test_an_empty_document_is_refused_with_the_callers_words():
+    with pytest.raises(ProblemsError, match="^f.yaml:1:1: nothing here$"):
+        compose("# only a comment\n", "f.yaml", empty="nothing here")
+
+
+def test_aliases_are_checked_once_not_expanded():
+    # 2**40 leaves if expanded: the walk must visit each shared node once
+    lines = ["a0: &a0 [1, 1]"] + [f"a{i}: &a{i} [*a{i - 1}, *a{i - 1}]" for i in range(1, 41)]
+    root = compose("\n".join(lines) + "\n", "bomb.yaml")
+    assert len(root.value) == 41
+
+
+def test_reader_collects_every_problem_in_file_order():
+    root = compose("gain: high\nrange: [2, 1]\nextra: 3\n", "r.yaml")
+    reader = TreeReader("r.yaml")
+    items = reader.mapping(root, "driver", ("gain", "range"))
+    assert set(items) == {"gain", "range"}
+    assert reader.number(items["gain"][1], "gain") is None
+    assert reader.pair(items["range"][1], "range", ordered=True) is None
+    with pytest.raises(ProblemsError) as info:
+        reader.raise_problems()
+    assert [(p.line, p.column) for p in info.value.problems] == [(1, 7), (2, 8), (3, 1)]
+    assert "unknown key 'extra' (expected gain, range)" in info.value.problems[2].message
+    assert str(info.value).startswith("3 problems in r.yaml:\n  r.yaml:1:7: gain must be a finite number")
