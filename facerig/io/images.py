@@ -115,10 +115,12 @@ def write_image(
     *,
     bits: str | int | None = None,
     colorspace: str = "Raw",
+    compression: str | None = None,
 ) -> Path:
     """Write float ``pixels`` (HxW or HxWxC) atomically at the depth :func:`resolve_bits` picks.
 
     Data maps (normals, masks) are tagged ``Raw``; colour maps pass ``colorspace="sRGB"``.
+    ``compression`` is OpenImageIO's name (``zip``, ``piz``, ``zip:4``); EXR defaults to zip.
     """
     path = Path(path)
     depth = resolve_bits(path, bits)
@@ -131,8 +133,8 @@ def write_image(
     spec = oiio.ImageSpec(width, height, channels, depth.oiio_type)
     spec.attribute("oiio:ColorSpace", colorspace)
     spec.attribute("oiio:UnassociatedAlpha", 1)
-    if path.suffix.lower() == ".exr":
-        spec.attribute("compression", "zip")
+    if compression is not None or path.suffix.lower() == ".exr":
+        spec.attribute("compression", compression or "zip")
     with atomic_target(path) as tmp:
         out = oiio.ImageOutput.create(str(tmp))
         if out is None:
