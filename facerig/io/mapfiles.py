@@ -13,8 +13,9 @@ from facerig.maps.channels import channel_index
 from facerig.maps.normals import Convention, Encoding, decode, encode
 
 __all__ = [
-    "read_normals", "write_normals", "read_mask", "check_same_size",
+    "read_normals", "write_normals", "read_mask", "mask_channel", "check_same_size",
 ]
+
 
 def read_normals(
     path: str | os.PathLike,
@@ -43,11 +44,16 @@ def write_normals(
 
 def read_mask(path: str | os.PathLike, channel: str | int | None = None) -> np.ndarray:
     """Read one channel of a mask file (the first unless named) as float32 HxW in 0..1."""
-    path = Path(path)
-    pixels = read_image(path)
-    mask = pixels[..., channel_index(channel, pixels.shape[2], str(path))]
+    return mask_channel(read_image(path), channel, path)
+
+
+def mask_channel(
+    pixels: np.ndarray, channel: str | int | None, source: str | os.PathLike
+) -> np.ndarray:
+    """One channel of a mask file's pixels (HxWxC, read from ``source``) as float32 0..1."""
+    mask = pixels[..., channel_index(channel, pixels.shape[2], str(source))]
     if not np.all(np.isfinite(mask)):
-        raise InputError(f"{path}: mask holds NaN or infinite values")
+        raise InputError(f"{source}: mask holds NaN or infinite values")
     return np.clip(mask, 0.0, 1.0)
 
 

@@ -8,13 +8,13 @@ returns the base exactly and weight 1 the full effect, for every mode (DESIGN.md
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from facerig.errors import InputError
 
-__all__ = ["MODES", "DEFAULT_MODE", "apply_mode", "resolve_mode"]
+__all__ = ["MODES", "DEFAULT_MODE", "apply_mode", "resolve_mode", "mode_stack"]
 
 ModeFunction = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 
@@ -57,3 +57,25 @@ def resolve_mode(name: str) -> str:
 def apply_mode(mode: str, base: np.ndarray, layer: np.ndarray, w: np.ndarray) -> np.ndarray:
     """``base`` with ``layer`` applied by ``mode`` at weight ``w`` (float32 out)."""
     return MODES[resolve_mode(mode)](base, layer, w).astype(np.float32, copy=False)
+
+
+def mode_stack(
+    base: np.ndarray,
+    layers: Sequence[np.ndarray],
+    modes: Sequence[str],
+    *,
+    weights: Sequence[float],
+    masks: Sequence[np.ndarray | None],
+) -> np.ndarray:
+    """Fold colour ``layers`` over ``base`` in order, each by its mode at its weight times
+    its mask (HxW or None), over the whole map: the reference the engine is held to."""
+    if not len(layers) == len(modes) == len(weights) == len(masks):
+        raise InputError(f"{len(layers)} layer(s) but {len(modes)} mode(s), {len(weights)} "
+                         f"weight(s) and {len(masks)} mask(s)")
+    out = np.asarray(base, dtype=np.float32)
+    for layer, mode, weight, mask in zip(layers, modes, weights, masks):
+        w = np.float32(weight) if mask is None else np.asarray(mask, np.float32) * np.float32(weight)
+        if out.ndim == 3 and np.ndim(w) == 2:
+            w = w[..., None]
+        out = apply_mode(mode, out, layer, w)
+    return out

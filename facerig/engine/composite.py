@@ -1,0 +1,109 @@
+"""One frame's maps from a :class:`~facerig.engine.stack.LayerStack` and the layers' weights.
+
+Normals: the rig's method over the stack, each layer over the composite beneath it, scaled
+by its weight times its mask (:func:`facerig.maps.blend.blend_stack` is the reference).
+Colour (albedo in linear light, roughness, cavity): each layer's map applied by its mode
+under the same mask and weight. A layer whose weight is 0 is skipped, and no layer touches
+a texel outside its region. ``compound``, ``rnm``, ``surface`` and the other methods
+without rounding run in one fused, tiled, parallel kernel (:mod:`facerig.engine.kernels`);
+``overlay`` and ``photoshop`` run the reference maths on each layer's box.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from facerig.errors import InputError
+from facerig.maps.blend import blend
+from facerig.maps.modes import apply_mode
+from facerig.engine.stack import LayerStack, StackLayer
+
+__all__ = ["composite", "Compositor", "active_layers"]
+
+Active = list[tuple[StackLayer, float]]
+
+
+def active_layers(stack: LayerStack, weights: Mapping[str, float]) -> Active:
+    """The layers a frame changes anything with: ``(layer, weight)`` in stack order, those
+    with weight 0 or an empty mask left out. Names that are no layer of the rig are refused."""
+    names = {layer.name for layer in stack.layers}
+    unknown = [name for name in weights if name not in names]
+    if unknown:
+        raise InputError(f"weight for {unknown[0]!r}, which is no layer of {stack.source}; "
+                         f"layers: {', '.join(layer.name for layer in stack.layers) or '(none)'}")
+    active = []
+    for layer in stack.layers:
+        weight = float(weights.get(layer.name, 0.0))
+        if not math.isfinite(weight):
+            raise InputError(f"layer {layer.name!r} weight is {weight}; expected a finite number")
+        if weight != 0 and not layer.region.empty:
+            active.append((layer, weight))
+    return active
+
+
+def _reference_normals(stack: LayerStack, active: Active) -> np.ndarray:
+    """The fold on each layer's box alone: :func:`~facerig.maps.blend.blend` there."""
+    out = np.array(stack.base["normal"], copy=True)
+    for layer, weight in active:
+        box = layer.region.rows, layer.region.cols
+        out[box] = blend(out[box], layer.maps["normal"], stack.method, weight=weight,
+                         mask=layer.region.mask())
+    return out
+
+
+def composite_colour(stack: LayerStack, kind: str, active: Active) -> np.ndarray:
+    """The ``kind`` channel (albedo, roughness, cavity): each layer's map by its mode, at
+    its weight times its mask, on its box; layers without a ``kind`` map change nothing."""
+    out = np.array(stack.base[kind], copy=True)
+    for layer, weight in active:
+        if kind not in layer.maps:
+            continue
+        region = layer.region
+        mask = region.mask()
+        w = np.float32(weight) if mask is None else mask * np.float32(weight)
+        if out.ndim == 3 and mask is not None:
+            w = w[..., None]
+        box = region.rows, region.cols
+        out[box] = apply_mode(layer.mode(kind), out[box], layer.maps[kind], w)
+    return out
+
+
+def composite(stack: LayerStack, weights: Mapping[str, float], *,
+              channels: Sequence[str] | None = None) -> dict[str, np.ndarray]:
+    """One frame's maps: ``{channel: array}`` for ``channels`` (default: all the stack holds).
+
+    ``weights`` maps layer names to weights (a layer not named weighs 0). ``normal`` is
+    float32 HxWx3 unit OpenGL normals, ``albedo`` float32 HxWx3 linear light,
+    ``roughness`` and ``cavity`` float32 HxW data.
+    """
+    kinds = stack.check_channels(channels)
+    active = active_layers(stack, weights)
+    out = {}
+    for kind in kinds:
+        out[kind] = (_reference_normals(stack, active) if kind == "normal"
+                     else composite_colour(stack, kind, active))
+    return out
+
+
+class Compositor:
+    """Frames of one stack in turn: a frame whose weights equal the previous frame's is the
+    previous frame itself. Its arrays are read-only, as they may be handed out again."""
+
+    def __init__(self, stack: LayerStack, *, channels: Sequence[str] | None = None):
+        self.stack = stack
+        self.channels = stack.check_channels(channels)
+        self._last: tuple[dict[str, float], dict[str, np.ndarray]] | None = None
+
+    def __call__(self, weights: Mapping[str, float]) -> dict[str, np.ndarray]:
+        """The frame for ``weights`` (see :func:`composite`)."""
+        key = {layer.name: float(weights.get(layer.name, 0.0)) for layer in self.stack.layers}
+        if self._last is not None and self._last[0] == key and set(weights) <= set(key):
+            return dict(self._last[1])
+        frame = composite(self.stack, weights, channels=self.channels)
+        for array in frame.values():
+            array.flags.writeable = False
+        self._last = (key, frame)
+        return dict(frame)

@@ -1,0 +1,271 @@
+"""A rig's maps loaded once: :class:`LayerStack` reads, decodes and checks every map and
+mask a rig names, and keeps each layer cropped to its region.
+
+Every file is read once however many layers name it, and each problem (a file missing or
+unreadable, a normal map that does not decode, a mask channel the file lacks, a size that
+differs from the base normal map) is reported where the rig names the file; all of them
+are raised together in one :class:`~facerig.rig.RigError`. Albedo is decoded from sRGB to
+linear light here, once; roughness and cavity are the first channel, as data.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from facerig.errors import InputError
+from facerig.io.images import read_image
+from facerig.io.mapfiles import mask_channel, read_normals
+from facerig.maps.channels import channel_list
+from facerig.maps.blend import resolve
+from facerig.maps.colour import srgb_to_linear
+from facerig.maps.modes import DEFAULT_MODE
+from facerig.engine.regions import Region, region_of
+from facerig.rig import MAP_KINDS, Asset, Layer, Problem, Rig, RigError
+
+__all__ = ["StackLayer", "LayerStack"]
+
+#: The channels besides normals a rig may name; each layer applies them by its mode.
+COLOUR_KINDS = tuple(kind for kind in MAP_KINDS if kind != "normal")
+
+
+@dataclass(frozen=True, eq=False)
+class StackLayer:
+    """One layer of the stack: its name, region, maps cropped to the region, and modes.
+
+    ``maps`` holds, per channel, the map inside ``region``'s box: ``normal`` unit OpenGL
+    normals (float32 hxwx3), ``albedo`` linear light (hxwx3), ``roughness``/``cavity`` hxw.
+    ``modes`` says how each colour map applies (see :mod:`facerig.maps.modes`).
+    """
+
+    name: str
+    region: Region
+    maps: dict[str, np.ndarray]
+    modes: dict[str, str] = field(default_factory=dict)
+
+    def mode(self, kind: str) -> str:
+        """How this layer's ``kind`` map applies; multiply unless it names a mode."""
+        return self.modes.get(kind, DEFAULT_MODE)
+
+
+def _size(shape: tuple[int, ...]) -> str:
+    return f"{shape[1]}x{shape[0]}"
+
+
+class _Reader:
+    """Reads each file once, keeps it while a later asset still needs it, and collects the
+    problems, each placed where the rig names the file."""
+
+    def __init__(self, rig: Rig, plan: Iterable[tuple[str, Asset]], repair: bool):
+        self.rig = rig
+        self.repair = repair
+        self.problems: list[Problem] = []
+        self.paths: dict[Path, None] = {}  # every file read, in order
+        self._uses = Counter(self._key(kind, asset) for kind, asset in plan)
+        self._read: dict[tuple[Path, bool], np.ndarray | str] = {}
+        self.shape: tuple[int, int] | None = None
+        self.reference: Path | None = None
+
+    @staticmethod
+    def _key(kind: str, asset: Asset) -> tuple[Path, bool]:
+        return asset.path, kind == "normal"
+
+    def report(self, mark: object, message: str) -> None:
+        line, column = (mark.line, mark.column) if mark else (1, 1)
+        self.problems.append(Problem(self.rig.path, line, column, message))
+
+    def take(self, what: str, kind: str, asset: Asset) -> np.ndarray | None:
+        """The pixels of ``asset`` (decoded normals for ``kind == "normal"``), size-checked
+        against the base normal map; None, with the problem reported, when unusable."""
+        key = self._key(kind, asset)
+        if key not in self._read:
+            self.paths[asset.path] = None
+            try:
+                if kind == "normal":
+                    self._read[key] = read_normals(asset.path, convention=self.rig.convention,
+                                                   repair=self.repair)
+                else:
+                    self._read[key] = read_image(asset.path)
+            except InputError as exc:
+                self._read[key] = str(exc)
+        value = self._read[key]
+        self._uses[key] -= 1
+        if self._uses[key] <= 0 and not isinstance(value, str):
+            self._read[key] = value[:0, :0]  # the last use: keep no pixels, only the failure
+        if isinstance(value, str):
+            self.report(asset.mark, value)
+            return None
+        if self.shape is None:
+            self.shape, self.reference = value.shape[:2], asset.path
+        elif value.shape[:2] != self.shape:
+            self.report(asset.mark, f"{what} {asset.path} is {_size(value.shape)} but the base "
+                                    f"normal map {self.reference} is {_size(self.shape)}")
+            return None
+        return value
+
+    def channel(self, what: str, kind: str, asset: Asset) -> np.ndarray | None:
+        """The ``kind`` map of ``asset`` as the engine holds it (see :class:`StackLayer`)."""
+        pixels = self.take(what, kind, asset)
+        if pixels is None or kind == "normal":
+            return pixels
+        if kind == "albedo":
+            if pixels.shape[2] < 3:
+                count = pixels.shape[2]
+                self.report(asset.mark, f"{what} {asset.path} has {count} channel(s) "
+                                        f"({channel_list(count)}); an albedo map needs R, G, B")
+                return None
+            return srgb_to_linear(np.ascontiguousarray(pixels[..., :3]))
+        return np.ascontiguousarray(pixels[..., 0])
+
+    def mask(self, layer: Layer) -> np.ndarray | None:
+        """The layer's mask channel (float32 0..1); None when it has none or it is unusable."""
+        mask = layer.mask
+        pixels = self.take(f"layer {layer.name!r} mask", "mask", mask.file)
+        if pixels is None:
+            return None
+        count = pixels.shape[2]
+        if mask.index >= count:
+            self.report(mask.channel_mark, f"layer {layer.name!r} mask channel {mask.channel!r} "
+                                           f"does not exist: {mask.file.path} has {count} "
+                                           f"({channel_list(count)})")
+            return None
+        try:
+            return mask_channel(pixels, mask.index, mask.file.path)
+        except InputError as exc:
+            self.report(mask.file.mark, str(exc))
+            return None
+
+
+class LayerStack:
+    """Every map of a rig, read and checked once: the base's, and each layer's cropped to
+    its region. Build one with :meth:`from_rig` (or :meth:`from_maps` for arrays);
+    :func:`~facerig.engine.composite` turns it and a frame's weights into that frame's maps.
+
+    ``method`` is the blend method's canonical name, resolved once; ``rig`` is None for a
+    stack built from arrays.
+    """
+
+    def __init__(self, base: dict[str, np.ndarray], layers: Sequence[StackLayer], *,
+                 method: str, rig: Rig | None = None, files: Sequence[Path] = ()):
+        self.rig = rig
+        self.method = resolve(method)
+        self.base = base
+        self.layers = tuple(layers)
+        self.shape: tuple[int, int] = base["normal"].shape[:2]
+        self.channels: tuple[str, ...] = tuple(kind for kind in MAP_KINDS if kind in base)
+        self._files = list(files)
+
+    @property
+    def source(self) -> str:
+        """What the stack was built from, as errors name it."""
+        return str(self.rig.path) if self.rig is not None else "the stack"
+
+    @classmethod
+    def from_maps(cls, base: np.ndarray, layers: Sequence[np.ndarray], *, method: str,
+                  masks: Sequence[np.ndarray | None] | None = None,
+                  names: Sequence[str] | None = None) -> LayerStack:
+        """A normal-only stack of decoded arrays (a base and layers of one size, masks HxW
+        0..1 or None), named ``names`` (default ``"1"``, ``"2"``, ...)."""
+        count = len(layers)
+        masks = [None] * count if masks is None else list(masks)
+        names = [str(i + 1) for i in range(count)] if names is None else list(names)
+        if len(masks) != count or len(names) != count:
+            raise InputError(f"{count} layer(s) but {len(masks)} mask(s) and {len(names)} name(s)")
+        base = np.asarray(base, dtype=np.float32)
+        shape = base.shape[:2]
+        stacked = []
+        for name, layer, mask in zip(names, layers, masks):
+            layer = np.asarray(layer, dtype=np.float32)
+            if layer.shape != base.shape or (mask is not None and np.shape(mask) != shape):
+                raise InputError(f"layer {name!r} is not the base's size {_size(shape)}")
+            mask = None if mask is None else np.clip(np.asarray(mask, dtype=np.float32), 0, 1)
+            region = region_of(mask, shape)
+            stacked.append(StackLayer(name, region, {
+                "normal": np.ascontiguousarray(layer[region.rows, region.cols])}))
+        return cls({"normal": base}, stacked, method=method)
+
+    def files(self) -> list[Path]:
+        """Every file read to build the stack, once each, in the order read."""
+        return list(self._files)
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes the stack holds: base maps, cropped layer maps and regions."""
+        held = sum(array.nbytes for array in self.base.values())
+        for layer in self.layers:
+            held += layer.region.nbytes + sum(array.nbytes for array in layer.maps.values())
+        return held
+
+    def check_channels(self, channels: Sequence[str] | None) -> tuple[str, ...]:
+        """``channels`` (None: all held) as a tuple; the error names any the stack lacks."""
+        if channels is None:
+            return self.channels
+        missing = [kind for kind in channels if kind not in self.channels]
+        if missing:
+            raise InputError(f"{self.source}: the base has no {', '.join(missing)} map; "
+                             f"channels it has: {', '.join(self.channels)}")
+        return tuple(dict.fromkeys(channels))
+
+    @classmethod
+    def from_rig(cls, rig: Rig, *, channels: Sequence[str] | None = None,
+                 repair: bool = False) -> LayerStack:
+        """Load ``rig``'s maps for ``channels`` (default: normal and every kind the base
+        names); ``repair`` fixes unusable normal texels instead of refusing them."""
+        if channels is None:
+            kinds = ["normal", *(kind for kind in COLOUR_KINDS if kind in rig.base)]
+        else:
+            unknown = [kind for kind in channels if kind not in MAP_KINDS]
+            if unknown:
+                raise InputError(f"unknown channel {unknown[0]!r}; channels: "
+                                 f"{', '.join(MAP_KINDS)}")
+            lacking = [kind for kind in channels if kind not in rig.base]
+            if lacking:
+                raise InputError(f"{rig.path}: the base has no {', '.join(lacking)} map; "
+                                 f"channels it has: {', '.join(rig.base)}")
+            kinds = ["normal", *(kind for kind in COLOUR_KINDS if kind in channels)]
+        stack, problems = cls._load(rig, kinds, repair)
+        if problems:
+            raise RigError(problems)
+        return stack
+
+    @classmethod
+    def check(cls, rig: Rig) -> list[Problem]:
+        """Every problem with the files ``rig`` names (all kinds, the layers' included even
+        where the base lacks that kind), in file order; none when all are usable."""
+        _, problems = cls._load(rig, list(MAP_KINDS), repair=False)
+        return sorted(problems, key=lambda p: (p.line, p.column))
+
+    @classmethod
+    def _load(cls, rig: Rig, kinds: Sequence[str],
+              repair: bool) -> tuple[LayerStack | None, list[Problem]]:
+        named = [(kind, rig.base[kind]) for kind in MAP_KINDS if kind in kinds and kind in rig.base]
+        plan = list(named)  # the base normal map first: every size is checked against it
+        for layer in rig.layers:
+            if layer.mask is not None:
+                plan.append(("mask", layer.mask.file))
+            plan += [(kind, asset) for kind, asset in layer.maps.items() if kind in kinds]
+        reader = _Reader(rig, plan, repair)
+        base = {kind: reader.channel(f"base {kind}", kind, asset) for kind, asset in named}
+        layers = []
+        for layer in rig.layers:
+            mask = None if layer.mask is None else reader.mask(layer)
+            region = None if reader.shape is None else region_of(mask, reader.shape)
+            maps = {}
+            for kind, asset in layer.maps.items():
+                if kind not in kinds:
+                    continue
+                full = reader.channel(f"layer {layer.name!r} {kind}", kind, asset)
+                if full is not None and region is not None:
+                    maps[kind] = np.ascontiguousarray(full[region.rows, region.cols])
+            if region is not None:
+                modes = {kind: layer.mode(kind) for kind in maps if kind != "normal"}
+                layers.append(StackLayer(layer.name, region, maps, modes))
+        if reader.problems or base.get("normal") is None:
+            return None, reader.problems
+        base = {kind: array for kind, array in base.items() if array is not None}
+        return (cls(base, layers, method=rig.method, rig=rig, files=list(reader.paths)),
+                reader.problems)
