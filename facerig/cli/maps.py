@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from facerig.maps.blend import blend_stack, describe, method_names, resolve, ALIASES
+from facerig.maps.blend import describe, method_names, resolve, ALIASES
+from facerig.engine import LayerStack, composite
 from facerig.errors import InputError
 from facerig.io.images import resolve_bits
 from facerig.io.mapfiles import (
@@ -81,7 +82,9 @@ def _blend(args: argparse.Namespace) -> None:
         path, channel = parse_mask_spec(spec)
         masks.append(read_mask(path, channel))
         check_same_size(path, masks[-1], args.base, base.shape)
-    result = blend_stack(base, layers, method, weights=weights, masks=masks)
+    stack = LayerStack.from_maps(base, layers, method=method, masks=masks)
+    frame = composite(stack, {layer.name: w for layer, w in zip(stack.layers, weights)})
+    result = frame["normal"]
     write_normals(args.output, result, convention=args.convention, encoding=args.encoding,
                   bits=bits)
 
