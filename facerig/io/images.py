@@ -133,6 +133,7 @@ def write_image(
     spec = oiio.ImageSpec(width, height, channels, depth.oiio_type)
     spec.attribute("oiio:ColorSpace", colorspace)
     spec.attribute("oiio:UnassociatedAlpha", 1)
+    spec.attribute("DateTime", "")  # no write time in EXR/TIFF headers: same pixels, same bytes
     if compression is not None or path.suffix.lower() == ".exr":
         spec.attribute("compression", compression or "zip")
     with atomic_target(path) as tmp:
