@@ -15,7 +15,7 @@ import trimesh
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from facerig.demo import face as demoface
+from facerig.demo import creases, head, layout
 from facerig.io.images import read_image
 from facerig.io.mapfiles import read_mask
 from facerig.paper.testmaps import uv_grid
@@ -25,7 +25,7 @@ MAPS = ROOT / "maps"
 SIZE = 1024
 STEP16 = 1.0 / 65535
 STEP8 = 1.0 / 255
-LM = demoface.LANDMARKS
+LM = layout.LANDMARKS
 
 
 def _tool():
@@ -77,11 +77,11 @@ def test_generator_is_deterministic_and_keeps_the_contract_at_small_sizes(tmp_pa
     assert sorted(a) == sorted(b) and a == b
     tool.write_assets(second, 128, mesh_columns=48, mesh_rows=40)
     assert _files(first) == _files(second)
-    expected = {f"layers/{n}_{kind}.png" for n in demoface.LAYERS for kind in ("normal", "albedo")}
-    expected |= {f"masks/{n}.png" for n in demoface.LAYERS}
+    expected = {f"layers/{n}_{kind}.png" for n in layout.LAYERS for kind in ("normal", "albedo")}
+    expected |= {f"masks/{n}.png" for n in layout.LAYERS}
     assert expected <= set(a)
     # At 128 texels the soft edges are a texel or two wide; layers must still stop at their masks.
-    for name in demoface.LAYERS:
+    for name in layout.LAYERS:
         mask = read_mask(first / "masks" / f"{name}.png")
         _flat_outside(read_image(first / "layers" / f"{name}_normal.png"), mask > 0)
         assert np.all(read_image(first / "layers" / f"{name}_albedo.png")[mask == 0] == 1.0)
@@ -102,13 +102,13 @@ def region() -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def masks() -> dict[str, np.ndarray]:
-    return {name: read_mask(MAPS / "masks" / f"{name}.png") for name in demoface.LAYERS}
+    return {name: read_mask(MAPS / "masks" / f"{name}.png") for name in layout.LAYERS}
 
 
 @pytest.fixture(scope="module")
 def packed() -> dict[str, np.ndarray]:
     return {name: read_image(MAPS / "metahuman" / f"{name}.png")
-            for name in demoface.METAHUMAN_MASKS}
+            for name in layout.METAHUMAN_MASKS}
 
 
 def test_every_file_of_the_contract_is_there_at_its_size_and_depth(
@@ -116,7 +116,7 @@ def test_every_file_of_the_contract_is_there_at_its_size_and_depth(
 ) -> None:
     depth = {"face_region.png": ("uint8", 1), "base_normal.png": ("uint16", 3),
              "base_albedo.png": ("uint8", 3)}
-    for name in demoface.LAYERS:
+    for name in layout.LAYERS:
         depth[f"layers/{name}_normal.png"] = ("uint16", 3)
         depth[f"layers/{name}_albedo.png"] = ("uint8", 3)
         depth[f"masks/{name}.png"] = ("uint8", 1)
@@ -201,7 +201,7 @@ def test_packed_masks_split_the_layer_masks_left_right_and_inner_outer(
     close(packed["masks_wm3b"][..., 0], masks["nasolabial_L"], 1)
     close(packed["masks_wm3b"][..., 1], masks["nasolabial_R"], 1)
     for name, channels in packed.items():
-        names = demoface.METAHUMAN_MASKS[name]
+        names = layout.METAHUMAN_MASKS[name]
         for index, channel in enumerate(names):
             u, _ = _centroid(channels[..., index])
             assert (u > 0.5) == channel.endswith("_L"), channel
@@ -257,7 +257,7 @@ def test_layout_json_records_the_landmarks() -> None:
     record = json.loads((MAPS / "layout.json").read_text())
     assert record["size"] == SIZE
     assert {k: tuple(v) for k, v in record["landmarks"].items()} == LM
-    assert record["layers"] == list(demoface.LAYERS)
+    assert record["layers"] == list(layout.LAYERS)
 
 
 def test_base_maps_hold_pores_and_skin_colour() -> None:
@@ -330,7 +330,7 @@ def test_mesh_relief_follows_the_landmarks(mesh: trimesh.Trimesh) -> None:
 @settings(max_examples=60, deadline=None)
 @given(st.floats(0.001, 0.999), st.floats(0.0, 1.0))
 def test_uv_to_direction_puts_the_left_half_at_plus_x(u: float, v: float) -> None:
-    d = demoface.uv_to_direction(np.array([u]), np.array([v]))[0]
+    d = head.uv_to_direction(np.array([u]), np.array([v]))[0]
     assert abs(np.linalg.norm(d) - 1.0) < 1e-9
     if 0.02 < v < 0.98 and abs(u - 0.5) > 1e-3:
         assert np.sign(d[0]) == np.sign(u - 0.5)
@@ -342,7 +342,7 @@ def test_uv_to_direction_puts_the_left_half_at_plus_x(u: float, v: float) -> Non
 @given(st.lists(st.floats(-0.01, 0.01), min_size=16, max_size=16))
 def test_crease_albedo_is_white_unless_below_the_surface(values: list[float]) -> None:
     height = np.array(values).reshape(4, 4)
-    albedo = demoface.crease_albedo(height)
+    albedo = creases.crease_albedo(height)
     assert np.all(albedo[height >= 0] == 1.0)
     assert albedo.max() <= 1.0 and albedo.min() >= 0.0
     order = np.argsort(height, axis=None)  # deeper texels are no lighter

@@ -3,7 +3,8 @@
     .venv/bin/python tools/make_demo_assets.py --out maps --size 1024 --preview docs/assets.png
 
 Deterministic: the same arguments write the same bytes. The layout is documented in
-``facerig.demo.face`` (LANDMARKS, REGIONS) and written to ``<out>/layout.json``.
+``facerig.demo.layout.LANDMARKS`` and ``facerig.demo.regions.REGIONS``, written to
+``<out>/layout.json``.
 """
 
 from __future__ import annotations
@@ -18,8 +19,8 @@ import numpy as np
 import trimesh
 from trimesh.exchange.obj import export_obj
 
-from facerig.demo import face as demoface
-from facerig.demo.face import face_crop
+from facerig.demo import creases, head, layout, regions, skin
+from facerig.demo.layout import face_crop
 from facerig.maps.blend import blend_stack
 from facerig.maps.normals import from_heights
 from facerig.review.contactsheet import Card, contact_sheet
@@ -36,7 +37,7 @@ __all__ = ["write_assets", "preview", "main"]
 _OBJ_DIGITS = 5
 
 
-def _write_mesh(path: Path, mesh: demoface.HeadMesh) -> None:
+def _write_mesh(path: Path, mesh: head.HeadMesh) -> None:
     visual = trimesh.visual.TextureVisuals(uv=mesh.uv)
     tm = trimesh.Trimesh(mesh.vertices, mesh.faces, vertex_normals=mesh.normals,
                          visual=visual, process=False)
@@ -50,21 +51,21 @@ def _layout_record(size: int) -> dict:
         "size": size,
         "uv": "u = 0.5 + (theta + 0.75 sin theta) / 2 pi around the head (face at u = 0.5, "
               "character's left at u > 0.5); v from the neck base (0) to the crown (1)",
-        "landmarks": {name: list(uv) for name, uv in demoface.LANDMARKS.items()},
+        "landmarks": {name: list(uv) for name, uv in layout.LANDMARKS.items()},
         "regions": {
             name: {"centre": list(r.centre), "radii": list(r.radii), "angle": r.angle,
                    "edge": r.edge, "hole": None if r.hole is None else list(r.hole)}
-            for name, r in demoface.REGIONS.items()
+            for name, r in regions.REGIONS.items()
         },
-        "layers": list(demoface.LAYERS),
-        "metahuman": {"maps": {k: list(v) for k, v in demoface.METAHUMAN_MAPS.items()},
-                      "masks": {k: list(v) for k, v in demoface.METAHUMAN_MASKS.items()}},
+        "layers": list(layout.LAYERS),
+        "metahuman": {"maps": {k: list(v) for k, v in layout.METAHUMAN_MAPS.items()},
+                      "masks": {k: list(v) for k, v in layout.METAHUMAN_MASKS.items()}},
     }
 
 
 def _write_layer(folder: Path, stem: str, height: np.ndarray, region: np.ndarray) -> None:
     write_normals(folder / f"{stem}_normal.png", from_heights(height, region), bits=16)
-    albedo = demoface.crease_albedo(height * (region > 0))
+    albedo = creases.crease_albedo(height * (region > 0))
     write_image(folder / f"{stem}_albedo.png", albedo, bits=8, colorspace="sRGB")
 
 
@@ -75,25 +76,25 @@ def write_assets(out: Path, size: int, *, mesh_columns: int = 192, mesh_rows: in
     for folder in (out, out / "layers", out / "masks", out / "metahuman"):
         ensure_folder(folder)
     u, v = uv_grid(size)
-    write_image(out / "face_region.png", demoface.face_region(u, v), bits=8)
+    write_image(out / "face_region.png", regions.face_region(u, v), bits=8)
     write_normals(out / "base_normal.png",
-                  from_heights(demoface.skin_height(size)), bits=16)
-    write_image(out / "base_albedo.png", demoface.skin_albedo(u, v), bits=8, colorspace="sRGB")
-    heights = {name: demoface.wrinkle_height(name, u, v) for name in demoface.REGIONS}
-    for name in demoface.LAYERS:
-        mask = demoface.region_mask(name, u, v)
+                  from_heights(skin.skin_height(size)), bits=16)
+    write_image(out / "base_albedo.png", skin.skin_albedo(u, v), bits=8, colorspace="sRGB")
+    heights = {name: creases.wrinkle_height(name, u, v) for name in regions.REGIONS}
+    for name in layout.LAYERS:
+        mask = regions.region_mask(name, u, v)
         write_image(out / "masks" / f"{name}.png", mask, bits=8)
         _write_layer(out / "layers", name, heights[name], np.round(mask * 255))
-    packed = demoface.metahuman_masks(u, v)
+    packed = regions.metahuman_masks(u, v)
     for name, channels in packed.items():
         write_image(out / "metahuman" / f"{name}.png", channels, bits=8)
-    for wm, regions in demoface.METAHUMAN_MAPS.items():
+    for wm, parts in layout.METAHUMAN_MAPS.items():
         covered = np.zeros_like(u)
         for name, channels in packed.items():
             if name.startswith(f"masks_{wm}"):
                 covered = np.maximum(covered, np.round(channels * 255).max(axis=-1))
-        _write_layer(out / "metahuman", wm, sum(heights[r] for r in regions), covered)
-    _write_mesh(out / "head.obj", demoface.head_mesh(mesh_columns, mesh_rows))
+        _write_layer(out / "metahuman", wm, sum(heights[r] for r in parts), covered)
+    _write_mesh(out / "head.obj", head.head_mesh(mesh_columns, mesh_rows))
     record = _layout_record(size)
     write_text(out / "layout.json", json.dumps(record, indent=1) + "\n")
     return record
@@ -123,13 +124,13 @@ def preview(out: Path, path: Path, *, tile: int = 256) -> Path:
     size = albedo.shape[0]
     marks = np.array(albedo, copy=True)
     dot = max(size // 256, 1)
-    for cu, cv in demoface.LANDMARKS.values():
+    for cu, cv in layout.LANDMARKS.values():
         r, c = int((1 - cv) * (size - 1)), int(cu * (size - 1))
         marks[max(r - dot, 0):r + dot + 1, max(c - dot, 0):c + dot + 1] = (0.1, 0.9, 0.2)
-    layers = [read_normals(out / "layers" / f"{n}_normal.png") for n in demoface.LAYERS]
-    masks = [read_mask(out / "masks" / f"{n}.png") for n in demoface.LAYERS]
+    layers = [read_normals(out / "layers" / f"{n}_normal.png") for n in layout.LAYERS]
+    masks = [read_mask(out / "masks" / f"{n}.png") for n in layout.LAYERS]
     creases = np.prod([read_image(out / "layers" / f"{n}_albedo.png")[..., :3]
-                       for n in demoface.LAYERS], axis=0)
+                       for n in layout.LAYERS], axis=0)
     cards = [
         Card("head.obj (front, three-quarter, side) with base_albedo and base_normal", render_views(
             trimesh.load(out / "head.obj", process=False), albedo, normals=base,
@@ -140,18 +141,18 @@ def preview(out: Path, path: Path, *, tile: int = 256) -> Path:
             face_crop(diffuse(blend_stack(base, layers, "compound"))),
             face_crop(albedo * creases)]),
     ]
-    for start in range(0, len(demoface.LAYERS), 5):
-        names = demoface.LAYERS[start:start + 5]
+    for start in range(0, len(layout.LAYERS), 5):
+        names = layout.LAYERS[start:start + 5]
         group = range(start, start + len(names))
         cards.append(Card(f"layers, lit, with mask outline: {', '.join(names)}", [
             face_crop(_outlined(diffuse(layers[i]), masks[i])) for i in group]))
         cards.append(Card("their masks", [face_crop(masks[i]) for i in group]))
     cards.append(Card("metahuman wm1, wm2, wm3 normal maps, lit", [
         face_crop(diffuse(read_normals(out / "metahuman" / f"{wm}_normal.png")))
-        for wm in demoface.METAHUMAN_MAPS]))
-    cards.append(Card(f"metahuman {', '.join(demoface.METAHUMAN_MASKS)} (RGB; A in yellow)", [
+        for wm in layout.METAHUMAN_MAPS]))
+    cards.append(Card(f"metahuman {', '.join(layout.METAHUMAN_MASKS)} (RGB; A in yellow)", [
         face_crop(_packed_rgb(read_image(out / "metahuman" / f"{m}.png")))
-        for m in demoface.METAHUMAN_MASKS]))
+        for m in layout.METAHUMAN_MASKS]))
     sheet = contact_sheet(cards, columns=1, tile=tile)
     return write_image(path, sheet, bits=8, colorspace="sRGB")
 

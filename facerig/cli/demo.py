@@ -10,7 +10,7 @@ import trimesh
 
 from facerig.cli.paper import add_output_options, run_compare, write_test_maps
 from facerig.review.contactsheet import Card, contact_sheet
-from facerig.demo.face import face_crop
+from facerig.demo.layout import face_crop
 from facerig.io.files import ensure_folder
 from facerig.io.images import read_image, write_image
 from facerig.io.mapfiles import write_normals
