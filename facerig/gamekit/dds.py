@@ -1,0 +1,84 @@
+"""Block-compressed DDS files (BC1, BC3, BC5) with their mip chains, through etcpak.
+
+The header is the classic one with a FourCC (``DXT1``, ``DXT5``, ``ATI2``), which every
+engine and OpenImageIO read. Levels smaller than a 4x4 block are padded by repeating their
+edge texels, as block compressors do. etcpak is imported when a DDS is first written.
+"""
+
+from __future__ import annotations
+
+import os
+import struct
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from facerig.errors import FacerigError, InputError
+from facerig.io.files import atomic_target
+
+__all__ = ["BLOCK_FORMATS", "compress", "write_dds"]
+
+#: Block format -> (FourCC, bytes per 4x4 block, the etcpak function).
+BLOCK_FORMATS = {"bc1": (b"DXT1", 8, "compress_bc1"), "bc3": (b"DXT5", 16, "compress_bc3"),
+                 "bc5": (b"ATI2", 16, "compress_bc5")}
+
+_DDSD = 0x1 | 0x2 | 0x4 | 0x1000 | 0x80000  # caps, height, width, pixel format, linear size
+_DDSD_MIPMAPCOUNT = 0x20000
+_DDPF_FOURCC = 0x4
+_DDSCAPS_TEXTURE, _DDSCAPS_COMPLEX, _DDSCAPS_MIPMAP = 0x1000, 0x8, 0x400000
+
+
+def _etcpak():
+    try:
+        import etcpak
+    except ImportError as exc:
+        raise FacerigError(f"DDS output needs etcpak ({exc}); install it with "
+                           f"`pip install etcpak`") from exc
+    return etcpak
+
+
+def _rgba8(pixels: np.ndarray) -> np.ndarray:
+    """HxWxC values 0..1 as HxWx4 uint8 codes (missing channels 0, alpha 255), padded to
+    whole 4x4 blocks by repeating the edge."""
+    pixels = np.asarray(pixels, dtype=np.float32)
+    height, width, channels = pixels.shape
+    out = np.zeros((height, width, 4), dtype=np.uint8)
+    out[..., 3] = 255
+    out[..., :min(channels, 4)] = np.rint(np.clip(pixels[..., :4], 0, 1) * 255)
+    pad_h, pad_w = -height % 4, -width % 4
+    if pad_h or pad_w:
+        out = np.pad(out, ((0, pad_h), (0, pad_w), (0, 0)), mode="edge")
+    return np.ascontiguousarray(out)
+
+
+def compress(pixels: np.ndarray, block_format: str) -> bytes:
+    """One level (HxWxC, 0..1) compressed to ``block_format`` (bc1, bc3 or bc5)."""
+    if block_format not in BLOCK_FORMATS:
+        raise InputError(f"unknown block format {block_format!r}; formats: "
+                         f"{', '.join(BLOCK_FORMATS)}")
+    rgba = _rgba8(pixels)
+    function = getattr(_etcpak(), BLOCK_FORMATS[block_format][2])
+    return function(rgba.tobytes(), rgba.shape[1], rgba.shape[0])
+
+
+def _header(width: int, height: int, levels: int, block_format: str) -> bytes:
+    fourcc, block_bytes, _ = BLOCK_FORMATS[block_format]
+    linear = max(1, (width + 3) // 4) * max(1, (height + 3) // 4) * block_bytes
+    flags = _DDSD | (_DDSD_MIPMAPCOUNT if levels > 1 else 0)
+    caps = _DDSCAPS_TEXTURE | (_DDSCAPS_COMPLEX | _DDSCAPS_MIPMAP if levels > 1 else 0)
+    pixel_format = struct.pack("<II4s5I", 32, _DDPF_FOURCC, fourcc, 0, 0, 0, 0, 0)
+    header = struct.pack("<7I44x", 124, flags, height, width, linear, 0, levels)
+    return b"DDS " + header + pixel_format + struct.pack("<5I", caps, 0, 0, 0, 0)
+
+
+def write_dds(path: str | os.PathLike, levels: Sequence[np.ndarray], block_format: str) -> Path:
+    """Write mip ``levels`` (largest first, each HxWxC 0..1) as one DDS file, atomically."""
+    if not levels:
+        raise InputError(f"{path}: no levels to write")
+    height, width = levels[0].shape[:2]
+    data = b"".join(compress(level, block_format) for level in levels)
+    path = Path(path)
+    with atomic_target(path) as tmp:
+        tmp.write_bytes(_header(width, height, len(levels), block_format) + data)
+    return path
