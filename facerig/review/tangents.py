@@ -1,0 +1,114 @@
+"""Per-vertex tangent frames that match how tangent-space normal maps are baked.
+
+Follows MikkTSpace (Mikkelsen, "Simulation of Wrinkled Surfaces Revisited", 2008; the
+reference implementation Blender, xNormal, Substance and glTF use): each corner's tangent is
+the face's ``dP/du`` projected onto the plane of the vertex normal, the corners of a vertex
+are summed weighted by their angle, and corners are pooled only where they share the vertex
+(so its position, normal and UV: vertices are already split at UV seams) and the same UV
+orientation, so a mirrored UV island gets vertices of its own. The bitangent sign is in
+``w``: the shader rebuilds ``B = w * cross(N, T)`` per pixel, as bakers do.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from facerig.errors import InputError
+
+__all__ = ["SurfaceMesh", "vertex_normals", "tangent_mesh"]
+
+_TINY = 1e-20
+
+
+@dataclass(frozen=True)
+class SurfaceMesh:
+    """A triangle mesh ready to draw: one tangent frame and one UV per vertex."""
+
+    positions: np.ndarray  # Vx3 float32
+    normals: np.ndarray  # Vx3 float32, unit
+    uv: np.ndarray  # Vx2 float32
+    tangents: np.ndarray  # Vx4 float32: unit tangent, bitangent sign in w
+    faces: np.ndarray  # Fx3 uint32, counter-clockwise seen from outside
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    length = np.linalg.norm(v, axis=-1, keepdims=True)
+    return v / np.maximum(length, _TINY)
+
+
+def _corner_angles(corners: np.ndarray) -> np.ndarray:
+    """The angle (radians) of each corner of each triangle: Fx3 from Fx3x3 positions."""
+    to_next = _unit(np.roll(corners, -1, axis=1) - corners)
+    to_prev = _unit(np.roll(corners, 1, axis=1) - corners)
+    return np.arccos(np.clip((to_next * to_prev).sum(axis=-1), -1.0, 1.0))
+
+
+def vertex_normals(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Angle-weighted smooth normals, pooled over vertices at the same position, so a UV
+    seam (where vertices are split) does not show as a crease in the shading."""
+    positions = np.asarray(positions, dtype=np.float64)
+    corners = positions[faces]
+    face_normal = _unit(np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]))
+    _, welded = np.unique(np.round(positions, 6), axis=0, return_inverse=True)
+    welded = welded.reshape(-1)
+    weighted = face_normal[:, None, :] * _corner_angles(corners)[..., None]
+    sums = np.zeros((welded.max() + 1, 3))
+    np.add.at(sums, welded[faces].reshape(-1), weighted.reshape(-1, 3))
+    return _unit(sums[welded]).astype(np.float32)
+
+
+def _perpendicular(n: np.ndarray) -> np.ndarray:
+    """Some unit vector perpendicular to each unit ``n`` (for corners with no UV extent)."""
+    axis = np.where(np.abs(n[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
+    return _unit(np.cross(n, axis))
+
+
+def tangent_mesh(
+    positions: np.ndarray, faces: np.ndarray, uv: np.ndarray, normals: np.ndarray | None = None
+) -> SurfaceMesh:
+    """The mesh with MikkTSpace-style per-vertex tangents, vertices split where mirrored and
+    unmirrored UV triangles meet. ``uv`` is per vertex (v up, glTF/OBJ style)."""
+    positions = np.asarray(positions, dtype=np.float64)
+    faces = np.asarray(faces, dtype=np.int64)
+    uv = np.asarray(uv, dtype=np.float64)
+    if faces.ndim != 2 or faces.shape[1] != 3 or len(faces) == 0:
+        raise InputError(f"expected Fx3 triangles, got an array of shape {faces.shape}")
+    if uv.shape != (len(positions), 2):
+        raise InputError(f"expected one UV per vertex ({len(positions)}x2), got {uv.shape}")
+    normals = vertex_normals(positions, faces) if normals is None else _unit(
+        np.asarray(normals, dtype=np.float64))
+
+    corners, corner_uv = positions[faces], uv[faces]
+    e1, e2 = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
+    d1, d2 = corner_uv[:, 1] - corner_uv[:, 0], corner_uv[:, 2] - corner_uv[:, 0]
+    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]  # twice the signed UV area
+    flipped = det < 0
+    has_extent = np.abs(det) > _TINY
+    dp_du = (e1 * d2[:, 1:] - e2 * d1[:, 1:]) / np.where(has_extent, det, 1.0)[:, None]
+    face_tangent = _unit(dp_du) * has_extent[:, None]
+
+    corner_normal = normals[faces]  # Fx3x3
+    projected = face_tangent[:, None, :] - corner_normal * (
+        (corner_normal * face_tangent[:, None, :]).sum(axis=-1, keepdims=True))
+    contribution = _unit(projected) * _corner_angles(corners)[..., None]
+
+    # one output vertex per (input vertex, UV orientation) in use
+    keys = faces * 2 + flipped[:, None]
+    unique_keys, inverse = np.unique(keys.reshape(-1), return_inverse=True)
+    sums = np.zeros((len(unique_keys), 3))
+    np.add.at(sums, inverse, contribution.reshape(-1, 3))
+    source = unique_keys // 2
+    out_normals = normals[source]
+    tangent = sums - out_normals * (sums * out_normals).sum(axis=-1, keepdims=True)
+    empty = np.linalg.norm(tangent, axis=-1) < 1e-12
+    tangent[empty] = _perpendicular(out_normals[empty])
+    sign = np.where(unique_keys % 2 == 1, -1.0, 1.0)
+    return SurfaceMesh(
+        positions=positions[source].astype(np.float32),
+        normals=out_normals.astype(np.float32),
+        uv=uv[source].astype(np.float32),
+        tangents=np.column_stack([_unit(tangent), sign]).astype(np.float32),
+        faces=inverse.reshape(-1, 3).astype(np.uint32),
+    )
