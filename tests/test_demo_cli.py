@@ -7,7 +7,7 @@ import csv
 import numpy as np
 
 from facerig.cli import main
-from facerig.cli.demo import BUNDLED_RIG
+from facerig.io.bundled import BUNDLED_RIG
 from facerig.paper.compare import angular_error
 from facerig.io.images import read_image
 from facerig.io.mapfiles import read_normals

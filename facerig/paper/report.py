@@ -16,7 +16,8 @@ from facerig.review.shading import diffuse, encoded_rgb, heatmap
 from facerig.paper.testmaps import TestMaps
 
 __all__ = [
-    "HEAT_LIMIT", "ordered", "markdown_table", "report_record", "report_picture", "write_report",
+    "HEAT_LIMIT", "ordered", "markdown_table", "report_record", "report_picture", "summary",
+    "write_report",
 ]
 
 #: Angular error (degrees) shown as white in the heat maps.
@@ -73,6 +74,13 @@ def report_picture(maps: TestMaps, results: Sequence[Result], *, tile: int = 160
             [encoded_rgb(r.normals), heatmap(r.error, HEAT_LIMIT), diffuse(r.normals)],
         ))
     return contact_sheet(cards, columns=2, tile=tile)
+
+
+def summary(results: Sequence[Result]) -> str:
+    """One line per result in the report's order: its cross and whole-map mean errors."""
+    width = max(len(r.name) for r in results)
+    return "\n".join(f"{r.name:<{width}}  cross mean {r.cross.mean:6.2f}°  "
+                     f"whole mean {r.whole.mean:6.2f}°" for r in ordered(results))
 
 
 def write_report(folder: Path, maps: TestMaps, results: Sequence[Result]) -> list[Path]:

@@ -1,0 +1,82 @@
+"""The demo job: the paper's test and the bundled rig driven by the bundled take, end to end."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from facerig.io.bundled import BUNDLED_HEAD, BUNDLED_RIG, BUNDLED_TAKE
+from facerig.demo.layout import face_crop
+from facerig.engine.rigfiles import poses_normals
+from facerig.io.files import ensure_folder
+from facerig.io.images import read_image, write_image
+from facerig.io.mapfiles import write_normals
+from facerig.paper.run import run_compare, write_test_maps
+from facerig.paper.testmaps import make_test_maps
+from facerig.review.contactsheet import Card, contact_sheet
+from facerig.review.shading import diffuse
+from facerig.rig import Rig, load_rig
+from facerig.rig.weights import WeightTable, load_curves, plot_weights, rig_weights, write_weights_csv
+
+__all__ = ["DEMO_FPS", "pose_sheet", "run_rig_demo", "run_demo"]
+
+DEMO_FPS = 24.0
+
+# The face in a head render framed as render_views frames it.
+_HEAD_ROWS = (0.14, 0.74)
+_HEAD_COLS = (0.2, 0.8)
+
+
+def _crop(image: np.ndarray, rows: tuple[float, float], cols: tuple[float, float]) -> np.ndarray:
+    height, width = image.shape[:2]
+    return image[int(height * rows[0]) : int(height * rows[1]),
+                 int(width * cols[0]) : int(width * cols[1])]
+
+
+def pose_sheet(rig: Rig, poses: dict[str, np.ndarray], *, tile: int = 256) -> np.ndarray:
+    """Each pose on the bundled head (pyrender, three-quarter view), with the rig's base
+    albedo, beside its face map under a raking light; a rig without an albedo of the
+    normal maps' size gets the lit map alone."""
+    import trimesh
+
+    from facerig.review.render import render_views
+
+    mesh = trimesh.load(BUNDLED_HEAD, process=False)
+    albedo = read_image(rig.base["albedo"].path)[..., :3] if "albedo" in rig.base else None
+    cards = []
+    for name, normals in poses.items():
+        tiles = [diffuse(face_crop(normals))]
+        if albedo is not None and albedo.shape[:2] == normals.shape[:2]:
+            view = render_views(mesh, albedo, normals=normals, yaws=(20.0,), size=tile * 3)[0]
+            tiles.insert(0, _crop(view, _HEAD_ROWS, _HEAD_COLS))
+        cards.append(Card(name, tiles))
+    return contact_sheet(cards, columns=4, tile=tile)
+
+
+def run_rig_demo(folder: Path, rig: Rig, table: WeightTable, title: str) -> list[Path]:
+    """Write the take's weights (CSV and plot) and every pose's normal map into ``folder``."""
+    ensure_folder(folder / "poses")
+    written = [write_weights_csv(folder / "weights.csv", table),
+               plot_weights(folder / "weights.png", table, title=title)]
+    poses = poses_normals(rig, list(rig.poses))
+    written += [write_normals(folder / "poses" / f"{name}.png", normals, convention=rig.convention)
+                for name, normals in poses.items()]
+    sheet = pose_sheet(rig, poses)
+    written.append(write_image(folder / "poses.png", sheet, bits=8, colorspace="sRGB"))
+    return written
+
+
+def run_demo(out: Path, *, size: int = 512, rig_path: Path = BUNDLED_RIG,
+             take_path: Path = BUNDLED_TAKE) -> tuple[list[Path], list]:
+    """Write the test maps, the comparison and the rig demo under ``out``; the files
+    written and the comparison's results. Every input is read before anything is written."""
+    rig = load_rig(rig_path)
+    take = Path(take_path)
+    table = rig_weights(rig, load_curves(take, DEMO_FPS), DEMO_FPS, source=str(take))
+    maps = make_test_maps(size)
+    written = write_test_maps(out / "testmaps", maps)
+    paths, results = run_compare(out / "compare", maps)
+    written += paths
+    written += run_rig_demo(out / "rig", rig, table, f"{take.name} through {rig.name}")
+    return written, results
