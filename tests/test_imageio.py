@@ -260,3 +260,25 @@ def test_single_channel_images_read_as_hxwx1(tmp_path):
     assert read_image(path).shape == (3, 2, 1)
     with pytest.raises(InputError, match=r"g.png: expected 2 or 3 channels"):
         read_normals(path)
+
+
+def test_write_failures_exit_by_whose_fault_it_is(tmp_path):
+    """A path that cannot be written is bad input (2); a machine failure is 1 (DESIGN.md)."""
+    import errno
+
+    from facerig.errors import FacerigError
+    from facerig.io.files import write_error
+
+    denied = write_error(tmp_path / "x.png", "Permission denied", errno.EACCES)
+    full = write_error(tmp_path / "x.png", "No space left on device", errno.ENOSPC)
+    unknown = write_error(tmp_path / "x.png", "writer failed")
+    assert isinstance(denied, InputError) and denied.exit_code == 2
+    assert type(full) is FacerigError and full.exit_code == 1
+    assert type(unknown) is FacerigError and unknown.exit_code == 1
+    assert str(full) == f"{tmp_path / 'x.png'}: cannot write (No space left on device)"
+
+
+def test_a_write_into_a_read_only_place_is_bad_input(tmp_path):
+    """/proc refuses new files whoever runs the test, root included."""
+    with pytest.raises(InputError, match="cannot write"):
+        write_image("/proc/facerig-test.png", np.zeros((2, 2, 3)))

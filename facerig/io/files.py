@@ -3,15 +3,31 @@ output folders, and atomic writes (a file on disk is whole or absent)."""
 
 from __future__ import annotations
 
+import errno
 import os
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from facerig.errors import InputError
+from facerig.errors import FacerigError, InputError
 
-__all__ = ["atomic_target", "check_readable", "ensure_folder", "read_bytes", "write_text"]
+__all__ = ["atomic_target", "check_readable", "ensure_folder", "read_bytes", "write_text",
+           "write_error"]
+
+# Why a write fails when the path given cannot be written: the user's input (exit 2).
+# Every other reason (a full disk, a quota, an I/O error) is the machine's (exit 1).
+_PATH_ERRNOS = frozenset({errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOENT, errno.ENOTDIR,
+                          errno.EISDIR, errno.ENAMETOOLONG, errno.ELOOP})
+
+
+def write_error(path: str | os.PathLike, reason: str, code: int | None = None) -> FacerigError:
+    """The error for a failed write of ``path``: an :class:`InputError` (exit 2) when the
+    path itself cannot be written (``code`` a permission or missing-folder errno), else a
+    :class:`FacerigError` (exit 1: the disk is full, a quota is reached, the device failed).
+    """
+    kind = InputError if code in _PATH_ERRNOS else FacerigError
+    return kind(f"{path}: cannot write ({reason})")
 
 
 def _umask() -> int:
@@ -36,13 +52,16 @@ def atomic_target(path: str | os.PathLike) -> Iterator[Path]:
         handle, name = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}",
                                         dir=folder)
     except OSError as exc:
-        raise InputError(f"{path}: cannot write ({exc.strerror})") from exc
+        raise write_error(path, exc.strerror, exc.errno) from exc
     os.close(handle)
     tmp = Path(name)
     try:
         os.chmod(tmp, 0o666 & ~_umask())
         yield tmp
         os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise write_error(path, exc.strerror or str(exc), exc.errno) from exc
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
