@@ -95,7 +95,7 @@ def load_config(path: str | os.PathLike, problems: list[str]) -> PrepareConfig |
             return None
         return Path(os.path.normpath(folder / os.path.expanduser(value)))
 
-    poses: Any = data.get("poses", ())
+    poses: Any = data.get("poses", [])
     if poses != "all":
         if not isinstance(poses, list) or not all(isinstance(p, str) for p in poses):
             report("poses", f"poses must be a list of pose names or 'all', not {poses!r}")

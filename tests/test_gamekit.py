@@ -1,0 +1,299 @@
+"""facerig prepare: presets, layout, packed masks, resizing, mips, DDS, curves, errors.
+
+Every test prepares a small rig written here (64x64 maps through OpenImageIO): a brow
+group of two layers sharing one wrinkle map with masks in R and G of one file, and a
+cheek group of two layers with their own maps and masks in files of their own.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import texture2ddecoder
+
+from facerig.engine import LayerStack, composite
+from facerig.errors import InputError
+from facerig.gamekit import plan_prepare, preset_names, run_prepare, settings
+from facerig.gamekit.masks import unpack_mask
+from facerig.gamekit.presets import preset_fields
+from facerig.gamekit.texture import quantise, resize_normals, toksvig_roughness
+from facerig.io.images import read_image, write_image
+from facerig.io.mapfiles import read_mask, write_normals
+from facerig.maps.colour import linear_to_srgb
+from facerig.maps.normals import decode, from_heights, normalize, reconstruct_z
+from facerig.rig import load_rig
+
+SIZE = 64
+STEP = 1 / 255
+
+RIG = """\
+name: tiny
+method: {method}
+base: {{normal: base_normal.png, albedo: base_albedo.png}}
+layers:
+  - name: brow_L
+    maps: &brow {{normal: brow_normal.png, albedo: brow_albedo.png}}
+    mask: {{file: masks_brow.png, channel: R}}
+    weight: browDownLeft
+  - name: brow_R
+    maps: *brow
+    mask: {{file: masks_brow.png, channel: G}}
+    weight: browDownRight
+  - name: cheek_L
+    maps: {{normal: cheek_L_normal.png, albedo: cheek_L_albedo.png}}
+    mask: cheek_L_mask.png
+    weight: cheekSquintLeft
+  - name: cheek_R
+    maps: {{normal: cheek_R_normal.png}}
+    mask: cheek_R_mask.png
+    weight: cheekSquintRight
+poses:
+  frown: {{browDownLeft: 1, browDownRight: 0.6}}
+  squint: {{cheekSquintLeft: 0.7, cheekSquintRight: 1, browDownLeft: 0.3}}
+"""
+
+CONFIG = """\
+rig: tiny.yaml
+output: out
+groups: {{brow: [brow_L, brow_R], cheek: [cheek_L, cheek_R]}}
+{extra}"""
+
+
+def _blob(cx: float, cy: float, r: float) -> np.ndarray:
+    y, x = (np.mgrid[0:SIZE, 0:SIZE] + 0.5) / SIZE
+    return np.clip(1 - ((x - cx) ** 2 + (y - cy) ** 2) / r**2, 0, 1) ** 2
+
+
+def make_rig(folder: Path, method: str = "compound") -> Path:
+    """Write the test rig's maps and YAML into ``folder``; return the rig's path."""
+    y, x = (np.mgrid[0:SIZE, 0:SIZE] + 0.5) / SIZE
+    write_normals(folder / "base_normal.png",
+                  from_heights(0.01 * np.sin(9 * x) * np.cos(7 * y)), bits=16)
+    write_normals(folder / "brow_normal.png", from_heights(0.004 * np.sin(60 * y)), bits=16)
+    write_normals(folder / "cheek_L_normal.png", from_heights(0.003 * np.cos(50 * x)), bits=16)
+    write_normals(folder / "cheek_R_normal.png",
+                  from_heights(0.003 * np.sin(40 * (x + y))), bits=16)
+    base_colour = np.stack([0.6 + 0.2 * x, 0.45 + 0.1 * y, 0.4 + 0 * x], -1)
+    write_image(folder / "base_albedo.png", base_colour, bits=8, colorspace="sRGB")
+    write_image(folder / "brow_albedo.png", np.stack([0.8 + 0.1 * np.sin(60 * y)] * 3, -1),
+                bits=8, colorspace="sRGB")
+    write_image(folder / "cheek_L_albedo.png", np.stack([0.7 + 0 * x, 0.75 + 0 * x,
+                                                         0.9 + 0 * x], -1), bits=8,
+                colorspace="sRGB")
+    brow = np.stack([_blob(0.3, 0.25, 0.2), _blob(0.7, 0.25, 0.2), 0 * x, 0 * x], -1)
+    write_image(folder / "masks_brow.png", np.rint(brow * 255) / 255, bits=8)
+    write_image(folder / "cheek_L_mask.png", _blob(0.3, 0.7, 0.18), bits=8)
+    write_image(folder / "cheek_R_mask.png", _blob(0.7, 0.7, 0.18), bits=8)
+    rig = folder / "tiny.yaml"
+    rig.write_text(RIG.format(method=method))
+    return rig
+
+
+def make_config(folder: Path, extra: str = "", method: str = "compound") -> Path:
+    make_rig(folder, method)
+    path = folder / "prepare.yaml"
+    path.write_text(CONFIG.format(extra=extra))
+    return path
+
+
+def test_every_preset_loads_and_unreal_is_directx_with_metahuman_groups():
+    assert set(preset_names()) >= {"unreal", "unity", "godot", "generic"}
+    unreal = settings("unreal")
+    assert unreal.convention == "dx" and unreal.power_of_two
+    assert list(unreal.groups) == ["wm1", "wm2", "wm3"]
+    assert all(len(layers) <= 4 for layers in unreal.masks.values())
+    assert settings("unity").convention == settings("godot").convention == "gl"
+
+
+def test_a_config_field_overrides_the_preset_and_names_merge_key_by_key():
+    s = settings("unreal", {"convention": "gl", "names": {"shader": "X_{rig}"}})
+    assert s.convention == "gl"
+    assert s.names["shader"] == "X_{rig}"
+    assert s.names["base_normal"] == preset_fields("unreal")["names"]["base_normal"]
+
+
+def test_the_metahuman_config_checks_clean():
+    plan = plan_prepare(Path(__file__).parents[1] / "configs/prepare/metahuman_unreal.yaml")
+    assert plan.layout.textures["wm2a"] == ("browsDown_L", "browsDown_R", "noseWrinkler_L",
+                                            "noseWrinkler_R")
+    assert "T_metahuman_wm1_N.dds" in plan.files and "CT_metahuman_demo.csv" in plan.files
+
+
+@pytest.fixture
+def prepared(tmp_path: Path):
+    """The test rig prepared with the generic preset at full size, 16-bit, no dither."""
+    config = make_config(tmp_path, "bits: 16\ndither: false\nposes: [frown]\n"
+                                   "take: take.yaml\nfps: 24\nshaders: [glsl, hlsl, gdshader]\n")
+    (tmp_path / "take.yaml").write_text(
+        "fps: 24\ntangent: linear\nchannels:\n  browDownLeft:\n    keys:\n"
+        "      - {frame: 0, value: 0}\n      - {frame: 12, value: 1}\n"
+        "      - {frame: 24, value: 0.5}\n")
+    plan = plan_prepare(config)
+    run_prepare(plan)
+    return plan, tmp_path / "out"
+
+
+def test_prepare_writes_exactly_the_planned_files(prepared):
+    plan, out = prepared
+    assert sorted(p.name for p in out.iterdir()) == sorted(plan.files)
+    assert not [p for p in out.parent.iterdir() if "staging" in p.name]
+
+
+def test_unpacking_the_masks_with_the_manifest_gives_each_mask_exactly(prepared):
+    plan, out = prepared
+    data = json.loads((out / "tiny_masks.json").read_text())
+    rig = load_rig(plan.config.rig)
+    for layer in rig.layers:
+        entry = data["layers"][layer.name]
+        unpacked = unpack_mask(read_image(out / entry["file"]), entry)
+        original = read_mask(layer.mask.file.path, layer.mask.channel)
+        assert np.array_equal(np.rint(unpacked * 255), np.rint(original * 255)), layer.name
+    assert data["layers"]["brow_R"]["group"] == "brow"
+    assert data["textures"]["masks1"]["channels"] == {"R": "brow_L", "G": "brow_R",
+                                                      "B": "cheek_L", "A": "cheek_R"}
+
+
+def test_baked_wrinkle_maps_are_the_group_at_full_weight(prepared):
+    plan, out = prepared
+    stack = LayerStack.from_rig(plan.rig)
+    frame = composite(stack, {"cheek_L": 1.0, "cheek_R": 1.0})
+    baked = decode(read_image(out / "tiny_cheek_normal.png"))
+    assert np.abs(baked - frame["normal"]).max() < 2 / 65535 * 2
+    # the brow group's layer map is the shared wrinkle map under its masks, flat elsewhere
+    layer = decode(read_image(out / "tiny_brow_layer.png"))
+    source = decode(read_image(plan.config.rig.parent / "brow_normal.png"))
+    inside = read_image(plan.config.rig.parent / "masks_brow.png")[..., :2].max(axis=-1) > 0
+    assert np.abs(layer - source)[inside].max() < 4 / 65535
+    assert np.abs(layer[~inside] - [0, 0, 1]).max() < 4 / 65535
+
+
+def test_pose_maps_are_the_engine_frame(prepared):
+    plan, out = prepared
+    frame = composite(LayerStack.from_rig(plan.rig), plan.rig.pose_weights("frown"))
+    written = decode(read_image(out / "tiny_pose_frown_normal.png"))
+    assert np.abs(written - frame["normal"]).max() < 4 / 65535
+    albedo = read_image(out / "tiny_pose_frown_albedo.png")
+    assert np.abs(albedo - linear_to_srgb(frame["albedo"])).max() < 2 / 65535
+
+
+def test_take_weights_are_a_curve_table_at_the_engine_rate(prepared):
+    _, out = prepared
+    lines = (out / "tiny_take_curves.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    assert header[0] == "Name" and float(header[13]) == pytest.approx(12 / 24)
+    rows = {line.split(",")[0]: [float(v) for v in line.split(",")[1:]] for line in lines[1:]}
+    assert rows["brow_L"][12] == pytest.approx(1.0) and rows["brow_L"][6] == pytest.approx(0.5)
+    assert rows["cheek_L"] == [0.0] * 25
+    data = json.loads((out / "tiny_take_curves.json").read_text())
+    assert data["fps"] == 24 and data["frames"] == list(range(25))
+    assert data["curves"]["brow_L"] == pytest.approx(rows["brow_L"])
+
+
+def test_shader_snippets_name_every_weight_and_texture(prepared):
+    _, out = prepared
+    for suffix in (".glsl", ".hlsl", ".gdshader"):
+        text = (out / f"tiny_wrinkles{suffix}").read_text()
+        for layer in ("brow_L", "brow_R", "cheek_L", "cheek_R"):
+            assert f"facerig_w_{layer}" in text
+        assert "facerig_masks_masks1" in text
+    assert "float3" in (out / "tiny_wrinkles.hlsl").read_text()
+    assert "NORMAL_MAP" in (out / "tiny_wrinkles.gdshader").read_text()
+
+
+def test_bc5_dds_decodes_within_the_block_budget(tmp_path):
+    config = make_config(tmp_path, "dds: [normal, mask]\nmips: true\n")
+    run_prepare(plan_prepare(config))
+    raw = (tmp_path / "out" / "tiny_base_normal.dds").read_bytes()
+    assert raw[:4] == b"DDS " and raw[84:88] == b"ATI2"
+    assert int.from_bytes(raw[28:32], "little") == 7  # 64, 32, ..., 1
+    decoded = np.frombuffer(texture2ddecoder.decode_bc5(raw[128:128 + SIZE * SIZE], SIZE, SIZE),
+                            np.uint8).reshape(SIZE, SIZE, 4)
+    png = np.rint(read_image(tmp_path / "out" / "tiny_base_normal.png") * 255)
+    for decoded_channel, channel in ((2, 0), (1, 1)):  # BGRA out: R and G
+        source = png[..., channel].reshape(16, 4, 16, 4)
+        spread = source.max(axis=(1, 3)) - source.min(axis=(1, 3))
+        error = np.abs(decoded[..., decoded_channel] - png[..., channel]).reshape(16, 4, 16, 4)
+        # 8 levels between two 8-bit endpoints: half a level plus an endpoint's rounding
+        assert np.all(error.max(axis=(1, 3)) <= spread / 14 + 1.0)
+    xy = decoded[..., [2, 1]] / 255 * 2 - 1
+    assert np.degrees(np.arccos(np.clip(np.einsum(
+        "...i,...i", reconstruct_z(xy), decode(png / 255)), -1, 1))).max() < 3.0
+
+
+def test_normal_aware_resize_averages_then_renormalises_and_toksvig_widens():
+    t = np.radians(30)
+    n = np.zeros((4, 4, 3), np.float32)
+    n[...] = [np.sin(t), 0, np.cos(t)]
+    n[:, 1::2] = [-np.sin(t), 0, np.cos(t)]  # neighbours tilt opposite ways
+    small, length = resize_normals(n, 2)
+    assert np.allclose(small, [0, 0, 1], atol=1e-6)
+    assert np.allclose(length, np.cos(t), atol=1e-6)
+    rough = toksvig_roughness(0.4, length)
+    expected = (0.4**4 + (1 - np.cos(t)) / np.cos(t)) ** 0.25
+    assert np.allclose(rough, expected, atol=1e-6)
+    assert np.allclose(toksvig_roughness(0.4, np.ones(3)), 0.4, atol=1e-7)
+
+
+def test_dithered_quantisation_keeps_the_mean_and_stays_within_a_step():
+    value = np.full((64, 64), 100.25 / 255, np.float32)
+    rounded = quantise(value, 8)
+    dithered = quantise(value, 8, dither=True)
+    assert np.all(rounded == np.float32(100 / 255))
+    assert np.abs(dithered - value).max() <= STEP
+    assert abs(dithered.mean() - value.mean()) < STEP / 32
+
+
+def test_two_channel_normals_leave_blue_at_zero_and_rebuild(tmp_path):
+    config = make_config(tmp_path, "normal_channels: 2\nbits: 16\n")
+    run_prepare(plan_prepare(config))
+    pixels = read_image(tmp_path / "out" / "tiny_base_normal.png")
+    assert np.all(pixels[..., 2] == 0)
+    full = decode(read_image(tmp_path / "base_normal.png"))
+    assert np.abs(decode(pixels[..., :2]) - full).max() < 1e-3
+
+
+@pytest.mark.parametrize("extra, expected", [
+    ("preset: unreel\n", "unknown preset 'unreel'"),
+    ("masks: {five: [brow_L, brow_R, cheek_L, cheek_R, brow_L]}\n", "holds 5 masks"),
+    ("groups: {brow: [brow_L, brow_R], cheek: [cheek_L]}\n", "'cheek_R' is in no group"),
+    ("power_of_two: true\nsize: 48\n", "size 48 is not a power of two"),
+    ("size: 128\n", "no upscaling"),
+    ("convention: up\nmips: 3\n", "convention must be gl or dx"),
+])
+def test_bad_config_is_refused_and_old_outputs_survive(tmp_path, extra, expected):
+    config = make_config(tmp_path, extra)
+    if extra.startswith("groups"):  # the second groups key replaces the first
+        config.write_text(config.read_text().replace(
+            "groups: {brow: [brow_L, brow_R], cheek: [cheek_L, cheek_R]}\n", ""))
+    old = tmp_path / "out" / "tiny_base_normal.png"
+    old.parent.mkdir()
+    old.write_bytes(b"old")
+    with pytest.raises(InputError, match=expected):
+        run_prepare(plan_prepare(config))
+    assert old.read_bytes() == b"old" and sorted(p.name for p in old.parent.iterdir()) == [
+        old.name]
+
+
+def test_a_missing_map_is_placed_in_the_rig(tmp_path):
+    config = make_config(tmp_path)
+    (tmp_path / "cheek_R_normal.png").unlink()
+    with pytest.raises(InputError, match=r"tiny\.yaml:\d+:\d+: .*cheek_R_normal\.png"):
+        plan_prepare(config)
+
+
+def test_check_writes_nothing_and_a_bad_config_lists_every_problem(tmp_path):
+    config = make_config(tmp_path, "size: 100\nformat: exr\n")
+    run = [sys.executable, "-m", "facerig", "prepare", "--check", str(config)]
+    result = subprocess.run(run, capture_output=True, text=True)
+    assert result.returncode == 2
+    assert "format must be png or tga" in result.stderr and "size 100" in result.stderr
+    config.write_text(CONFIG.format(extra=""))
+    result = subprocess.run(run, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert "tiny_brow_normal.png" in result.stdout
+    assert not (tmp_path / "out").exists()
