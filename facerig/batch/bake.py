@@ -1,0 +1,149 @@
+"""``bake``: a performance's frames as map sequences, one file per frame and channel.
+
+The plan (:mod:`facerig.batch.plan`) checks everything first; the manifest is written
+before the first frame and again, atomically, as frames finish (at most every
+:data:`MANIFEST_EVERY` seconds, and at the end). A frame finished but not yet in the
+manifest when the bake is killed is baked again on ``--resume``: same inputs, same bytes.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from facerig.batch.manifest import FrameRecord, Manifest, read_manifest, write_manifest
+from facerig.batch.plan import BakePlan, Chunk, frame_ranges, plan_bake
+from facerig.batch.runners import cores, run_dask, run_local
+from facerig.batch.worker import FrameResult, temporary_files
+from facerig.errors import InputError
+
+__all__ = ["MANIFEST_EVERY", "BakeSummary", "bake", "run_plan"]
+
+#: Seconds between two writes of the manifest while frames finish.
+MANIFEST_EVERY = 0.5
+
+
+@dataclass(frozen=True)
+class BakeSummary:
+    """What a bake did: frames baked and reused (from the manifest), files, time, where."""
+
+    frames: list[int]
+    baked: int
+    reused: int
+    channels: tuple[str, ...]
+    sequences: dict[str, str]
+    manifest: Path
+    seconds: float
+    workers: int
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def rate(self) -> float:
+        """Frames baked per second (reused frames left out)."""
+        return self.baked / self.seconds if self.seconds > 0 else 0.0
+
+    def lines(self) -> list[str]:
+        """The summary a user reads at the end of a bake."""
+        lines = [f"baked {self.baked} of {len(self.frames)} frame(s) "
+                 f"({frame_ranges(self.frames)}) in {self.seconds:.1f} s, "
+                 f"{self.rate:.2f} frames/s, {self.workers} worker(s); "
+                 f"{self.baked * len(self.channels)} file(s) written"]
+        if self.reused:
+            lines.append(f"  reused {self.reused} frame(s) the manifest vouches for")
+        lines += [f"  {channel:<9} {pattern}" for channel, pattern in self.sequences.items()]
+        lines.append(f"  manifest  {self.manifest}")
+        lines += [f"  note: {note}" for note in self.notes]
+        return lines
+
+
+def _clear_temporaries(plan: BakePlan, frames: Sequence[int]) -> None:
+    """Remove what interrupted atomic writes of these frames (or of the manifest) left."""
+    paths = [p for f in frames for p in plan.outputs[f].values()] + [plan.manifest.path]
+    for path in paths:
+        for stale in temporary_files(path):
+            stale.unlink(missing_ok=True)
+
+
+def _results(plan: BakePlan, tasks: list, workers: int, dask: str | None) -> Iterator[FrameResult]:
+    if dask is None:
+        return run_local(plan.spec, plan.encoding, tasks, workers)
+    return run_dask(plan.spec, plan.encoding, tasks, dask, workers)
+
+
+def run_plan(plan: BakePlan, *, workers: int | None = None, dask: str | None = None,
+             resume: bool = False, progress: bool = True) -> BakeSummary:
+    """Bake a checked plan: frames the previous manifest vouches for are kept (``resume``),
+    the rest go to the workers; the manifest follows the frames as they finish."""
+    from tqdm import tqdm
+
+    workers = cores() if workers is None else workers
+    if workers < 1:
+        raise InputError(f"--workers {workers}: expected at least 1")
+    start = time.perf_counter()
+    manifest: Manifest = plan.manifest
+    previous = read_manifest(manifest.path) if resume else None
+    todo: list[FrameRecord] = []
+    for record in plan.frames:
+        kept = manifest.trusted(previous, record, plan.outputs[record.frame])
+        manifest.frames[record.frame] = kept or record
+        if kept is None:
+            todo.append(record)
+    reused = len(plan.frames) - len(todo)
+    _clear_temporaries(plan, [record.frame for record in todo])
+    write_manifest(manifest)
+    tasks = [plan.task(record) for record in todo]
+    used: set[str] = set()
+    bar = tqdm(total=len(plan.frames), initial=reused, unit="frame", desc="bake",
+               disable=not progress, file=sys.stderr, dynamic_ncols=True, smoothing=0.1)
+    written = time.monotonic()
+    try:
+        for result in _results(plan, tasks, min(workers, max(1, len(tasks))), dask):
+            record = manifest.frames[result.frame]
+            files = {c: r.beside(manifest.folder) for c, r in result.files.items()}
+            manifest.frames[result.frame] = FrameRecord(record.frame, record.weights, files)
+            used.add(result.worker)
+            bar.update(1)
+            if time.monotonic() - written >= MANIFEST_EVERY:
+                write_manifest(manifest)
+                written = time.monotonic()
+    finally:
+        bar.close()
+        write_manifest(manifest)  # what is done stays done, whatever stopped the bake
+    _clear_temporaries(plan, [record.frame for record in plan.frames])
+    return BakeSummary([r.frame for r in plan.frames], len(tasks), reused, plan.channels,
+                       {c: plan.sequence.pattern(c) for c in plan.channels}, manifest.path,
+                       time.perf_counter() - start, len(used), plan.notes)
+
+
+def bake(
+    rig: str | os.PathLike,
+    curves: str | os.PathLike,
+    template: str | os.PathLike,
+    *,
+    fps: float = 24.0,
+    frames: str | None = None,
+    channels: Sequence[str] = ("normal",),
+    bits: str | None = None,
+    compression: str | None = None,
+    workers: int | None = None,
+    dask: str | None = None,
+    chunk: Chunk | None = None,
+    resume: bool = False,
+    repair: bool = False,
+    mkdir: bool = False,
+    manifest: str | os.PathLike | None = None,
+    progress: bool = True,
+    command: Sequence[str] = (),
+) -> BakeSummary:
+    """Bake ``rig`` driven by ``curves`` over ``frames`` (default: the curves' span) into
+    the sequence ``template`` names, one per channel; see :func:`plan_bake` for the checks
+    and :func:`run_plan` for the running. ``workers`` defaults to the cores; ``dask`` is
+    ``local`` or a scheduler's ``tcp://HOST:PORT``."""
+    plan = plan_bake(rig, curves, template, fps=fps, frames=frames, channels=channels,
+                     bits=bits, compression=compression, chunk=chunk, repair=repair,
+                     mkdir=mkdir, manifest=manifest, command=command)
+    return run_plan(plan, workers=workers, dask=dask, resume=resume, progress=progress)

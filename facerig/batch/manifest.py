@@ -1,0 +1,165 @@
+"""The bake manifest: a JSON file beside the sequence that says what made each frame.
+
+It records the tool and its version, the command, the sha256 of the rig, of the curves
+and of every map file read, the encoding, and for each frame its layer weights and, once
+written, each channel's file (size, modification time, sha256). ``--resume`` trusts a
+frame only where the version, the rig's and maps' hashes, the encoding and the frame's
+weights match the bake about to run, and its files are whole (the curves' hash is kept
+for the record: a frame whose weights did not change is the same frame). The manifest is
+rewritten atomically as frames finish, so it is whole or the previous one.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from facerig.errors import InputError
+from facerig.io.files import write_text
+
+__all__ = [
+    "MANIFEST_KIND",
+    "SOURCE_KEYS",
+    "FileRecord",
+    "FrameRecord",
+    "Manifest",
+    "sha256_file",
+    "record_file",
+    "read_manifest",
+    "write_manifest",
+]
+
+MANIFEST_KIND = "facerig bake manifest"
+#: The fields that say what a frame is made of; a resume trusts frames where all are equal.
+SOURCE_KEYS = ("version", "rig_sha256", "inputs", "settings")
+_FORMAT = 1
+_BLOCK = 1 << 20
+
+
+def sha256_file(path: str | os.PathLike) -> str:
+    """The hex sha256 of a file's bytes, read in blocks."""
+    digest = hashlib.sha256()
+    try:
+        with open(path, "rb") as handle:
+            while block := handle.read(_BLOCK):
+                digest.update(block)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot be read to hash it ({exc.strerror})") from None
+    return digest.hexdigest()
+
+
+@dataclass(frozen=True)
+class FileRecord:
+    """One written file, as the manifest keeps it: its path relative to the manifest's
+    folder, size, modification time (ns) and sha256."""
+
+    path: str
+    size: int
+    mtime_ns: int
+    sha256: str
+
+    def beside(self, folder: Path) -> FileRecord:
+        """The same record with its path relative to ``folder`` (the manifest's)."""
+        return FileRecord(os.path.relpath(self.path, folder), self.size, self.mtime_ns,
+                          self.sha256)
+
+    def whole(self, folder: Path) -> bool:
+        """Whether the file on disk is the one recorded: same size and time, or, where the
+        time differs (a copy), the same bytes."""
+        path = folder / self.path
+        try:
+            stat = path.stat()
+        except OSError:
+            return False
+        if stat.st_size != self.size:
+            return False
+        return stat.st_mtime_ns == self.mtime_ns or sha256_file(path) == self.sha256
+
+
+def record_file(path: Path) -> FileRecord:
+    """The record of a file just written (its path as given: see :meth:`FileRecord.beside`)."""
+    stat = path.stat()
+    return FileRecord(str(path), stat.st_size, stat.st_mtime_ns, sha256_file(path))
+
+
+@dataclass(frozen=True)
+class FrameRecord:
+    """A frame: its layer weights and, once written, each channel's file."""
+
+    frame: int
+    weights: dict[str, float]
+    files: dict[str, FileRecord] = field(default_factory=dict)
+
+
+@dataclass
+class Manifest:
+    """What a bake is made of (``source``, :data:`SOURCE_KEYS`: compared whole on resume),
+    what else it records (``info``: the command, the curves, the frame rate) and what it
+    has made (``frames``, in bake order)."""
+
+    path: Path
+    source: dict
+    info: dict
+    frames: dict[int, FrameRecord]
+
+    @property
+    def folder(self) -> Path:
+        return self.path.parent
+
+    def trusted(self, previous: Manifest | None, frame: FrameRecord,
+                outputs: Mapping[str, Path]) -> FrameRecord | None:
+        """``previous``'s record of ``frame`` (the manifest this one replaces, at the same
+        path) where it can stand for a fresh bake of it writing ``outputs`` (channel: file):
+        same source, same weights, every channel's file recorded at that path and whole on
+        disk; else None."""
+        if previous is None or previous.source != self.source:
+            return None
+        old = previous.frames.get(frame.frame)
+        if old is None or old.weights != frame.weights:
+            return None
+        for channel, path in outputs.items():
+            record = old.files.get(channel)
+            if record is None or record.path != os.path.relpath(path, self.folder) \
+                    or not record.whole(self.folder):
+                return None
+        return FrameRecord(old.frame, old.weights, {c: old.files[c] for c in outputs})
+
+    def to_json(self) -> str:
+        """The manifest's text: kind and format, the tool, ``info``, ``source``, frames."""
+        frames = [{"frame": r.frame, "weights": r.weights,
+                   "files": {c: vars(f) for c, f in r.files.items()}}
+                  for r in self.frames.values()]
+        document = {"kind": MANIFEST_KIND, "format": _FORMAT, "tool": "facerig",
+                    **self.info, **self.source, "frames": frames}
+        return json.dumps(document, indent=1) + "\n"
+
+
+def read_manifest(path: Path) -> Manifest | None:
+    """The manifest at ``path``, or None where there is none or it is not a bake manifest
+    of this format (a resume then rebuilds every frame)."""
+    try:
+        document = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return None
+    if not isinstance(document, dict) or document.get("kind") != MANIFEST_KIND \
+            or document.get("format") != _FORMAT:
+        return None
+    try:
+        frames = {}
+        for item in document["frames"]:
+            files = {c: FileRecord(**f) for c, f in item["files"].items()}
+            frames[int(item["frame"])] = FrameRecord(int(item["frame"]), dict(item["weights"]),
+                                                     files)
+        source = {key: document[key] for key in SOURCE_KEYS}
+    except (KeyError, TypeError, ValueError):
+        return None
+    return Manifest(path, source, {}, frames)
+
+
+def write_manifest(manifest: Manifest) -> None:
+    """Write the manifest atomically (whole, or the previous one left in place)."""
+    write_text(manifest.path, manifest.to_json())

@@ -1,0 +1,121 @@
+"""One frame of a bake, as any worker runs it: in this process, a local worker process
+or a Dask worker. Every argument is plain data (it travels by pickle); each process
+builds its :class:`~facerig.engine.LayerStack` once, on its first frame, and keeps it
+for every later frame of the same rig and inputs.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from facerig.batch.manifest import FileRecord, record_file
+from facerig.batch.outputs import Encoding, write_frame
+from facerig.errors import FacerigError, InputError
+
+__all__ = ["StackSpec", "FrameTask", "FrameResult", "run_frame", "temporary_files"]
+
+
+@dataclass(frozen=True)
+class StackSpec:
+    """What a worker needs to build its stack: the rig file, the channels, ``repair``;
+    ``digest`` (of the rig and its maps) keys the stacks a long-lived worker keeps, and
+    ``threads`` (None: leave as is) caps the threads each worker process uses."""
+
+    rig: str
+    channels: tuple[str, ...]
+    repair: bool
+    digest: str
+    threads: int | None = None
+
+
+@dataclass(frozen=True)
+class FrameTask:
+    """One frame to bake: its number, its layer weights and each channel's file."""
+
+    frame: int
+    weights: tuple[tuple[str, float], ...]
+    outputs: tuple[tuple[str, str], ...]
+
+
+@dataclass(frozen=True)
+class FrameResult:
+    """A frame baked: its number, each channel's file (absolute paths), the worker (host
+    and process), and the seconds taken."""
+
+    frame: int
+    files: dict[str, FileRecord]
+    worker: str
+    seconds: float
+
+
+_stacks: dict[tuple, object] = {}
+_lock = threading.Lock()
+
+
+def _limit_threads(threads: int) -> None:
+    """Cap OpenImageIO's and numba's threads in a worker process, so that N workers on
+    N cores do not each start N threads."""
+    import OpenImageIO as oiio
+
+    os.environ.setdefault("NUMBA_NUM_THREADS", str(threads))
+    oiio.attribute("threads", threads)
+    oiio.attribute("exr_threads", threads)
+
+
+def _stack(spec: StackSpec):
+    from facerig.engine import Compositor, LayerStack
+    from facerig.rig.parse import load_rig
+
+    key = (spec.rig, spec.channels, spec.repair, spec.digest)
+    with _lock:
+        if key not in _stacks:
+            if spec.threads is not None:
+                _limit_threads(spec.threads)
+            _stacks.clear()  # one rig at a time: a long-lived worker does not pile up stacks
+            stack = LayerStack.from_rig(load_rig(spec.rig), channels=spec.channels,
+                                        repair=spec.repair)
+            _stacks[key] = (Compositor(stack, channels=spec.channels), threading.Lock())
+        return _stacks[key]
+
+
+def run_frame(spec: StackSpec, encoding: Encoding, task: FrameTask) -> FrameResult:
+    """Composite one frame and write each channel's file atomically.
+
+    Errors come back as plain :class:`InputError` / :class:`FacerigError` with the
+    message only, so that they cross process boundaries whatever their own type holds.
+    """
+    start = time.perf_counter()
+    try:
+        compositor, lock = _stack(spec)
+        with lock:  # a Compositor keeps the previous frame: one caller at a time
+            frame = compositor(dict(task.weights))
+        outputs = {channel: Path(path) for channel, path in task.outputs}
+        write_frame(outputs, frame, encoding)
+        files = {channel: record_file(path) for channel, path in outputs.items()}
+    except InputError as exc:
+        raise InputError(f"frame {task.frame}: {exc}") from None
+    except FacerigError as exc:
+        raise FacerigError(f"frame {task.frame}: {exc}") from None
+    except OSError as exc:
+        raise FacerigError(f"frame {task.frame}: {exc}") from None
+    return FrameResult(task.frame, files, f"{os.uname().nodename}:{os.getpid()}",
+                       time.perf_counter() - start)
+
+
+def temporary_files(path: Path) -> list[Path]:
+    """Temporary files an interrupted atomic write of ``path`` may have left beside it
+    (see :func:`facerig.io.files.atomic_target`)."""
+    folder = path.parent
+    if not folder.is_dir():
+        return []
+    return sorted(folder.glob(f".{_escape(path.stem)}.*.tmp{_escape(path.suffix)}"))
+
+
+def _escape(text: str) -> str:
+    """``text`` with glob's special characters taken literally."""
+    return "".join(f"[{c}]" if c in "*?[" else c for c in text)
+

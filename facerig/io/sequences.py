@@ -1,0 +1,115 @@
+"""Frame-sequence paths: the padding tokens of the field and ``{channel}`` naming.
+
+A template names one file per frame through exactly one frame token in its file name:
+
+* ``####`` (one digit per ``#``, Nuke and oiiotool), ``@@@@`` (the same with ``@``,
+  RenderMan and Katana);
+* ``%04d`` (printf: ``%d`` is unpadded), Nuke and ffmpeg;
+* ``$F4`` (Houdini: ``$F`` is unpadded).
+
+``{channel}`` anywhere in the template names the map a sequence holds (``normal``,
+``albedo``...), so one template names every channel's sequence. A frame is written as
+printf writes it: ``-5`` with ``####`` is ``-005``, and a frame wider than the padding
+keeps all its digits.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from facerig.errors import InputError, did_you_mean
+
+__all__ = ["FRAME_TOKENS", "SequencePath", "parse_sequence"]
+
+#: The frame tokens a template may hold, as the user would write each.
+FRAME_TOKENS = ("####", "%04d", "$F4", "@@@@")
+
+_TOKEN = re.compile(r"#+|@+|%0?(\d*)d|\$F(\d*)")
+_FIELD = re.compile(r"\{([^{}]*)\}")
+_FIELDS = ("channel",)
+_SEPARATORS = "._- "
+
+
+def _padding(token: re.Match) -> int:
+    text = token.group(0)
+    if text[0] in "#@":
+        return len(text)
+    digits = token.group(1) if text[0] == "%" else token.group(2)
+    return int(digits) if digits else 0
+
+
+@dataclass(frozen=True)
+class SequencePath:
+    """A parsed template: the text around its frame token, and the padding it asks for."""
+
+    template: str
+    head: str
+    tail: str
+    padding: int
+
+    @property
+    def suffix(self) -> str:
+        """The file type of every frame (``.exr``), lower case."""
+        return Path("0" + self.tail).suffix.lower()
+
+    @property
+    def has_channel(self) -> bool:
+        """Whether the template names its channel (``{channel}``)."""
+        return "{channel}" in self.template
+
+    def path(self, frame: int, channel: str | None = None) -> Path:
+        """The file of ``frame`` (of ``channel``'s sequence where the template names one)."""
+        if self.has_channel and channel is None:
+            raise InputError(f"{self.template}: names a {{channel}}; say which")
+        number = f"{int(frame):0{self.padding}d}"
+        return Path(self._fill(self.head, channel) + number + self._fill(self.tail, channel))
+
+    def pattern(self, channel: str | None = None) -> str:
+        """The template of one channel's sequence, with its frame token as ``####``
+        (``#`` for an unpadded one), as logs and the manifest show it."""
+        token = "#" * max(1, self.padding)
+        return self._fill(self.head, channel) + token + self._fill(self.tail, channel)
+
+    def beside(self, suffix: str) -> Path:
+        """A file beside the sequence, named for it without frame or channel: the template
+        ``out/face_{channel}.####.exr`` and ``.manifest.json`` give ``out/face.manifest.json``."""
+        text = (self.head + self.tail).replace("{channel}", "")
+        folder, name = os.path.split(text)
+        stem = name[: len(name) - len(self.suffix)]
+        stem = re.sub(f"[{re.escape(_SEPARATORS)}]+", lambda m: m.group(0)[0], stem)
+        stem = stem.strip(_SEPARATORS) or "sequence"
+        return Path(folder or ".") / f"{stem}{suffix}"
+
+    @staticmethod
+    def _fill(text: str, channel: str | None) -> str:
+        return text if channel is None else text.replace("{channel}", channel)
+
+
+def parse_sequence(template: str | os.PathLike) -> SequencePath:
+    """Parse a template holding one frame token in its file name, and only ``{channel}``
+    between braces; refuse any other with a message that says what was found."""
+    text = os.fspath(template)
+    for field in _FIELD.finditer(text):
+        if field.group(1) not in _FIELDS:
+            raise InputError(f"{text}: unknown field {field.group(0)!r}; a sequence template "
+                             f"names only {{channel}}{did_you_mean(field.group(1), _FIELDS)}")
+    tokens = list(_TOKEN.finditer(text))
+    if not tokens:
+        raise InputError(f"{text}: no frame number in the file name; put one of "
+                         f"{', '.join(FRAME_TOKENS)} where the frame goes "
+                         f"(e.g. face_normal.####.exr)")
+    if len(tokens) > 1:
+        found = ", ".join(f"{t.group(0)!r} at character {t.start() + 1}" for t in tokens)
+        raise InputError(f"{text}: {len(tokens)} frame tokens ({found}); a sequence template "
+                         f"holds exactly one")
+    token = tokens[0]
+    head, tail = text[: token.start()], text[token.end():]
+    if os.sep in tail or (os.altsep and os.altsep in tail):
+        raise InputError(f"{text}: the frame token {token.group(0)!r} is in a folder name; "
+                         f"it must be in the file name")
+    if not Path("0" + tail).suffix:
+        raise InputError(f"{text}: no file type after the frame token; expected e.g. .exr")
+    return SequencePath(text, head, tail, _padding(token))
