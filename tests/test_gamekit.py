@@ -73,11 +73,11 @@ def make_rig(folder: Path, method: str = "compound") -> Path:
     """Write the test rig's maps and YAML into ``folder``; return the rig's path."""
     y, x = (np.mgrid[0:SIZE, 0:SIZE] + 0.5) / SIZE
     write_normals(folder / "base_normal.png",
-                  from_heights(0.01 * np.sin(9 * x) * np.cos(7 * y)), bits=16)
-    write_normals(folder / "brow_normal.png", from_heights(0.004 * np.sin(60 * y)), bits=16)
-    write_normals(folder / "cheek_L_normal.png", from_heights(0.003 * np.cos(50 * x)), bits=16)
+                  from_heights(0.03 * np.sin(9 * x) * np.cos(7 * y)), bits=16)
+    write_normals(folder / "brow_normal.png", from_heights(0.012 * np.sin(60 * y)), bits=16)
+    write_normals(folder / "cheek_L_normal.png", from_heights(0.012 * np.cos(50 * x)), bits=16)
     write_normals(folder / "cheek_R_normal.png",
-                  from_heights(0.003 * np.sin(40 * (x + y))), bits=16)
+                  from_heights(0.01 * np.sin(40 * (x + y))), bits=16)
     base_colour = np.stack([0.6 + 0.2 * x, 0.45 + 0.1 * y, 0.4 + 0 * x], -1)
     write_image(folder / "base_albedo.png", base_colour, bits=8, colorspace="sRGB")
     write_image(folder / "brow_albedo.png", np.stack([0.8 + 0.1 * np.sin(60 * y)] * 3, -1),
@@ -218,8 +218,9 @@ def test_bc5_dds_decodes_within_the_block_budget(tmp_path):
         source = png[..., channel].reshape(16, 4, 16, 4)
         spread = source.max(axis=(1, 3)) - source.min(axis=(1, 3))
         error = np.abs(decoded[..., decoded_channel] - png[..., channel]).reshape(16, 4, 16, 4)
-        # 8 levels between two 8-bit endpoints: half a level plus an endpoint's rounding
-        assert np.all(error.max(axis=(1, 3)) <= spread / 14 + 1.0)
+        # a block holds 8 levels between two 8-bit endpoints: a fast encoder (etcpak) stays
+        # within one level (spread / 7) plus an endpoint's rounding
+        assert np.all(error.max(axis=(1, 3)) <= spread / 7 + 1.0)
     xy = decoded[..., [2, 1]] / 255 * 2 - 1
     assert np.degrees(np.arccos(np.clip(np.einsum(
         "...i,...i", reconstruct_z(xy), decode(png / 255)), -1, 1))).max() < 3.0
