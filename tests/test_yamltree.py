@@ -32,11 +32,32 @@ def test_an_empty_document_is_refused_with_the_callers_words():
         compose("# only a comment\n", "f.yaml", empty="nothing here")
 
 
-def test_aliases_are_checked_once_not_expanded():
-    # 2**40 leaves if expanded: the walk must visit each shared node once
-    lines = ["a0: &a0 [1, 1]"] + [f"a{i}: &a{i} [*a{i - 1}, *a{i - 1}]" for i in range(1, 41)]
-    root = compose("\n".join(lines) + "\n", "bomb.yaml")
-    assert len(root.value) == 41
+def _bomb(levels: int) -> str:
+    lines = ["a0: &a0 [1, 1]"] + [f"a{i}: &a{i} [*a{i - 1}, *a{i - 1}]" for i in range(1, levels)]
+    return "\n".join(lines) + "\n"
+
+
+def test_aliases_are_shared_not_expanded_up_to_the_limit():
+    root = compose(_bomb(12), "ok.yaml")  # 2**13 values expanded: well inside the limit
+    assert len(root.value) == 12
+
+
+def test_an_alias_bomb_is_refused_quickly_at_the_value_that_passes_the_limit():
+    # 2**40 values if expanded; sizes are summed over shared nodes, so this takes no time
+    with pytest.raises(ProblemsError, match=r"^bomb.yaml:19:6: expands to more than 1000000 "
+                                            r"values through its aliases"):
+        compose(_bomb(41), "bomb.yaml")
+
+
+def test_an_alias_inside_itself_is_refused():
+    with pytest.raises(ProblemsError, match="an alias refers to a value that contains it"):
+        compose("a: &a [1, *a]\n", "loop.yaml")
+
+
+@pytest.mark.parametrize("depth", [65, 5000])
+def test_deep_nesting_is_refused_with_the_limit(depth):
+    with pytest.raises(ProblemsError, match="nested deeper than the 64-level limit"):
+        compose("[" * depth + "]" * depth + "\n", "deep.yaml")
 
 
 def test_reader_collects_every_problem_in_file_order():

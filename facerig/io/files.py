@@ -1,24 +1,55 @@
 """Files at the edges: readable checks that tell a missing file from an unreadable one,
-output folders, and atomic writes (a file on disk is whole or absent)."""
+bounded reads, output folders, and atomic writes.
+
+A file on disk is whole or absent: every write goes to a temporary file beside its
+target, is flushed to the disk and checked, then moved into place with ``os.replace``.
+Inside :func:`staged`, a verb's writes land together only when all of them are complete,
+so a failed or interrupted run leaves every earlier output as it was. Temporary names are
+short and say which host and process made them, so a later run removes the ones a killed
+process (SIGKILL) left behind.
+"""
 
 from __future__ import annotations
 
+import contextvars
 import errno
+import hashlib
 import os
+import socket
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from facerig.errors import FacerigError, InputError
 
-__all__ = ["atomic_target", "check_readable", "ensure_folder", "read_bytes", "write_text",
-           "write_error"]
+__all__ = [
+    "TEXT_LIMIT",
+    "atomic_target",
+    "check_readable",
+    "ensure_folder",
+    "read_bytes",
+    "staged",
+    "write_error",
+    "write_text",
+]
+
+#: The largest text input read (rigs, keyframes, takes, configs): no real one comes near.
+TEXT_LIMIT = 256 * 2**20
+#: Free space under which a written file is read back before it replaces anything: a
+#: writer that ignores a full disk (some image writers do) leaves it truncated, and then
+#: the disk is, necessarily, nearly full.
+_LOW_SPACE = 8 * 2**20
 
 # Why a write fails when the path given cannot be written: the user's input (exit 2).
 # Every other reason (a full disk, a quota, an I/O error) is the machine's (exit 1).
 _PATH_ERRNOS = frozenset({errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOENT, errno.ENOTDIR,
-                          errno.EISDIR, errno.ENAMETOOLONG, errno.ELOOP})
+                          errno.EISDIR, errno.ENAMETOOLONG, errno.ELOOP, errno.EEXIST})
+
+_HOST = hashlib.blake2s(socket.gethostname().encode(), digest_size=2).hexdigest()
+_TEMP = ".~fr."  # every temporary file starts so: .~fr.<host>.<pid>.<random><suffix>
+_CLEANED: set[Path] = set()
 
 
 def write_error(path: str | os.PathLike, reason: str, code: int | None = None) -> FacerigError:
@@ -30,17 +61,109 @@ def write_error(path: str | os.PathLike, reason: str, code: int | None = None) -
     return kind(f"{path}: cannot write ({reason})")
 
 
+@dataclass
+class _Stage:
+    """The writes of one :func:`staged` block: finished temporaries by target, and the
+    folders the block created."""
+
+    pending: dict[Path, Path] = field(default_factory=dict)
+    created: list[Path] = field(default_factory=list)
+
+
+_STAGE: contextvars.ContextVar[_Stage | None] = contextvars.ContextVar("stage", default=None)
+
+
+@contextmanager
+def staged() -> Iterator[None]:
+    """Hold back every atomic write made inside until the block ends: then move them all
+    into place; on any failure or interrupt discard them and the folders the block made.
+
+    A block inside another joins it.
+    """
+    if _STAGE.get() is not None:
+        yield
+        return
+    stage = _Stage()
+    token = _STAGE.set(stage)
+    try:
+        yield
+    except BaseException:
+        for tmp in stage.pending.values():
+            tmp.unlink(missing_ok=True)
+        for folder in reversed(stage.created):
+            try:
+                folder.rmdir()
+            except OSError:
+                pass  # not empty: something else put a file there
+        raise
+    finally:
+        _STAGE.reset(token)
+    for path, tmp in stage.pending.items():
+        _replace(tmp, path)
+
+
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
 
 
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _remove_stale_temps(folder: Path) -> None:
+    """Remove the temporaries that processes of this host, now dead, left in ``folder``."""
+    if folder in _CLEANED:
+        return
+    _CLEANED.add(folder)
+    mine = f"{_TEMP}{_HOST}."
+    try:
+        entries = [entry.name for entry in os.scandir(folder) if entry.name.startswith(mine)]
+    except OSError:
+        return
+    for name in entries:
+        pid = name[len(mine):].split(".", 1)[0]
+        if pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
+            (folder / name).unlink(missing_ok=True)
+
+
+def _sync(path: Path) -> None:
+    handle = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(handle)
+    finally:
+        os.close(handle)
+
+
+def _replace(tmp: Path, path: Path) -> None:
+    try:
+        os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise write_error(path, exc.strerror or str(exc), exc.errno) from exc
+
+
+def _low_on_space(folder: Path) -> bool:
+    stats = os.statvfs(folder)
+    return stats.f_bavail * stats.f_frsize < _LOW_SPACE
+
+
 @contextmanager
-def atomic_target(path: str | os.PathLike) -> Iterator[Path]:
+def atomic_target(path: str | os.PathLike,
+                  verify: Callable[[Path], None] | None = None) -> Iterator[Path]:
     """Yield a temporary path beside ``path`` (same suffix); move it into place on success.
 
-    On any failure the temporary file is removed and ``path`` is left as it was.
+    The written file is flushed to the disk first; where the disk is nearly full,
+    ``verify(tmp)`` reads it back and raises if it is not whole. On any failure or
+    interrupt the temporary file is removed and ``path`` is left as it was. Inside
+    :func:`staged`, the move waits for the end of the block.
     """
     path = Path(path)
     folder = path.parent
@@ -48,9 +171,10 @@ def atomic_target(path: str | os.PathLike) -> Iterator[Path]:
         raise InputError(f"{path}: cannot write, folder {folder} does not exist")
     if path.is_dir():
         raise InputError(f"{path}: cannot write, it is a folder")
+    _remove_stale_temps(folder)
     try:
-        handle, name = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}",
-                                        dir=folder)
+        handle, name = tempfile.mkstemp(prefix=f"{_TEMP}{_HOST}.{os.getpid()}.",
+                                        suffix=path.suffix, dir=folder)
     except OSError as exc:
         raise write_error(path, exc.strerror, exc.errno) from exc
     os.close(handle)
@@ -58,13 +182,23 @@ def atomic_target(path: str | os.PathLike) -> Iterator[Path]:
     try:
         os.chmod(tmp, 0o666 & ~_umask())
         yield tmp
-        os.replace(tmp, path)
+        _sync(tmp)
+        if verify is not None and _low_on_space(folder):
+            verify(tmp)
     except OSError as exc:
         tmp.unlink(missing_ok=True)
         raise write_error(path, exc.strerror or str(exc), exc.errno) from exc
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+    stage = _STAGE.get()
+    if stage is None:
+        _replace(tmp, path)
+        return
+    earlier = stage.pending.pop(path, None)
+    if earlier is not None:
+        earlier.unlink(missing_ok=True)
+    stage.pending[path] = tmp
 
 
 def check_readable(path: str | os.PathLike, what: str | None = None) -> Path:
@@ -82,22 +216,37 @@ def check_readable(path: str | os.PathLike, what: str | None = None) -> Path:
     return path
 
 
-def read_bytes(path: str | os.PathLike, what: str | None = None) -> bytes:
-    """A file's bytes, with an error that tells a missing file from an unreadable one."""
+def read_bytes(path: str | os.PathLike, what: str | None = None, *,
+               limit: int = TEXT_LIMIT) -> bytes:
+    """A file's bytes, with an error that tells a missing file from an unreadable one, and
+    one that names ``limit`` for a file (or a device such as /dev/zero) larger than it."""
     path = check_readable(path, what)
     try:
-        return path.read_bytes()
+        with path.open("rb") as handle:
+            data = handle.read(limit + 1)
     except OSError as exc:
         raise InputError(f"{path}: exists but cannot be read ({exc.strerror})") from None
+    if len(data) > limit:
+        raise InputError(f"{path}: larger than the {limit // 2**20} MiB limit for "
+                         f"{what or 'this kind of file'}; no real one comes near it")
+    return data
 
 
 def ensure_folder(path: str | os.PathLike) -> Path:
-    """Create an output folder (and its parents) unless it exists; name it if that fails."""
+    """Create an output folder (and its parents) unless it exists; name it if that fails.
+
+    Inside :func:`staged`, the folders made are removed again if the block fails.
+    """
     path = Path(path)
+    missing = [p for p in (path, *path.parents) if not p.exists()]
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError(f"{path}: cannot create the output folder ({exc.strerror})") from exc
+        raise write_error(path, f"cannot create the output folder: {exc.strerror}",
+                          exc.errno) from exc
+    stage = _STAGE.get()
+    if stage is not None:
+        stage.created += reversed(missing)
     return path
 
 

@@ -15,7 +15,7 @@ import numpy as np
 import OpenImageIO as oiio
 
 from facerig.errors import InputError
-from facerig.io.files import atomic_target, check_readable
+from facerig.io.files import atomic_target, check_readable, write_error
 
 __all__ = ["BitDepth", "BIT_DEPTHS", "FORMATS", "read_image", "write_image", "resolve_bits"]
 
@@ -136,13 +136,27 @@ def write_image(
     spec.attribute("DateTime", "")  # no write time in EXR/TIFF headers: same pixels, same bytes
     if compression is not None or path.suffix.lower() == ".exr":
         spec.attribute("compression", compression or "zip")
-    with atomic_target(path) as tmp:
+    with atomic_target(path, verify=lambda tmp: _check_whole(path, tmp, pixels.shape)) as tmp:
         out = oiio.ImageOutput.create(str(tmp))
         if out is None:
             raise InputError(f"{path}: cannot create a {depth.name} writer ({oiio.geterror()})")
-        ok = out.open(str(tmp), spec) and out.write_image(pixels)
-        error = out.geterror()
-        out.close()
-        if not ok:
-            raise InputError(f"{path}: cannot write ({error})")
+        if not out.open(str(tmp), spec):  # the format cannot hold these pixels
+            raise InputError(f"{path}: cannot write ({out.geterror() or oiio.geterror()})")
+        ok = out.write_image(pixels)
+        ok = out.close() and ok
+        if not ok:  # opened, so the data fits: the machine failed
+            raise write_error(path, out.geterror() or oiio.geterror())
     return path
+
+
+def _check_whole(path: Path, tmp: Path, shape: tuple[int, ...]) -> None:
+    """Read a written image back whole (writers may not report a full disk); refuse it,
+    as the machine's failure, unless every pixel reads."""
+    try:
+        back = read_image(tmp)
+    except InputError as exc:
+        raise write_error(path, f"the file on disk is not whole, most likely the disk is "
+                                f"full: {exc}") from None
+    if back.shape != shape:
+        raise write_error(path, f"the file on disk is {back.shape}, not {shape}: "
+                                f"most likely the disk is full")

@@ -35,6 +35,9 @@ FLOAT = "tag:yaml.org,2002:float"
 STR = "tag:yaml.org,2002:str"
 BOOL = "tag:yaml.org,2002:bool"
 _CONSTRUCT = yaml.constructor.SafeConstructor()
+#: The deepest nesting and the most values (aliases expanded) a file may hold.
+MAX_DEPTH = 64
+MAX_NODES = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -90,6 +93,9 @@ def compose(text: str, path: str | os.PathLike, *, error: type[ProblemsError] = 
     path = Path(path)
     try:
         root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except RecursionError:
+        raise error([Problem(path, 1, 1, f"nested deeper than the {MAX_DEPTH}-level limit; "
+                                         f"no real file comes near it")]) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
@@ -101,12 +107,57 @@ def compose(text: str, path: str | os.PathLike, *, error: type[ProblemsError] = 
                                                  f"(character {exc.character!r})")]) from None
     if root is None:
         raise error([Problem(path, 1, 1, empty)])
-    bad = _first_bad_scalar(root)
+    bad = _first_bad_scalar(root) or _past_limits(root)
     if bad is not None:
         node, reason = bad
         mark = mark_of(node)
-        raise error([Problem(path, mark.line, mark.column, f"not valid YAML ({reason})")])
+        raise error([Problem(path, mark.line, mark.column, reason)])
     return root
+
+
+def _children(node: Node) -> list[Node]:
+    if isinstance(node, SequenceNode):
+        return list(node.value)
+    if isinstance(node, MappingNode):
+        return [item for pair in node.value for item in pair]
+    return []
+
+
+def _past_limits(root: Node) -> tuple[Node, str] | None:
+    """The first node whose tree, aliases expanded, is deeper than :data:`MAX_DEPTH` or
+    larger than :data:`MAX_NODES` (a "billion laughs" alias bomb), with why; else None.
+
+    Sizes are summed over the shared nodes, never expanded, so the check is linear.
+    """
+    size: dict[int, int] = {}
+    depth: dict[int, int] = {}
+    open_: set[int] = set()  # the nodes on the path being walked
+    stack: list[tuple[Node, bool]] = [(root, False)]
+    while stack:
+        node, done = stack.pop()
+        key = id(node)
+        children = _children(node)
+        if done:
+            open_.discard(key)
+            size[key] = 1 + sum(size[id(child)] for child in children)
+            depth[key] = 1 + max((depth[id(child)] for child in children), default=0)
+            if depth[key] > MAX_DEPTH:
+                return node, (f"nested deeper than the {MAX_DEPTH}-level limit; no real file "
+                              f"comes near it")
+            if size[key] > MAX_NODES:
+                return node, (f"expands to more than {MAX_NODES} values through its aliases "
+                              f"(the limit; no real file comes near it)")
+            continue
+        if key in size:
+            continue
+        open_.add(key)
+        stack.append((node, True))
+        for child in children:
+            if id(child) in open_:
+                return child, "an alias refers to a value that contains it"
+            if id(child) not in size:
+                stack.append((child, False))
+    return None
 
 
 _KNOWN_TAGS = {INT, FLOAT, STR, BOOL, "tag:yaml.org,2002:null", "tag:yaml.org,2002:map",
@@ -127,12 +178,13 @@ def _first_bad_scalar(root: Node) -> tuple[Node, str] | None:
             continue
         seen.add(id(node))
         if node.tag not in _KNOWN_TAGS:
-            return node, f"tag {node.tag!r} is not allowed here; only plain data is read"
+            return node, f"not valid YAML (tag {node.tag!r} is not allowed here; only plain data is read)"
         if isinstance(node, ScalarNode):
             try:
                 _CONSTRUCT.construct_object(node)
             except (ValueError, TypeError, yaml.YAMLError) as exc:
-                return node, f"{node.value!r} is not a valid {node.tag.rsplit(':', 1)[-1]} ({exc})"
+                return node, (f"not valid YAML ({node.value!r} is not a valid "
+                              f"{node.tag.rsplit(':', 1)[-1]}: {exc})")
         elif isinstance(node, SequenceNode):
             stack.extend(reversed(node.value))
         else:
