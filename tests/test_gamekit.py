@@ -292,7 +292,8 @@ def test_check_writes_nothing_and_a_bad_config_lists_every_problem(tmp_path):
     run = [sys.executable, "-m", "facerig", "prepare", "--check", str(config)]
     result = subprocess.run(run, capture_output=True, text=True)
     assert result.returncode == 2
-    assert "format must be png or tga" in result.stderr and "size 100" in result.stderr
+    assert "prepare.yaml:5:9: format must be png or tga" in result.stderr
+    assert "size 100 must divide" in result.stderr
     config.write_text(CONFIG.format(extra=""))
     result = subprocess.run(run, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr

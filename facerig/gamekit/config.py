@@ -79,11 +79,9 @@ def load_config(path: str | os.PathLike, problems: list[str]) -> PrepareConfig |
             report("preset", str(exc))
         preset = "generic"
     overrides = {k: v for k, v in data.items() if k not in CONFIG_KEYS}
-    found: list[str] = []
+    found: list[tuple[str, str]] = []
     checked = settings(preset, overrides, found)
-    for message in found:
-        key = message.split("'")[1] if message.startswith("unknown setting") else \
-            message.split()[0].rstrip(":")
+    for key, message in found:
         report(key, f"{message} (preset {preset!r})")
 
     def resolve(key: str) -> Path | None:

@@ -111,38 +111,41 @@ def preset_fields(name: str) -> dict[str, Any]:
     return fields
 
 
-def _layout(value: Any, what: str, problems: list[str], keyword: str):
+Problems = list[tuple[str, str]]  # (setting, message)
+
+
+def _layout(value: Any, what: str, problems: Problems, keyword: str):
     if value == keyword:
         return keyword
     if not isinstance(value, Mapping) or not all(
         isinstance(v, list) and all(isinstance(x, str) for x in v) for v in value.values()
     ):
-        problems.append(f"{what} must be {keyword!r} or a mapping NAME: [layer, ...], "
-                        f"not {value!r}")
+        problems.append((what, f"{what} must be {keyword!r} or a mapping NAME: [layer, ...], "
+                               f"not {value!r}"))
         return keyword
     return {str(k): tuple(v) for k, v in value.items()}
 
 
 def _check(fields: Mapping[str, Any], key: str, ok: bool, expected: str,
-           problems: list[str]) -> None:
+           problems: Problems) -> None:
     if not ok:
-        problems.append(f"{key} must be {expected}, not {fields.get(key)!r}")
+        problems.append((key, f"{key} must be {expected}, not {fields.get(key)!r}"))
 
 
 def settings(preset: str, overrides: Mapping[str, Any] | None = None,
-             problems: list[str] | None = None) -> Settings:
+             problems: Problems | None = None) -> Settings:
     """The preset's fields with ``overrides`` over them, checked.
 
-    Problems are appended to ``problems`` when given (checking goes on); else the first
-    raises :class:`InputError`.
+    Problems are appended to ``problems`` as ``(setting, message)`` when given (checking
+    goes on); else the first raises :class:`InputError`.
     """
-    collected: list[str] = [] if problems is None else problems
+    collected: Problems = [] if problems is None else problems
     start = len(collected)
     base = preset_fields(preset)
     fields = merge(base, overrides or {})
     for key in fields:
         if key not in base and key != "description":
-            collected.append(f"unknown setting {key!r}{did_you_mean(key, base)}")
+            collected.append((key, f"unknown setting {key!r}{did_you_mean(key, base)}"))
     f = fields
     is_bool = {k: isinstance(f.get(k), bool) for k in ("dither", "power_of_two", "mips", "toksvig")}
     for key, ok in is_bool.items():
@@ -169,23 +172,24 @@ def settings(preset: str, overrides: Mapping[str, Any] | None = None,
            f"a list of {', '.join(SHADER_LANGUAGES)}", collected)
     names = f.get("names")
     if not isinstance(names, Mapping):
-        collected.append(f"names must be a mapping of templates, not {names!r}")
+        collected.append(("names", f"names must be a mapping of templates, not {names!r}"))
         names = base["names"]
     for key, template in names.items():
         if key not in NAME_FIELDS:
-            collected.append(f"names: unknown template {key!r}{did_you_mean(key, NAME_FIELDS)}")
+            collected.append(("names", f"names: unknown template {key!r}"
+                                       f"{did_you_mean(key, NAME_FIELDS)}"))
             continue
         sample = {field: "x" for field in ("rig", *NAME_FIELDS[key])}
         try:
             str(template).format(**sample)
         except (KeyError, IndexError, ValueError) as exc:
             allowed = ", ".join("{" + x + "}" for x in sample)
-            collected.append(f"names: {key} template {template!r} is not valid ({exc}); "
-                             f"it may use {allowed}")
+            collected.append(("names", f"names: {key} template {template!r} is not valid "
+                                       f"({exc}); it may use {allowed}"))
     groups = _layout(f.get("groups"), "groups", collected, "by_map")
     masks = _layout(f.get("masks"), "masks", collected, "auto")
     if problems is None and len(collected) > start:
-        raise InputError(f"preset {preset!r}: {collected[start]}")
+        raise InputError(f"preset {preset!r}: {collected[start][1]}")
     return Settings(
         preset=preset, description=str(f.get("description", "")),
         convention=f["convention"] if f.get("convention") in CONVENTIONS else "gl",
