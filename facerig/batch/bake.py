@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 import sys
 import time
+from contextlib import suppress
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,7 +20,7 @@ from facerig.batch.manifest import FrameRecord, Manifest, read_manifest, write_m
 from facerig.batch.plan import BakePlan, Chunk, frame_ranges, plan_bake
 from facerig.batch.runners import cores, run_dask, run_local
 from facerig.batch.worker import FrameResult, temporary_files
-from facerig.errors import InputError
+from facerig.errors import FacerigError, InputError
 
 __all__ = ["MANIFEST_EVERY", "BakeSummary", "bake", "run_plan"]
 
@@ -110,9 +111,13 @@ def run_plan(plan: BakePlan, *, workers: int | None = None, dask: str | None = N
             if time.monotonic() - written >= MANIFEST_EVERY:
                 write_manifest(manifest)
                 written = time.monotonic()
-    finally:
+    except BaseException:
         bar.close()
-        write_manifest(manifest)  # what is done stays done, whatever stopped the bake
+        with suppress(FacerigError):  # a full disk may refuse it too: report the first error
+            write_manifest(manifest)  # what is done stays done, whatever stopped the bake
+        raise
+    bar.close()
+    write_manifest(manifest)
     _clear_temporaries(plan, [record.frame for record in plan.frames])
     return BakeSummary([r.frame for r in plan.frames], len(tasks), reused, plan.channels,
                        {c: plan.sequence.pattern(c) for c in plan.channels}, manifest.path,

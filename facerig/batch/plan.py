@@ -23,7 +23,7 @@ from facerig.batch.outputs import Encoding, check_encoding
 from facerig.batch.worker import FrameTask, StackSpec
 from facerig.curves.timing import parse_frame_range
 from facerig.errors import InputError
-from facerig.io.files import check_readable, ensure_folder
+from facerig.io.files import check_readable, ensure_folder, write_error
 from facerig.io.sequences import SequencePath, parse_sequence
 from facerig.rig.parse import Problem, Rig, RigError, load_rig
 from facerig.rig.weights import curve_frames, load_curves, rig_weights
@@ -125,8 +125,7 @@ def _check_outputs(paths: Sequence[Path], mkdir: bool) -> None:
         try:
             handle, name = tempfile.mkstemp(prefix=".facerig-probe.", dir=folder)
         except OSError as exc:
-            raise InputError(f"{folder}: cannot write in the output folder "
-                             f"({exc.strerror})") from None
+            raise write_error(folder, f"output folder: {exc.strerror}", exc.errno) from None
         os.close(handle)
         os.unlink(name)
     for path in paths:

@@ -1,0 +1,428 @@
+"""``facerig bake`` in one process: files per channel and their tags, the manifest, resume,
+curves shorter or longer than the range, farm chunks, and every refusal before the first
+frame (missing maps, lossy codecs for data, unwritable or full output folders).
+
+The rig is small (64x64) and written here: a base with normal and albedo maps, a masked
+layer with both, an unmasked normal-only layer; keyframes drive both layers.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import re
+import shutil
+import subprocess
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import OpenImageIO as oiio
+import pytest
+
+from facerig import __version__
+from facerig.batch import bake as batch_bake
+from facerig.batch import read_manifest
+from facerig.cli import main
+from facerig.errors import InputError
+from facerig.io.images import read_image, write_image
+from facerig.io.mapfiles import read_normals, write_normals
+from facerig.maps.blend import blend_stack
+from facerig.maps.colour import linear_to_srgb, srgb_to_linear
+from facerig.rig.parse import load_rig
+from facerig.rig.weights import load_curves, rig_weights
+
+SIZE = 64
+
+RIG = """
+method: compound
+base: {normal: base.png, albedo: base_albedo.png}
+layers:
+  - name: raise
+    maps: {normal: raise.png, albedo: raise_albedo.png}
+    mask: masks.png:G
+    weight: browInnerUp
+  - name: squint
+    maps: {normal: squint.png}
+    weight: {input: EyeSquintLeft, gain: 0.5}
+poses:
+  raised: {browInnerUp: 1.0, eyeSquintLeft: 0.4}
+"""
+
+KEYS = """
+tangent: linear
+channels:
+  browInnerUp:
+    keys: [{frame: 1, value: 0}, {frame: 12, value: 1}]
+  eyeSquint_L:
+    keys: [{frame: 1, value: 1}, {frame: 12, value: 0.2}]
+"""
+
+
+def tilted_normals(rng: np.random.Generator, size: int, tilt: float) -> np.ndarray:
+    theta = rng.random((size, size)) * tilt
+    phi = rng.random((size, size)) * 2 * np.pi
+    return np.stack([np.sin(theta) * np.cos(phi), np.sin(theta) * np.sin(phi),
+                     np.cos(theta)], -1).astype(np.float32)
+
+
+def write_rig(folder: Path, size: int = SIZE, keys: str = KEYS) -> tuple[Path, Path]:
+    """The rig above and its maps in ``folder``; returns (rig, keyframes)."""
+    rng = np.random.default_rng(7)
+    for name in ("base", "raise", "squint"):
+        write_normals(folder / f"{name}.png", tilted_normals(rng, size, 0.6))
+    write_image(folder / "base_albedo.png", 0.2 + 0.6 * rng.random((size, size, 3)), bits=8,
+                colorspace="sRGB")
+    write_image(folder / "raise_albedo.png", 0.5 + 0.5 * rng.random((size, size, 3)), bits=8,
+                colorspace="sRGB")
+    masks = np.zeros((size, size, 3))
+    masks[size // 8: size // 2, size // 4: size * 3 // 4, 1] = 1.0
+    masks[size // 2: size // 2 + 4, size // 4: size * 3 // 4, 1] = 0.5  # a soft edge
+    write_image(folder / "masks.png", masks, bits=8)
+    (folder / "rig.yaml").write_text(textwrap.dedent(RIG).lstrip("\n"))
+    (folder / "keys.yaml").write_text(textwrap.dedent(keys).lstrip("\n"))
+    return folder / "rig.yaml", folder / "keys.yaml"
+
+
+@pytest.fixture
+def rig(tmp_path: Path) -> tuple[Path, Path]:
+    return write_rig(tmp_path)
+
+
+def bake(*args, **options):
+    """A bake in this process (worker processes are the subject of test_bake_processes)."""
+    options.setdefault("workers", 1)
+    options.setdefault("progress", False)
+    return batch_bake(*args, **options)
+
+
+def run(capsys: pytest.CaptureFixture, *argv: object) -> tuple[int, str, str]:
+    """``facerig ARGV``; a bake in this process unless ARGV says how many workers."""
+    argv = [str(a) for a in argv]
+    if argv[0] == "bake" and "--workers" not in argv:
+        argv += ["--workers", "1"]
+    code = main(argv)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def folder_bytes(folder: Path) -> dict[str, bytes]:
+    """Every file of a folder (hidden ones too) but the manifest, by name."""
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())
+            if not p.name.endswith(".manifest.json")}
+
+
+def sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def expected_weights(rig_path: Path, keys: Path, frames: list[int]) -> dict[str, np.ndarray]:
+    rig = load_rig(rig_path)
+    return rig_weights(rig, load_curves(keys, 24.0), 24.0, frames=np.array(frames)).weights
+
+
+# --- files and manifest ------------------------------------------------------------------
+
+def test_two_channel_bake_files_tags_and_manifest(rig, tmp_path: Path, capsys) -> None:
+    rig_path, keys = rig
+    out = tmp_path / "out"
+    out.mkdir()
+    code, printed, err = run(capsys, "bake", rig_path, keys, "-o", out / "face_{channel}.%04d.exr",
+                             "--frames", "1-12x2", "--channels", "normal,albedo", "--workers", 1)
+    assert code == 0, err
+    frames = [1, 3, 5, 7, 9, 11]
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        [f"face_{c}.{f:04d}.exr" for f in frames for c in ("normal", "albedo")]
+        + ["face.manifest.json"])
+    assert "baked 6 of 6 frame(s) (1,3,5,7,9,11)" in printed and "face_albedo.####.exr" in printed
+
+    image = oiio.ImageInput.open(str(out / "face_normal.0005.exr"))
+    spec = image.spec()
+    image.close()
+    assert str(spec.format) == "half" and spec.nchannels == 3
+    assert spec.get_string_attribute("compression") == "zips"
+    assert spec.get_string_attribute("oiio:ColorSpace").lower() in ("raw", "data")
+    image = oiio.ImageInput.open(str(out / "face_albedo.0005.exr"))
+    assert "srgb" in image.spec().get_string_attribute("oiio:ColorSpace").lower()
+    image.close()
+
+    document = json.loads((out / "face.manifest.json").read_text())
+    assert document["version"] == __version__ and document["tool"] == "facerig"
+    assert document["command"][:2] == ["facerig", "bake"] and "--channels" in document["command"]
+    assert document["rig_sha256"] == sha256(rig_path)
+    assert document["curves_sha256"] == sha256(keys)
+    assert document["inputs"] == {name: sha256(tmp_path / name) for name in (
+        "base.png", "base_albedo.png", "masks.png", "raise.png", "raise_albedo.png",
+        "squint.png")}
+    assert document["settings"] == {"format": ".exr", "bits": "half", "compression": "zips",
+                                    "convention": "gl", "repair": False}
+    weights = expected_weights(rig_path, keys, frames)
+    assert [item["frame"] for item in document["frames"]] == frames
+    for i, item in enumerate(document["frames"]):
+        assert item["weights"] == {name: float(w[i]) for name, w in weights.items()}
+        for channel in ("normal", "albedo"):
+            record = item["files"][channel]
+            path = out / record["path"]
+            assert record["size"] == path.stat().st_size and record["sha256"] == sha256(path)
+    assert weights["raise"][2] == pytest.approx(4 / 11)  # frame 5 of a 0..1 ramp over 1..12
+
+
+def test_frame_equals_the_pose_and_the_albedo_by_hand(rig, tmp_path: Path, capsys) -> None:
+    """The keys hold the rig's pose ``raised``: the bake's frame is ``facerig pose``'s map,
+    and its albedo is the multiply layer applied in linear light under mask times weight."""
+    rig_path, _ = rig
+    held = tmp_path / "held.yaml"
+    held.write_text("channels:\n  browInnerUp: {keys: [{frame: 1, value: 1.0}]}\n"
+                    "  eyeSquint_L: {keys: [{frame: 1, value: 0.4}]}\n")
+    code, _, err = run(capsys, "bake", rig_path, held, "-o", tmp_path / "f_{channel}.#.png",
+                       "--frames", "3", "--channels", "normal,albedo", "-q")
+    assert code == 0, err
+    code, _, err = run(capsys, "pose", rig_path, "raised", "-o", tmp_path / "pose.png")
+    assert code == 0, err
+    assert (tmp_path / "f_normal.3.png").read_bytes() == (tmp_path / "pose.png").read_bytes()
+    # independently: the fold of the two layers at 1.0 (masked) and 0.2 (0.4 x gain 0.5)
+    masks = read_image(tmp_path / "masks.png")
+    expected = blend_stack(read_normals(tmp_path / "base.png"),
+                           [read_normals(tmp_path / "raise.png"),
+                            read_normals(tmp_path / "squint.png")],
+                           "compound", weights=[1.0, 0.2], masks=[masks[..., 1], None])
+    np.testing.assert_allclose(read_normals(tmp_path / "f_normal.3.png"), expected, atol=1e-4)
+
+    base = srgb_to_linear(read_image(tmp_path / "base_albedo.png").astype(np.float64))
+    layer = srgb_to_linear(read_image(tmp_path / "raise_albedo.png").astype(np.float64))
+    w = masks[..., 1:2].astype(np.float64)
+    by_hand = np.round(linear_to_srgb(base * (1 + w * (layer - 1))) * 65535)
+    got = np.round(read_image(tmp_path / "f_albedo.3.png") * 65535)
+    assert np.abs(got - by_hand).max() <= 1
+    unchanged = np.round(linear_to_srgb(base) * 65535)
+    inside = masks[..., 1] > 0
+    assert np.abs(got - unchanged)[inside].mean() > 1000 and (got == unchanged)[~inside].all()
+
+
+@pytest.mark.parametrize("suffix, bits, stored", [(".png", None, "uint16"),
+                                                  (".tif", None, "uint16"),
+                                                  (".exr", "32", "float"),
+                                                  (".tif", "8", "uint8")])
+def test_depths(rig, tmp_path: Path, disk_format, suffix: str, bits: str | None,
+                stored: str) -> None:
+    rig_path, keys = rig
+    bake(rig_path, keys, tmp_path / f"n.####{suffix}", frames="2", bits=bits, progress=False)
+    assert disk_format(tmp_path / f"n.0002{suffix}") == stored
+
+
+# --- resume ------------------------------------------------------------------------------
+
+def test_resume_keeps_whole_frames_and_rebuilds_the_rest(rig, tmp_path: Path) -> None:
+    rig_path, keys = rig
+    out = tmp_path / "out"
+    out.mkdir()
+    template = out / "n.####.exr"
+    options = dict(frames="1-16", progress=False, workers=1)
+    first = bake(rig_path, keys, template, **options)
+    assert (first.baked, first.reused) == (16, 0)
+    clean = folder_bytes(out)
+
+    (out / "n.0003.exr").unlink()                                       # missing
+    (out / "n.0004.exr").write_bytes(clean["n.0004.exr"][:100])         # truncated
+    (out / "n.0005.exr").write_bytes(b"x" * len(clean["n.0005.exr"]))   # other bytes, same size
+    shutil.copy(out / "n.0006.exr", tmp_path / "copy.exr")              # the same bytes, copied
+    shutil.copy(tmp_path / "copy.exr", out / "n.0006.exr")              # back: a new time
+    stale = out / ".n.0007.abcd1234.tmp.exr"                            # a killed write's leftover
+    stale.write_bytes(b"partial")
+    again = bake(rig_path, keys, template, resume=True, **options)
+    assert (again.baked, again.reused) == (3, 13)
+    assert folder_bytes(out) == clean and not stale.exists()
+
+    # a key after frame 12 changes the weights of frames 13..16 only (linear spans)
+    keys.write_text(keys.read_text().replace("{frame: 12, value: 1}",
+                                             "{frame: 12, value: 1}, {frame: 14, value: 0.5}"))
+    changed = bake(rig_path, keys, template, resume=True, **options)
+    assert (changed.baked, changed.reused) == (4, 12)
+    frames = read_manifest(out / "n.manifest.json").frames
+    assert frames[13].weights["raise"] == pytest.approx(0.75)
+    assert frames[12].weights["raise"] == 1.0
+
+    # a map that changes, a codec that changes: nothing is trusted
+    write_image(tmp_path / "masks.png", np.ones((SIZE, SIZE, 3)), bits=8)
+    assert bake(rig_path, keys, template, resume=True, **options).reused == 0
+    assert bake(rig_path, keys, template, resume=True, compression="piz", **options).reused == 0
+    assert bake(rig_path, keys, template, resume=True, compression="piz", **options).reused == 16
+    # without --resume every frame is baked again
+    assert bake(rig_path, keys, template, compression="piz", **options).reused == 0
+
+
+def test_resume_ignores_a_manifest_that_is_not_one(rig, tmp_path: Path) -> None:
+    rig_path, keys = rig
+    bake(rig_path, keys, tmp_path / "n.####.exr", frames="1-3", progress=False)
+    (tmp_path / "n.manifest.json").write_text("{not json")
+    assert bake(rig_path, keys, tmp_path / "n.####.exr", frames="1-3", resume=True,
+                progress=False).reused == 0
+    assert read_manifest(tmp_path / "n.manifest.json") is not None
+
+
+# --- frames ------------------------------------------------------------------------------
+
+def test_curves_shorter_than_the_range_hold_their_end(rig, tmp_path: Path, capsys) -> None:
+    rig_path, keys = rig  # keys span frames 1..12
+    code, printed, err = run(capsys, "bake", rig_path, keys, "-o", tmp_path / "n.####.png",
+                             "--frames", "10-16")
+    assert code == 0, err
+    assert "note: frames 13-16 lie after the curves end (frames 1-12 at 24 fps)" in printed
+    last = (tmp_path / "n.0012.png").read_bytes()
+    for frame in range(13, 17):
+        assert (tmp_path / f"n.{frame:04d}.png").read_bytes() == last
+    assert (tmp_path / "n.0011.png").read_bytes() != last
+    weights = read_manifest(tmp_path / "n.manifest.json").frames
+    assert weights[16].weights == weights[12].weights
+    assert weights[12].weights == pytest.approx({"raise": 1.0, "squint": 0.1})
+
+
+def test_curves_longer_than_the_range_bake_the_range_only(rig, tmp_path: Path) -> None:
+    rig_path, keys = rig
+    summary = bake(rig_path, keys, tmp_path / "n.####.png", frames="4-6", progress=False)
+    assert summary.notes == [] and summary.frames == [4, 5, 6]
+    assert sorted(p.name for p in tmp_path.glob("n.*.png")) == [
+        "n.0004.png", "n.0005.png", "n.0006.png"]
+    # without a range: the curves' span
+    assert bake(rig_path, keys, tmp_path / "s.####.png", progress=False).frames == list(
+        range(1, 13))
+
+
+def test_chunks_make_the_whole_range(rig, tmp_path: Path, capsys) -> None:
+    rig_path, keys = rig
+    whole, parts = tmp_path / "whole", tmp_path / "parts"
+    whole.mkdir()
+    parts.mkdir()
+    bake(rig_path, keys, whole / "n.####.exr", frames="1-10", progress=False)
+    for index in range(3):
+        code, _, err = run(capsys, "bake", rig_path, keys, "-o", parts / "n.####.exr",
+                           "--frames", "1-10", "--chunk", 4, "--chunk-index", index)
+        assert code == 0, err
+        frames = read_manifest(parts / f"n.chunk{index}.manifest.json").frames
+        assert list(frames) == list(range(1 + 4 * index, min(11, 5 + 4 * index)))
+    assert folder_bytes(parts) == folder_bytes(whole)
+    code, _, err = run(capsys, "bake", rig_path, keys, "-o", parts / "n.####.exr",
+                       "--frames", "1-10", "--chunk", 4, "--chunk-index", 3)
+    assert code == 2 and "--chunk-index 3: the range's 10 frames make 3 chunk(s) of 4, " \
+                         "indexed 0 to 2" in err
+    code, _, err = run(capsys, "bake", rig_path, keys, "-o", parts / "n.####.exr", "--chunk", 4)
+    assert code == 2 and "--chunk and --chunk-index go together" in err
+
+
+# --- refusals before the first frame -----------------------------------------------------
+
+def test_every_missing_map_is_named_before_any_frame(rig, tmp_path: Path, capsys) -> None:
+    rig_path, keys = rig
+    (tmp_path / "squint.png").unlink()
+    (tmp_path / "masks.png").unlink()
+    (tmp_path / "raise_albedo.png").unlink()  # not needed for a normal-only bake
+    out = tmp_path / "out"
+    out.mkdir()
+    code, _, err = run(capsys, "bake", rig_path, keys, "-o", out / "n.####.exr")
+    assert code == 2
+    assert f"2 problems in {rig_path}" in err
+    assert f"{rig_path}:6:11: {tmp_path / 'masks.png'}: does not exist" in err
+    assert f"{rig_path}:9:20: {tmp_path / 'squint.png'}: does not exist" in err
+    assert list(out.iterdir()) == []
+    code, _, err = run(capsys, "bake", rig_path, keys, "-o", out / "{channel}.####.exr",
+                       "--channels", "normal,albedo")
+    assert code == 2 and "3 problems" in err and "raise_albedo.png: does not exist" in err
+    assert list(out.iterdir()) == []
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--compression", "dwaa"], "--compression dwaa is lossy .* and normal are data; use one"),
+    (["--compression", "pxr24", "--bits", "32"], "--compression pxr24 is lossy"),
+    (["--compression", "jpeg2"], "not a OpenEXR codec; lossless: none, rle, zips"),
+    (["--channels", "normal,albedo"], "names one sequence but 2 channels are baked; put "
+                                      "{channel} in it"),
+    (["--channels", "roughness"], "the base has no roughness map to bake"),
+    (["--channels", "normals"], "normals is not a channel; channels: normal, albedo"),
+    (["--frames", "1-3,2"], "frame 2 is in the range twice"),
+    (["--workers", "0"], "--workers 0: expected at least 1"),
+    (["--bits", "8"], "OpenEXR cannot store 8-bit data"),
+])
+def test_bad_options(rig, tmp_path: Path, capsys, argv: list[str], message: str) -> None:
+    rig_path, keys = rig
+    out = tmp_path / "out"
+    out.mkdir()
+    code, _, err = run(capsys, "bake", rig_path, keys, "-o", out / "n.####.exr", *argv)
+    assert code == 2 and err.startswith("facerig ERROR: bake: ")
+    assert re.search(message, err), err
+    assert list(out.iterdir()) == []
+
+
+def test_lossy_codec_for_albedo_alone(rig, tmp_path: Path) -> None:
+    rig_path, keys = rig
+    bake(rig_path, keys, tmp_path / "a.####.exr", frames="1", channels=("albedo",),
+         compression="dwaa", progress=False)
+    image = oiio.ImageInput.open(str(tmp_path / "a.0001.exr"))
+    assert image.spec().get_string_attribute("compression").startswith("dwaa")
+    image.close()
+
+
+def test_output_folder_missing_unless_mkdir(rig, tmp_path: Path) -> None:
+    rig_path, keys = rig
+    with pytest.raises(InputError, match="output folder does not exist; create it or pass --mkdir"):
+        bake(rig_path, keys, tmp_path / "new" / "n.####.exr", frames="1", progress=False)
+    bake(rig_path, keys, tmp_path / "new" / "{channel}" / "n.####.exr", frames="1",
+         channels=("normal", "albedo"), mkdir=True, progress=False)
+    assert (tmp_path / "new" / "albedo" / "n.0001.exr").is_file()
+    assert (tmp_path / "new" / "n.manifest.json").is_file()
+
+
+def _mount_tmpfs(folder: Path, options: str) -> bool:
+    """Mount a tmpfs on ``folder`` (root only); False where this machine does not allow it."""
+    if os.geteuid() != 0:
+        return False
+    done = subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(folder)],
+                          capture_output=True)
+    return done.returncode == 0
+
+
+@pytest.fixture
+def mounted(tmp_path: Path):
+    """``mount(options)``: a tmpfs at a new folder, unmounted after the test."""
+    folders: list[Path] = []
+
+    def mount(options: str) -> Path:
+        folder = tmp_path / f"mount{len(folders)}"
+        folder.mkdir()
+        if not _mount_tmpfs(folder, options):
+            pytest.skip("needs root and mount to make a read-only or a full file system")
+        folders.append(folder)
+        return folder
+
+    yield mount
+    for folder in folders:
+        subprocess.run(["umount", str(folder)], check=False)
+
+
+def test_unwritable_output_folder(rig, mounted, capsys) -> None:
+    rig_path, keys = rig
+    out = mounted("ro,size=1m")
+    code, _, err = run(capsys, "bake", rig_path, keys, "-o", out / "n.####.exr")
+    assert code == 2
+    assert f"facerig ERROR: bake: {out}: cannot write (output folder: Read-only file system)" in err
+    assert list(out.iterdir()) == []
+
+
+def test_full_disk_leaves_whole_frames_only(rig, tmp_path: Path, mounted, capsys) -> None:
+    rig_path, keys = rig
+    reference = tmp_path / "ref"
+    reference.mkdir()
+    bake(rig_path, keys, reference / "n.####.tif", frames="1-12", compression="none",
+         progress=False, workers=1)
+    frame_size = (reference / "n.0001.tif").stat().st_size  # ~24 KB uncompressed
+    out = mounted(f"size={int(frame_size * 3.5) // 4096 * 4096 + 4096}")
+    code, _, err = run(capsys, "bake", rig_path, keys, "-o", out / "n.####.tif",
+                       "--frames", "1-12", "--compression", "none", "--workers", 1,
+                       "--manifest", tmp_path / "full.manifest.json")
+    # OpenImageIO's message does not say why (no errno): write_image calls it bad input
+    assert code in (1, 2) and f"{out}/n.00" in err and "cannot write" in err, err
+    written = sorted(p.name for p in out.iterdir())
+    frames = [name for name in written if name.startswith("n.0")]
+    assert 0 < len(frames) < 12 and not [n for n in written if n.startswith(".")]
+    for name in frames:  # every frame on disk is whole: the reference's bytes
+        assert (out / name).read_bytes() == (reference / name).read_bytes()

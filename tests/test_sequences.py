@@ -1,0 +1,75 @@
+"""Frame-sequence templates: every padding token of the field, {channel}, the file beside
+the sequence, and the errors for templates with no frame token, two, or a stray field."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from facerig.errors import InputError
+from facerig.io.sequences import parse_sequence
+
+
+@pytest.mark.parametrize("template, frame, expected", [
+    ("out/face_normal.####.exr", 1001, "out/face_normal.1001.exr"),
+    ("out/face_normal.####.exr", 7, "out/face_normal.0007.exr"),
+    ("out/face_normal.##.exr", 1001, "out/face_normal.1001.exr"),  # wider than the padding
+    ("out/face.%04d.exr", 7, "out/face.0007.exr"),
+    ("out/face.%d.exr", 7, "out/face.7.exr"),
+    ("out/face.$F4.exr", 7, "out/face.0007.exr"),
+    ("out/face.$F.exr", 7, "out/face.7.exr"),
+    ("out/face.@@@@.tif", 7, "out/face.0007.tif"),
+    ("out/face.####.exr", -5, "out/face.-005.exr"),  # as printf pads it
+    ("#.png", 3, "3.png"),
+])
+def test_tokens(template: str, frame: int, expected: str) -> None:
+    assert parse_sequence(template).path(frame) == Path(expected)
+
+
+def test_channel_names_each_sequence() -> None:
+    sequence = parse_sequence("out/{channel}/face_{channel}.$F4.exr")
+    assert sequence.has_channel and sequence.padding == 4 and sequence.suffix == ".exr"
+    assert sequence.path(12, "albedo") == Path("out/albedo/face_albedo.0012.exr")
+    assert sequence.pattern("normal") == "out/normal/face_normal.####.exr"
+    with pytest.raises(InputError, match="names a {channel}; say which"):
+        sequence.path(12)
+    assert not parse_sequence("a.####.exr").has_channel
+    assert parse_sequence("a.####.exr").path(1, "normal") == Path("a.0001.exr")
+
+
+@pytest.mark.parametrize("template, manifest", [
+    ("out/face_normal.####.exr", "out/face_normal.manifest.json"),
+    ("out/face_{channel}.%04d.exr", "out/face.manifest.json"),
+    ("out/{channel}/face.$F4.exr", "out/face.manifest.json"),
+    ("out/####.exr", "out/sequence.manifest.json"),
+    ("shot_010-{channel}-v2.@@@@.png", "shot_010-v2.manifest.json"),
+])
+def test_file_beside_the_sequence(template: str, manifest: str) -> None:
+    assert parse_sequence(template).beside(".manifest.json") == Path(manifest)
+
+
+@pytest.mark.parametrize("template, message", [
+    ("out/face.exr", r"no frame number in the file name; put one of ####, %04d, \$F4, @@@@"),
+    ("out/face.####.%04d.exr", r"2 frame tokens \('####' at character 10, '%04d' at "
+                               r"character 15\); a sequence template holds exactly one"),
+    ("out/shot.$F4/face.@@@@.exr", "2 frame tokens"),
+    ("out/f.####/face.exr", "the frame token '####' is in a folder name; it must be in the "
+                             "file name"),
+    ("out/face.####", "no file type after the frame token"),
+    ("out/face_{chanel}.####.exr", "unknown field '{chanel}'.*did you mean 'channel'"),
+])
+def test_bad_templates(template: str, message: str) -> None:
+    with pytest.raises(InputError, match=rf"^{template.replace('$', '[$]')}: {message}"):
+        parse_sequence(template)
+
+
+@given(st.integers(-10**6, 10**7), st.integers(1, 8), st.sampled_from(["#", "@", "%0{}d", "$F{}"]))
+def test_every_token_writes_the_frame_it_reads(frame: int, width: int, style: str) -> None:
+    token = style * width if len(style) == 1 else style.format(width)
+    name = parse_sequence(f"shot.{token}.exr").path(frame).name
+    digits = name[len("shot."):-len(".exr")]
+    assert int(digits) == frame
+    assert digits == f"{frame:0{width}d}"  # printf's zero padding, sign included
