@@ -528,3 +528,45 @@ def test_unknown_layer_mode_is_placed_with_a_suggestion():
     (problem,) = info.value.problems
     assert (problem.line, problem.column) == (3, 71)
     assert "mode 'lerpp' is not one of multiply, lerp, overlay, add; did you mean 'lerp'?" in problem.message
+
+
+def test_range_proof_is_sound_under_float_overflow():
+    """A product of huge constants overflows to inf: validate must refuse it, not pass it."""
+    with pytest.raises(RigError) as info:
+        parse_rig("base: {normal: a.png}\n"
+                  "drivers:\n  huge: {product: [1.0e+200, 1.0e+200, jawOpen]}\n"
+                  "layers:\n"
+                  "  - {name: x, maps: {normal: b.png}, weight: {input: huge, clamp: [0, 1]}}\n")
+    (problem,) = info.value.problems
+    assert (problem.line, problem.column) == (3, 19)  # at the product
+    assert "driver 'huge' can overflow" in problem.message
+
+
+def test_non_finite_inputs_are_refused_not_turned_into_nan_weights():
+    rig = parse_rig("base: {normal: a.png}\nlayers:\n"
+                    "  - {name: x, maps: {normal: b.png}, weight: {input: jawOpen, clamp: true}}\n")
+    for bad in (np.nan, np.inf, -np.inf):
+        with pytest.raises(InputError, match=r"input 'jawOpen' is (nan|inf|-inf) at frame index 1"):
+            rig.evaluate({"jawOpen": [0.0, bad, 0.5]})
+    assert np.isfinite(rig.evaluate({"jawOpen": [0.0, 1e308, 0.5]})["x"]).all()
+
+
+def test_resource_bombs_in_a_rig_are_refused_with_the_limit(tmp_path):
+    from facerig.rig.parse import RIG_LIMIT
+
+    huge = tmp_path / "huge.yaml"
+    huge.write_bytes(b"# " + b"x" * RIG_LIMIT + b"\n")
+    with pytest.raises(InputError, match="larger than the 16 MiB limit for rig file"):
+        load_rig(huge)
+    lines = ["base: {normal: a.png}", "drivers:", "  d0: &d0 {sum: [jawOpen, jawOpen]}"]
+    lines += [f"  d{i}: &d{i} {{sum: [*d{i - 1}, *d{i - 1}]}}" for i in range(1, 40)]
+    lines += ["layers:", "  - {name: x, maps: {normal: b.png}, weight: {input: d39, clamp: true}}"]
+    bomb = tmp_path / "bomb.yaml"
+    bomb.write_text("\n".join(lines) + "\n")
+    with pytest.raises(RigError, match=r"bomb.yaml:\d+:\d+: expands to more than 1000000 values"):
+        load_rig(bomb)
+    deep = tmp_path / "deep.yaml"
+    deep.write_text("base: {normal: a.png}\nlayers:\n  - {name: x, maps: {normal: b.png}, weight: "
+                    + "{sum: [" * 40 + "jawOpen" + "]}" * 40 + "}\n")
+    with pytest.raises(RigError, match="nested deeper than the 64-level limit"):
+        load_rig(deep)

@@ -10,6 +10,7 @@ engine.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable
 from dataclasses import replace
@@ -17,7 +18,7 @@ from pathlib import Path
 
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from facerig.curves.names import canonical_input
+from facerig.curves.names import canonical_input, standard_range
 from facerig.errors import InputError, did_you_mean
 from facerig.io.files import read_bytes
 from facerig.io.yamltree import Mark, Problem, compose, describe, mark_of
@@ -29,12 +30,14 @@ from facerig.rig.drivers import Const, Interval, bounds, evaluation_order
 from facerig.rig.expressions import ExpressionReader
 from facerig.rig.schema import MAP_KINDS, STANDARD_RANGE, Asset, Layer, Mask, Rig, RigError
 
-__all__ = ["parse_rig", "load_rig"]
+__all__ = ["RIG_LIMIT", "parse_rig", "load_rig"]
 
 _TOP_KEYS = ("name", "method", "convention", "base", "custom_inputs", "drivers", "layers", "poses")
 _LAYER_KEYS = ("name", "maps", "mask", "weight", "range", "order", "modes")
 _MASK_KEYS = ("file", "channel")
 _TOLERANCE = 1e-9
+#: The largest rig file read: the bundled ones are a few KiB, a 1,000-layer rig under 1 MiB.
+RIG_LIMIT = 16 * 2**20
 
 
 class _Parser(ExpressionReader):
@@ -204,7 +207,7 @@ class _Parser(ExpressionReader):
                 value = self.number(number_node, f"pose {pose!r} value")
                 if name is None or value is None:
                     continue
-                lo, hi = self.custom.get(name, STANDARD_RANGE)
+                lo, hi = self.custom.get(name) or standard_range(name)
                 if name in seen:
                     self.error(key_node, f"pose {pose!r} sets {name!r} twice")
                 elif not lo <= value <= hi:
@@ -280,6 +283,13 @@ class _Parser(ExpressionReader):
         layers = {layer.name: layer for layer in rig.layers}
         for name in order:
             lo, hi = ranges[name] = bounds(graph[name], ranges)
+            if not (math.isfinite(lo) and math.isfinite(hi)):
+                self.error(graph[name].mark or Mark(1, 1),
+                           f"{'layer' if name in layers else 'driver'} {name!r} can overflow "
+                           f"(its values reach [{lo:g}, {hi:g}] in floating point); use smaller "
+                           f"gains or constants, or clamp an inner term")
+                ranges[name] = (0.0, 0.0)
+                continue
             layer = layers.get(name)
             if layer is None:
                 continue
@@ -315,7 +325,7 @@ def parse_rig(text: str, path: str | os.PathLike = "<rig>", *, check: Check | No
 def load_rig(path: str | os.PathLike, *, check: Check | None = None) -> Rig:
     """Read a rig file and check it, as :func:`parse_rig` does."""
     try:
-        text = read_bytes(path, "rig file").decode("utf-8")
+        text = read_bytes(path, "rig file", limit=RIG_LIMIT).decode("utf-8")
     except UnicodeDecodeError as exc:
         raise InputError(f"{path}: exists but is not UTF-8 text ({exc.reason})") from None
     return parse_rig(text, path, check=check)

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from facerig.curves.names import canonical_input
+from facerig.curves.names import canonical_input, standard_range
 from facerig.errors import InputError, did_you_mean
 from facerig.io.yamltree import Mark, ProblemsError
 from facerig.maps.channels import CHANNEL_NAMES
@@ -121,8 +121,9 @@ class Rig:
         return list(dict.fromkeys(asset.path for _, _, asset in self.assets()))
 
     def input_range(self, name: str) -> Interval:
-        """The declared range of a custom input; 0..1 for ARKit and FACS inputs."""
-        return self.custom_inputs.get(name, STANDARD_RANGE)
+        """The declared range of a custom input; 0..1 for ARKit and FACS inputs, -1..1 for
+        head and eye rotations."""
+        return self.custom_inputs.get(name) or standard_range(name)
 
     def canonical(self, name: str) -> str | None:
         """The canonical spelling of an input in any of its spellings, or None."""
@@ -143,12 +144,23 @@ class Rig:
             if key in values:
                 raise InputError(f"input {key!r} is given twice (as {name!r} and another spelling)")
             values[key] = np.atleast_1d(np.asarray(value, dtype=np.float64))
+            bad = np.flatnonzero(~np.isfinite(values[key]))
+            if bad.size:
+                raise InputError(f"input {name!r} is {values[key][bad[0]]} at frame index "
+                                 f"{bad[0]} ({bad.size} such); expected finite numbers")
         lengths = {len(v) for v in values.values()}
         if len(lengths) > 1:
             raise InputError(f"inputs have different frame counts: {sorted(lengths)}")
         frames = lengths.pop() if lengths else 1
         limits = {layer.name: layer.range for layer in self.layers}
-        computed = evaluate_graph(self.graph, list(self.order), values, frames, limits)
+        with np.errstate(over="ignore", invalid="ignore"):
+            computed = evaluate_graph(self.graph, list(self.order), values, frames, limits)
+        for layer in self.layers:
+            bad = np.flatnonzero(~np.isfinite(computed[layer.name]))
+            if bad.size:  # inputs outside the ranges the rig was proved on can overflow
+                raise InputError(f"{self.path}: layer {layer.name!r} weight overflows at frame "
+                                 f"index {bad[0]} ({bad.size} such): its inputs leave their "
+                                 f"declared ranges")
         return {layer.name: computed[layer.name] for layer in self.layers}
 
     def pose_weights(self, pose: str) -> dict[str, float]:
