@@ -116,7 +116,21 @@ def test_leaf_names_that_collide_keep_their_node():
     text = HEADER + f"anim weight.smile smile faceA 0 0 0;\n{block}" \
                     f"anim weight.smile smile faceB 0 0 0;\n{block}anim eyes 0 1 0;\n" \
                     f"anim weight.blink blink faceB 0 0 1;\n{block}"
+    # as the README says: the leaf, else node and full attribute path, as Maya names the plug
     assert list(parse_anim(text)) == ["faceA.weight.smile", "faceB.weight.smile", "blink"]
+
+
+def test_the_time_unit_used_is_reported():
+    notes: list[str] = []
+    parse_anim(SAMPLE, source="a.anim", report=notes.append)
+    assert notes == ["a.anim: key times in frames at 24 fps (its timeUnit)"]
+    bare = SAMPLE.replace("timeUnit film;\n", "")
+    parse_anim(bare, source="a.anim", fps=60, report=notes.append)
+    parse_anim(bare, source="a.anim", report=notes.append)
+    assert notes[1:] == ["a.anim: key times in frames at 60 fps (no timeUnit; the fps given)",
+                         "a.anim: key times in frames at 24 fps (no timeUnit; Maya's default "
+                         "film)"]
+    assert parse_anim(bare, fps=60)["browInnerUp"].end == pytest.approx(48 / 60)
 
 
 @pytest.mark.parametrize("text, line, message", [
@@ -148,7 +162,7 @@ def test_leaf_names_that_collide_keep_their_node():
 def test_malformed_files_name_the_line(text, line, message):
     with pytest.raises(InputError, match=message) as info:
         parse_anim(text, source="bad.anim")
-    assert str(info.value).startswith(f"bad.anim: line {line}: "), str(info.value)
+    assert str(info.value).startswith(f"bad.anim:{line}: "), str(info.value)
     assert info.value.exit_code == 2
 
 

@@ -4,6 +4,8 @@ keyframes, frame ranges, the plot) and ``pose``; bad input exits 2 and writes no
 from __future__ import annotations
 
 import csv
+import subprocess
+import sys
 import textwrap
 from pathlib import Path
 
@@ -12,7 +14,7 @@ import pytest
 
 from facerig.cli import main
 from facerig.io.images import read_image, write_image
-from facerig.curves.readers.livelink import format_livelink
+from facerig.curves.names import ARKIT_BLENDSHAPES, livelink_name
 from facerig.io.mapfiles import read_normals, write_normals
 from facerig.rig import load_rig
 from facerig.engine.rigfiles import pose_normals
@@ -80,11 +82,37 @@ def test_validate_missing_rig(tmp_path: Path, capsys) -> None:
     assert code == 2 and "none.yaml: rig file does not exist" in err
 
 
+def test_validate_into_a_closed_pipe_exits_quietly(rig: Path) -> None:
+    # `facerig validate rig.yaml | head -1`: the reader is gone before the output comes.
+    process = subprocess.Popen([sys.executable, "-c", "import sys; from facerig.cli import main; "
+                                "sys.exit(main())", "validate", str(rig)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    process.stdout.close()
+    _, err = process.communicate(timeout=60)
+    assert err.decode() == "" and process.returncode == 141
+
+
 # --- weights -----------------------------------------------------------------------------
 
-def livelink_take(path: Path, columns: dict[str, np.ndarray], rows: int) -> None:
-    """A Live Link Face CSV at 60 fps: the 52 blendshapes (0 unless given)."""
-    path.write_text(format_livelink(np.arange(rows) / 60.0, columns, fps=60.0))
+ROTATIONS = ("HeadYaw,HeadPitch,HeadRoll,LeftEyeYaw,LeftEyePitch,LeftEyeRoll,RightEyeYaw,"
+             "RightEyePitch,RightEyeRoll").split(",")
+
+
+def livelink_take(path: Path, columns: dict[str, np.ndarray], rows: int,
+                  dropped: tuple[int, ...] = ()) -> list[str]:
+    """A current Live Link Face take as the app writes it: 60 fps timecode from 00:00:00:00,
+    count 61, the 52 shapes and 9 rotations (0 unless given), ``TIMECODE,0`` at ``dropped``.
+    Returns the timecodes."""
+    names = [livelink_name(n) for n in ARKIT_BLENDSHAPES] + ROTATIONS
+    lines = ["Timecode,BlendShapeCount," + ",".join(names)]
+    stamps = []
+    for i in range(rows):
+        stamp = f"00:00:{i // 60:02d}:{i % 60:02d}.000"
+        stamps.append(stamp)
+        values = [f"{columns[n][i]:.10f}" if n in columns else "0.0000000000" for n in names]
+        lines.append(f"{stamp},0" if i in dropped else f"{stamp},61," + ",".join(values))
+    path.write_text("\n".join(lines) + "\n")
+    return stamps
 
 
 def read_table(path: Path) -> tuple[list[str], np.ndarray]:
@@ -117,6 +145,91 @@ def test_weights_from_a_60fps_take_at_24fps(rig: Path, tmp_path: Path, capsys) -
     assert plot.shape[0] > 100 and plot.shape[2] >= 3 and plot.std() > 0
 
 
+def test_weights_across_a_dropout_print_what_was_found(rig: Path, tmp_path: Path,
+                                                      capsys) -> None:
+    samples = np.linspace(0.2, 0.8, 31)  # browInnerUp ramps over half a second at 60 fps
+    dropped = tuple(range(10, 19))       # tracking lost for nine frames
+    stamps = livelink_take(tmp_path / "take.csv", {"BrowInnerUp": samples}, 31, dropped)
+    kept = np.array([i for i in range(31) if i not in dropped])
+    times = kept / 60.0
+    frames = np.arange(13) / 24.0
+    for gaps in ("hold", "linear"):
+        out = tmp_path / f"{gaps}.csv"
+        code, printed, err = run(capsys, "weights", rig, tmp_path / "take.csv", "-o", out,
+                                 "--gaps", gaps)
+        assert code == 0, err
+        _, table = read_table(out)
+        if gaps == "linear":
+            expected = np.interp(frames, times, samples[kept])
+        else:  # the last value before the gap stays until tracking returns
+            expected = np.where((frames > 9 / 60) & (frames < 19 / 60), samples[9],
+                                np.interp(frames, times, samples[kept]))
+        np.testing.assert_allclose(table[:, 2], expected, atol=2e-6)
+        assert table[:, 2].min() >= 0.2 - 1e-6  # the dropout never reads as 0
+        assert printed.splitlines() == [
+            f"{tmp_path / 'take.csv'}: timecode at 60 fps (a frame number reaches 30; 59.94 fps "
+            "timecode reads the same: give the take's rate (--take-fps 59.94) if it is that)",
+            f"{tmp_path / 'take.csv'}: 9 dropout row(s) (tracking lost, TIMECODE,0) skipped, in "
+            f"1 gap(s); the longest 0.167 s, lines 12-20; curves "
+            f"{'held' if gaps == 'hold' else 'interpolated linearly'} across gaps (gaps: {gaps})"]
+    assert stamps[10] == "00:00:00:10.000"
+
+
+def test_weights_of_a_59_94_take(rig: Path, tmp_path: Path, capsys) -> None:
+    samples = np.linspace(0.0, 1.0, 61)
+    livelink_take(tmp_path / "take.csv", {"BrowInnerUp": samples}, 61)
+    out = tmp_path / "weights.csv"
+    code, printed, err = run(capsys, "weights", rig, tmp_path / "take.csv", "-o", out,
+                             "--take-fps", "59.94")
+    assert code == 0, err
+    assert "timecode at 59.94 fps (as given)" in printed
+    _, table = read_table(out)
+    # the same 60 labels a second, each 1001/60000 s long: the take lasts 1.001 s
+    times = np.arange(61) * 1001 / 60000
+    np.testing.assert_allclose(table[:, 2], np.interp(table[:, 1], times, samples), atol=2e-6)
+    assert table[-1, 1] == pytest.approx(24 / 24)  # frame 24 is inside 1.001 s
+
+
+ROTATION_RIG = """
+base: {normal: base.png}
+layers:
+  - name: neck
+    maps: {normal: raise.png}
+    weight: {input: HeadPitch, side: positive}
+  - name: crows
+    maps: {normal: squint.png}
+    weight: {input: leftEyeYaw, side: negative}
+poses:
+  chin_down: {HeadPitch: 0.4, LeftEyeYaw: -0.3}
+"""
+
+
+def test_head_and_eye_rotations_are_rig_inputs(rig: Path, tmp_path: Path, capsys) -> None:
+    rotations = tmp_path / "rotations.yaml"
+    rotations.write_text(textwrap.dedent(ROTATION_RIG).lstrip("\n"))
+    loaded = load_rig(rotations)
+    assert loaded.inputs[:2] == ["HeadPitch", "LeftEyeYaw"]  # named as the app names them
+    assert loaded.input_range("HeadPitch") == (-1.0, 1.0)
+    assert loaded.input_range("browInnerUp") == (0.0, 1.0)
+    pitch = np.linspace(-0.5, 0.5, 31)
+    yaw = np.linspace(0.3, -0.3, 31)
+    livelink_take(tmp_path / "take.csv", {"HeadPitch": pitch, "LeftEyeYaw": yaw}, 31)
+    out = tmp_path / "weights.csv"
+    code, _, err = run(capsys, "weights", rotations, tmp_path / "take.csv", "-o", out)
+    assert code == 0, err
+    _, table = read_table(out)
+    seconds = table[:, 1]
+    np.testing.assert_allclose(table[:, 2], np.interp(seconds, np.arange(31) / 60, pitch)
+                               .clip(0, None), atol=2e-6)
+    np.testing.assert_allclose(table[:, 3], -np.interp(seconds, np.arange(31) / 60, yaw)
+                               .clip(None, 0), atol=2e-6)
+    # the declared range refuses a layer driven by a rotation that can go negative
+    rotations.write_text(rotations.read_text().replace("{input: HeadPitch, side: positive}",
+                                                       "HeadPitch"))
+    code, _, err = run(capsys, "validate", rotations)
+    assert code == 2 and "layer 'neck' weight can reach [-1, 1]" in err
+
+
 def test_weights_from_keyframes_with_a_frame_range(rig: Path, tmp_path: Path, capsys) -> None:
     (tmp_path / "keys.yaml").write_text(textwrap.dedent("""
         tangent: linear
@@ -137,14 +250,14 @@ def test_weights_from_keyframes_with_a_frame_range(rig: Path, tmp_path: Path, ca
 
 
 @pytest.mark.parametrize("case", ["missing column", "bad range", "bad plot", "wrong rig",
-                                  "bad fps"])
+                                  "bad fps", "take fps for keys", "animation for a take"])
 def test_weights_bad_input_writes_nothing(case: str, rig: Path, tmp_path: Path, capsys) -> None:
     take = tmp_path / "take.csv"
     livelink_take(take, {"BrowInnerUp": np.linspace(0, 1, 10)}, 10)
     args = ["weights", rig, take, "-o", tmp_path / "weights.csv"]
     if case == "missing column":
-        take.write_text(take.read_text().replace("MouthClose,", "").replace(",0,", ",", 1))
-        expected = "missing column(s): MouthClose"
+        take.write_text(take.read_text().replace("MouthClose,", "", 1))
+        expected = f"{take}:1: missing column(s): MouthClose"
     elif case == "bad range":
         args += ["--frames", "10-1"]
         expected = "runs backwards"
@@ -154,6 +267,14 @@ def test_weights_bad_input_writes_nothing(case: str, rig: Path, tmp_path: Path, 
     elif case == "bad fps":
         args += ["--fps", "fast"]
         expected = "frame rate 'fast'"
+    elif case == "take fps for keys":
+        keys = tmp_path / "keys.yaml"
+        keys.write_text("channels:\n  browInnerUp:\n    keys: [{time: 0, value: 1}]\n")
+        args = ["weights", rig, keys, "--take-fps", "59.94", "-o", tmp_path / "weights.csv"]
+        expected = "a take's timecode rate (take_fps) was given, but a keyframes (YAML) has no"
+    elif case == "animation for a take":
+        args += ["--animation", "1"]
+        expected = "the option animation does not apply to a Live Link Face take"
     else:
         rig.write_text(rig.read_text().replace("browInnerUp", "AU1")
                        .replace("EyeSquintLeft", "AU7_L").replace("eyeSquintLeft", "AU7_L"))

@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from facerig.curves.readers import READERS, formats, read_curves
+from facerig.curves.readers import READERS, read_curves
 from facerig.errors import InputError
 from facerig.curves.readers.keyframes import format_keyframes, parse_keyframes
-from facerig.curves.readers.livelink import BLENDSHAPE_COLUMNS, HEAD_COLUMNS
+from facerig.curves.readers.livelink import BLENDSHAPE_COLUMNS, ROTATION_COLUMNS
 from facerig.curves.names import canonical_action_unit, canonical_arkit
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -34,8 +34,26 @@ channels:
 
 
 def test_registry_covers_every_format():
-    assert formats() == [".anim", ".csv", ".yaml", ".yml", ".json", ".gltf", ".glb"]
-    assert all(callable(reader) for reader in READERS.values())
+    assert list(READERS) == [".anim", ".csv", ".yaml", ".yml", ".json", ".gltf", ".glb"]
+    assert all(callable(entry.reader) and entry.rate for entry in READERS.values())
+    # each entry says where a file's rate comes from when the file does not state it
+    assert {s: e.rate_option for s, e in READERS.items()} == {
+        ".anim": "fps", ".csv": "take_fps", ".yaml": "fps", ".yml": "fps", ".json": "fps",
+        ".gltf": None, ".glb": None}
+
+
+def test_rate_options_reach_only_their_formats(tmp_path):
+    text = "channels:\n  a:\n    keys:\n      - {frame: 30, value: 1}\n"
+    (tmp_path / "k.yaml").write_text(text)
+    notes: list[str] = []
+    assert read_curves(tmp_path / "k.yaml", fps=60, report=notes.append)["a"].start == 0.5
+    assert notes == [f"{tmp_path / 'k.yaml'}: keyframes (YAML), keys in frames at its fps, "
+                     "else at the fps given (60 fps given)"]
+    with pytest.raises(InputError, match="a take's timecode rate \\(take_fps\\) was given, "
+                                         "but a keyframes \\(YAML\\) has no timecode"):
+        read_curves(tmp_path / "k.yaml", take_fps=60)
+    with pytest.raises(InputError, match="the option gaps does not apply to a keyframes"):
+        read_curves(tmp_path / "k.yaml", gaps="hold")
 
 
 def test_yaml_keyframes_by_hand():
@@ -130,12 +148,19 @@ def test_dispatcher_errors(tmp_path):
 BEATS = {"surprise": 2.0, "frown": 3.5, "smile": 5.0, "squint": 6.5, "disgust": 8.0}
 
 
-def test_demo_csv():
-    curves = read_curves(PERFORMANCES / "demo.csv")
-    assert list(curves) == [*BLENDSHAPE_COLUMNS, *HEAD_COLUMNS]
-    jaw = curves["JawOpen"]
-    assert len(jaw) == 601 and jaw.end == pytest.approx(10.0)
-    assert all(canonical_arkit(name) for name in BLENDSHAPE_COLUMNS)
+def _rows(path: Path) -> tuple[list[str], list[list[str]]]:
+    lines = path.read_text().splitlines()
+    return lines[0].split(","), [line.split(",") for line in lines[1:]]
+
+
+def _timecode_seconds(text: str) -> float:
+    """Seconds of ``HH:MM:SS:FF.fff`` at 60 fps, worked out from the text."""
+    clock, _, fraction = text.partition(".")
+    hours, minutes, seconds, frame = (int(p) for p in clock.split(":"))
+    return hours * 3600 + minutes * 60 + seconds + (frame + float(f"0.{fraction}")) / 60
+
+
+def _check_beats(curves: dict) -> None:
     at = {pose: {n: float(c.evaluate(t)) for n, c in curves.items()} for pose, t in
           BEATS.items()}
     assert at["surprise"]["BrowInnerUp"] > 0.7 and at["surprise"]["JawOpen"] > 0.3
@@ -146,6 +171,51 @@ def test_demo_csv():
     assert max(abs(v) for n, v in at["smile"].items() if n.startswith("Brow")) < 0.1
     neutral = [float(c.evaluate(0.2)) for n, c in curves.items() if n in BLENDSHAPE_COLUMNS]
     assert max(neutral) < 0.1
+
+
+def test_demo_csv_has_the_layout_of_a_current_take():
+    header, rows = _rows(PERFORMANCES / "demo.csv")
+    assert header == ["Timecode", "BlendShapeCount", *BLENDSHAPE_COLUMNS, *ROTATION_COLUMNS]
+    samples = [r for r in rows if r[1] != "0"]
+    dropouts = [r for r in rows if r[1] == "0"]
+    assert {r[1] for r in samples} == {"61"} and all(len(r) == 63 for r in samples)
+    assert 5 <= len(dropouts) <= 30 and all(len(r) == 2 for r in dropouts)  # a short dropout
+    assert rows[0][0] == "10:00:00:00.000" and rows[1][0] == "10:00:00:01.001"  # sub-frame
+    notes: list[str] = []
+    curves = read_curves(PERFORMANCES / "demo.csv", report=notes.append)
+    assert list(curves) == [*BLENDSHAPE_COLUMNS, *ROTATION_COLUMNS]
+    assert "timecode at 60 fps" in notes[0] and f"{len(dropouts)} dropout row(s)" in notes[1]
+    # the curves are the rows' own samples at their timecode times, straight between them
+    times = np.array([_timecode_seconds(r[0]) for r in samples]) - _timecode_seconds(rows[0][0])
+    jaw = np.array([float(r[header.index("JawOpen")]) for r in samples])
+    np.testing.assert_allclose(curves["JawOpen"].times, times, atol=1e-9)
+    t = np.arange(0, 9.99, 1 / 24)
+    gap = np.flatnonzero(np.diff(times) > 0.1)[0]
+    outside = (t <= times[gap]) | (t >= times[gap + 1])
+    np.testing.assert_allclose(curves["JawOpen"].evaluate(t[outside]),
+                               np.interp(t[outside], times, jaw), atol=1e-9)
+    # across the dropout every curve holds its last tracked value: no shape drops to 0
+    inside = t[~outside]
+    for name in ("EyeSquintLeft", "EyeSquintRight", "CheekSquintLeft"):
+        before = float(samples[gap][header.index(name)])
+        np.testing.assert_allclose(curves[name].evaluate(inside), before, atol=1e-12)
+        assert before > 0.3
+    _check_beats(curves)
+    pitch = curves["HeadPitch"].values
+    assert -1 <= pitch.min() < 0 < pitch.max() <= 1  # normalised, signed
+
+
+def test_demo_52_is_the_older_shapes_only_form():
+    header, rows = _rows(PERFORMANCES / "demo_52.csv")
+    assert header == ["Timecode", "BlendShapeCount", *BLENDSHAPE_COLUMNS]
+    assert {r[1] for r in rows} == {"52"} and rows[1][0] == "10:00:00:01.000"
+    curves = read_curves(PERFORMANCES / "demo_52.csv")
+    assert list(curves) == list(BLENDSHAPE_COLUMNS) and len(curves["JawOpen"]) == 601
+    _check_beats(curves)
+    current = read_curves(PERFORMANCES / "demo.csv")
+    t = np.arange(0, 6, 1 / 24)  # the same performance, sampled apart (jitter ~1%)
+    assert np.abs(curves["BrowInnerUp"].evaluate(t) - current["BrowInnerUp"].evaluate(t)).max() \
+        < 0.08
 
 
 def test_demo_anim_matches_the_csv():

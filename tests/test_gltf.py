@@ -132,13 +132,62 @@ def test_glb_and_external_buffer(tmp_path):
         read_curves(tmp_path / "take.gltf")
 
 
-def test_unnamed_targets_and_chosen_animation():
+def test_unnamed_targets():
     builder = Builder(targets=()).animate(TIMES, WEIGHTS)
     builder.doc["meshes"][0]["primitives"][0]["targets"] = [{}, {}]
     assert list(parse_gltf(builder.gltf())) == ["target0", "target1"]
-    assert list(parse_gltf(builder.gltf(), animation="take")) == ["target0", "target1"]
-    with pytest.raises(InputError, match="no animation named 'walk'; it has 'take'"):
-        parse_gltf(builder.gltf(), animation="walk")
+
+
+def _named_by(builder: Builder, mesh=None, accessors=None, primitive=None) -> list[str]:
+    doc = builder.doc
+    doc["meshes"][0]["extras"] = {"targetNames": mesh} if mesh else {}
+    primitive_spec = doc["meshes"][0]["primitives"][0]
+    primitive_spec["targets"] = [{}, {}]
+    if accessors:  # each target's POSITION accessor, named as some exporters name it
+        primitive_spec["targets"] = []
+        for name in accessors:
+            index = builder.accessor([0.0, 0.0, 0.0])
+            doc["accessors"][index]["name"] = name
+            primitive_spec["targets"].append({"NORMAL": index, "POSITION": index})
+    if primitive:
+        primitive_spec["extras"] = {"targetNames": primitive}
+    return list(parse_gltf(builder.gltf()))
+
+
+def test_target_names_from_where_exporters_put_them():
+    def build():
+        return Builder(targets=()).animate(TIMES, WEIGHTS)
+
+    every = {"mesh": ["browInnerUp", "jawOpen"], "accessors": ["brow", "jaw"],
+             "primitive": ["b", "j"]}
+    assert _named_by(build(), **every) == ["browInnerUp", "jawOpen"]   # mesh.extras first
+    assert _named_by(build(), accessors=["brow", "jaw"], primitive=["b", "j"]) == ["brow", "jaw"]
+    assert _named_by(build(), primitive=["b", "j"]) == ["b", "j"]
+    # a source that does not name every target once is passed over
+    assert _named_by(build(), mesh=["only one"], accessors=["brow", "brow"],
+                     primitive=["b", "j"]) == ["b", "j"]
+    assert _named_by(build(), accessors=["brow", ""]) == ["target0", "target1"]
+
+
+def test_animation_by_name_or_index():
+    builder = Builder().animate(TIMES, WEIGHTS)
+    first = builder.doc["animations"][0]
+    builder.doc["animations"] = [first, {**first, "name": "blink"},
+                                 {k: v for k, v in first.items() if k != "name"}]
+    builder.doc["animations"][1]["channels"] = [dict(first["channels"][0], sampler=1)]
+    builder.doc["animations"][1]["samplers"] = [first["samplers"][0],
+                                                {**first["samplers"][0], "interpolation": "STEP"}]
+    gltf = builder.gltf()
+    linear = parse_gltf(gltf)["jawOpen"].evaluate(0.5)
+    assert linear == pytest.approx(0.5)
+    assert parse_gltf(gltf, animation="take")["jawOpen"].evaluate(0.5) == pytest.approx(0.5)
+    for chosen in ("blink", 1, "1"):
+        assert parse_gltf(gltf, animation=chosen)["jawOpen"].evaluate(0.5) == 1.0  # STEP
+    with pytest.raises(InputError, match="bad.gltf: no animation named or numbered 'walk'; it "
+                                         "has #0 'take', #1 'blink', #2 '\\(unnamed\\)'"):
+        parse_gltf(gltf, source="bad.gltf", animation="walk")
+    with pytest.raises(InputError, match="named or numbered 3; it has #0"):
+        parse_gltf(gltf, source="bad.gltf", animation=3)
 
 
 @pytest.mark.parametrize("change, message", [
@@ -164,7 +213,7 @@ def test_times_out_of_order():
 
 
 def test_not_json():
-    with pytest.raises(InputError, match="bad.gltf: line 1, column 2: not valid JSON"):
+    with pytest.raises(InputError, match="bad.gltf:1:2: not valid JSON"):
         parse_gltf(b"{nope", source="bad.gltf")
     with pytest.raises(InputError, match="GLB header is truncated"):
         parse_gltf(b"glTF? no", source="bad.glb")

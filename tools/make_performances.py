@@ -5,8 +5,14 @@ neutral, three ways:
 
 * ``demo.anim``: Maya keys on ``blendShape1`` at the expression beats (auto tangents;
   spline on the jaw and eyes), ARKit camelCase attributes, at 24 fps;
-* ``demo.csv``: the same keys as a Live Link Face take at 60 fps, with what a capture
-  adds: blinks, small jitter, head and eye rotations;
+* ``demo.csv``: the same keys as a Live Link Face take in the layout the app writes today:
+  count 61 (the 52 blendshapes and the 9 head and eye rotations, normalised -1..1),
+  samples at the phone's 59.94 Hz against 60 fps timecode (so the sub-frame fraction
+  creeps ``.001`` a row, ``10:00:00:00.000``, ``10:00:00:01.001``, ...), and a quarter
+  second of lost tracking (``TIMECODE,0`` rows) in the squint's hold; plus what a
+  capture adds: blinks, small jitter, gaze;
+* ``demo_52.csv``: the same performance in the older 52-column form (count 52, no
+  rotations, one sample per 60 fps frame);
 * ``demo_facs.yaml``: keyframes of a similar performance in FACS action units.
 
 Usage: ``python tools/make_performances.py [--out configs/performances]``
@@ -15,6 +21,7 @@ Usage: ``python tools/make_performances.py [--out configs/performances]``
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 import numpy as np
@@ -23,10 +30,13 @@ from facerig.curves.readers.anim import write_anim
 from facerig.curves.curve import Curve
 from facerig.io.files import ensure_folder, write_text
 from facerig.curves.readers.keyframes import format_keyframes
-from facerig.curves.readers.livelink import format_livelink
+from facerig.curves.readers.livelink import BLENDSHAPE_COLUMNS, format_livelink
 from facerig.curves.names import livelink_name
 
-FPS_ANIM, FPS_CAPTURE, SECONDS = 24.0, 60.0, 10.0
+FPS_ANIM, FPS_TIMECODE, SECONDS = 24.0, 60.0, 10.0
+SAMPLE_RATE = 60000 / 1001           # the phone's capture rate against 60 fps timecode
+TAKE_START = 10 * 3600.0             # the take's timecode starts at 10:00:00:00
+DROPOUT = (6.2, 6.45)                # seconds of lost tracking, inside the squint's hold
 SEED = 20260314
 
 # The expressions, as ARKit weights (only the shapes that move).
@@ -91,10 +101,11 @@ def beat_curves(poses: dict[str, dict[str, float]],
     return curves
 
 
-def capture(curves: dict[str, Curve]) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """Live Link Face columns at 60 fps: the keyed performance plus blinks, jitter, head."""
+def capture(curves: dict[str, Curve], rate: float) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Live Link Face columns sampled at ``rate``: the keyed performance plus blinks,
+    jitter, gaze, head and eye rotations."""
     rng = np.random.default_rng(SEED)
-    t = np.arange(round(SECONDS * FPS_CAPTURE) + 1) / FPS_CAPTURE
+    t = np.arange(math.floor(SECONDS * rate) + 1) / rate
     columns: dict[str, np.ndarray] = {}
     for name, curve in curves.items():
         jitter = rng.normal(0.0, 0.01, t.size)
@@ -124,12 +135,18 @@ def main() -> None:
     ensure_folder(args.out)
     arkit = beat_curves(ARKIT_POSES, SPLINE_CHANNELS)
     write_anim(args.out / "demo.anim", arkit, fps=FPS_ANIM, node="blendShape1")
-    t, columns = capture(arkit)
-    write_text(args.out / "demo.csv", format_livelink(t, columns, fps=FPS_CAPTURE,
-                                                      start=10 * 3600.0))
+    t, columns = capture(arkit, SAMPLE_RATE)
+    lost = (t > DROPOUT[0]) & (t < DROPOUT[1])
+    write_text(args.out / "demo.csv", format_livelink(
+        t[~lost], {name: values[~lost] for name, values in columns.items()},
+        fps=FPS_TIMECODE, start=TAKE_START, dropouts=t[lost]))
+    t, columns = capture(arkit, FPS_TIMECODE)
+    shapes = {name: values for name, values in columns.items() if name in BLENDSHAPE_COLUMNS}
+    write_text(args.out / "demo_52.csv", format_livelink(t, shapes, fps=FPS_TIMECODE,
+                                                         start=TAKE_START, rotations=False))
     facs = beat_curves(FACS_POSES)
     write_text(args.out / "demo_facs.yaml", format_keyframes(facs, fps=FPS_ANIM))
-    for name in ("demo.anim", "demo.csv", "demo_facs.yaml"):
+    for name in ("demo.anim", "demo.csv", "demo_52.csv", "demo_facs.yaml"):
         print(args.out / name)
 
 

@@ -10,6 +10,7 @@ from facerig.io.images import resolve_bits
 from facerig.io.mapfiles import write_normals
 from facerig.rig import load_rig
 from facerig.engine.rigfiles import pose_normals, validate_rig
+from facerig.curves.readers.livelink import GAP_RULES
 from facerig.curves.timing import parse_fps, parse_frame_range
 from facerig.rig.weights import (
     check_plot_path,
@@ -40,11 +41,13 @@ def _validate(args: argparse.Namespace) -> None:
 
 def _weights(args: argparse.Namespace) -> None:
     fps = parse_fps(args.fps)
+    take_fps = None if args.take_fps is None else parse_fps(args.take_fps)
     frames = None if args.frames is None else parse_frame_range(args.frames)
     if args.plot:
         check_plot_path(args.plot)
     rig = load_rig(args.rig)
-    curves = load_curves(args.curves, fps)
+    curves = load_curves(args.curves, fps, take_fps=take_fps, gaps=args.gaps,
+                         animation=args.animation, report=print)  # what was found, assumed
     table = rig_weights(rig, curves, fps, frames=frames, source=str(args.curves))
     if args.plot:
         plot_weights(args.plot, table, title=f"{Path(args.curves).name} through {rig.name}")
@@ -71,14 +74,24 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "weights", help="per-frame layer weights of a rig driven by curves",
         description="Evaluate RIG's layer weights at each frame of CURVES (.anim, Live Link "
-                    "Face .csv, keyframes .yaml/.json, glTF) and write one CSV row per frame.",
+                    "Face .csv, keyframes .yaml/.json, glTF) and write one CSV row per frame. "
+                    "Prints the rate each file's times were read at, and a take's dropouts.",
     )
     p.add_argument("rig", metavar="RIG")
     p.add_argument("curves", metavar="CURVES")
     p.add_argument("--frames", metavar="RANGE",
                    help="frames to write, e.g. 1001-1240 or 1-100x2 (default: the curves' span)")
     p.add_argument("--fps", default="24", metavar="F",
-                   help="frame rate: 24, 23.976, 30, 60, film, ntsc... (default 24)")
+                   help="frame rate of the weights, and of curve files in frames that state "
+                        "none: 24, 23.976, 30, 60, film, ntsc... (default 24)")
+    p.add_argument("--take-fps", metavar="F",
+                   help="a Live Link Face take's timecode rate, e.g. 59.94 (default: found "
+                        "from its timecode, 60 or 30, 59.94 or 29.97 for drop-frame ';')")
+    p.add_argument("--gaps", choices=GAP_RULES,
+                   help="how curves cross a take's tracking dropouts: hold the last values "
+                        "until tracking returns (default) or linear between the samples")
+    p.add_argument("--animation", metavar="NAME|INDEX",
+                   help="the glTF animation to read, by name or index (default: the first)")
     p.add_argument("-o", "--output", required=True, metavar="weights.csv")
     p.add_argument("--plot", metavar="weights.png", help="also draw inputs and weights over time")
     p.set_defaults(func=_weights)

@@ -1,8 +1,11 @@
-"""Input channel names: ARKit's 52 blendshapes in every spelling, and FACS action units.
+"""Input channel names: ARKit's 52 blendshapes in every spelling, FACS action units, and
+the head and eye rotations Live Link Face records.
 
 ARKit names are canonical in Apple's camelCase (``browInnerUp``); Live Link Face writes
 them in PascalCase (``BrowInnerUp``) and ARKit's raw strings use ``_L`` / ``_R``
-(``eyeBlink_L``). Action units are canonical as ``AU1``, ``AU4_L``.
+(``eyeBlink_L``). Action units are canonical as ``AU1``, ``AU4_L``. The rotations are
+canonical as the app names them (``HeadPitch``, ``LeftEyeYaw``); the app writes them
+normalised, -1 to 1 (:data:`ROTATION_RANGE`), where blendshapes and action units run 0 to 1.
 """
 
 from __future__ import annotations
@@ -14,7 +17,11 @@ __all__ = [
     "ARKIT_BLENDSHAPES",
     "canonical_arkit",
     "canonical_action_unit",
+    "canonical_rotation",
     "canonical_input",
+    "ROTATIONS",
+    "ROTATION_RANGE",
+    "standard_range",
     "livelink_name",
     "apple_raw_name",
 ]
@@ -37,6 +44,17 @@ ARKIT_BLENDSHAPES: tuple[str, ...] = (
     "noseSneerLeft", "noseSneerRight",
     "tongueOut",
 )
+
+#: Head and eye rotations, as Live Link Face names and orders them after the blendshapes.
+ROTATIONS: tuple[str, ...] = (
+    "HeadYaw", "HeadPitch", "HeadRoll",
+    "LeftEyeYaw", "LeftEyePitch", "LeftEyeRoll",
+    "RightEyeYaw", "RightEyePitch", "RightEyeRoll",
+)
+#: The range of a rotation input: normalised, as the app writes it.
+ROTATION_RANGE: tuple[float, float] = (-1.0, 1.0)
+#: The range of a blendshape or action unit input.
+_UNIT_RANGE: tuple[float, float] = (0.0, 1.0)
 
 _SIDE_SUFFIX = {"Left": "_L", "Right": "_R"}
 
@@ -76,9 +94,22 @@ def canonical_action_unit(name: str) -> str | None:
     return f"AU{int(match.group(1))}{side}"
 
 
+_ROTATION_LOOKUP: dict[str, str] = {name.lower(): name for name in ROTATIONS}
+
+
+def canonical_rotation(name: str) -> str | None:
+    """The app's name of a head or eye rotation in any case (``headPitch`` -> ``HeadPitch``)."""
+    return _ROTATION_LOOKUP.get(name.strip().lower())
+
+
 def canonical_input(name: str, custom: Iterable[str] = ()) -> str | None:
-    """The canonical spelling of an ARKit, FACS or declared custom input, or None."""
+    """The canonical spelling of an ARKit, FACS, rotation or declared custom input, or None."""
     if name in set(custom):
         return name
-    return canonical_arkit(name) or canonical_action_unit(name)
+    return canonical_arkit(name) or canonical_action_unit(name) or canonical_rotation(name)
+
+
+def standard_range(name: str) -> tuple[float, float]:
+    """The range of a standard input (canonical name): -1..1 for a rotation, else 0..1."""
+    return ROTATION_RANGE if name in ROTATIONS else _UNIT_RANGE
 

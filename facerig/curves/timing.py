@@ -1,4 +1,4 @@
-"""Time: frame rates by name or number, frame ranges, and Live Link Face timecode.
+"""Time: frame rates by name or number, frame ranges, and SMPTE / Live Link Face timecode.
 
 Rates follow Maya's time units (``game`` 15, ``film`` 24, ``pal`` 25, ``ntsc`` 30,
 ``show`` 48, ``palf`` 50, ``ntscf`` 60, and the clock units ``hour``, ``min``, ``sec``,
@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import re
+from typing import NamedTuple
 
 import numpy as np
 
@@ -22,8 +23,11 @@ __all__ = [
     "parse_fps",
     "rate_name",
     "parse_frame_range",
+    "Timecode",
     "split_timecode",
-    "parse_timecode",
+    "timecode_base",
+    "dropped_frames",
+    "missing_frames",
     "timecode_seconds",
     "format_timecode",
 ]
@@ -110,45 +114,92 @@ def parse_frame_range(text: str) -> np.ndarray:
     return np.concatenate(frames)
 
 
-_TIMECODE = re.compile(r"^(\d+):(\d{1,2}):(\d{1,2})[:;](\d+)(?:\.(\d+))?$")
+_TIMECODE = re.compile(r"^(\d+):(\d{1,2}):(\d{1,2})([:;])(\d+)(?:\.(\d+))?$")
 
 
-def split_timecode(text: str) -> tuple[int, int, int, int, float]:
-    """Hours, minutes, seconds, frame and fraction of a frame of ``HH:MM:SS:FF[.mmm]``."""
+class Timecode(NamedTuple):
+    """The parts of ``HH:MM:SS:FF[.fff]``; ``drop_frame`` when the frames follow a ``;``."""
+
+    hours: int
+    minutes: int
+    seconds: int
+    frame: int
+    fraction: float
+    drop_frame: bool
+
+
+def split_timecode(text: str) -> Timecode:
+    """Hours, minutes, seconds, frame, fraction of a frame and drop-frame flag of a timecode.
+
+    ``HH:MM:SS:FF`` counts every frame; ``HH:MM:SS;FF`` is SMPTE drop-frame; the digits
+    after a dot are a fraction of a frame (Live Link Face's ``13:13:04:31.652``).
+    """
     match = _TIMECODE.match(str(text).strip())
     if match is None:
-        raise InputError(f"timecode {text!r} is not HH:MM:SS:FF or HH:MM:SS:FF.mmm")
-    hours, minutes, seconds, frame = (int(g) for g in match.groups()[:4])
+        raise InputError(f"timecode {text!r} is not HH:MM:SS:FF, HH:MM:SS;FF (drop-frame) "
+                         "or HH:MM:SS:FF.fff")
+    hours, minutes, seconds = (int(g) for g in match.groups()[:3])
     if minutes >= 60 or seconds >= 60:
         raise InputError(f"timecode {text!r}: minutes and seconds must be below 60")
-    fraction = float(f"0.{match.group(5)}") if match.group(5) else 0.0
-    return hours, minutes, seconds, frame, fraction
+    fraction = float(f"0.{match.group(6)}") if match.group(6) else 0.0
+    return Timecode(hours, minutes, seconds, int(match.group(5)), fraction,
+                    match.group(4) == ";")
 
 
-def parse_timecode(text: str, fps: float) -> float:
-    """Seconds of ``HH:MM:SS:FF`` or Live Link Face's ``HH:MM:SS:FF.mmm`` at ``fps``.
+def timecode_base(fps: float) -> int:
+    """Frames per timecode second at ``fps``: the rate itself, or 30 for 29.97, 60 for 59.94.
 
-    The digits after the dot are a fraction of a frame (Live Link Face writes a 60 Hz take
-    against 30 fps timecode as ``...:12.500``). Frames count without drop-frame skipping.
+    NTSC rates (``N * 1000 / 1001``) are labelled with the digits of ``N``; any other rate
+    that is not whole has no timecode.
     """
-    hours, minutes, seconds, frame, fraction = split_timecode(text)
-    if frame >= fps:
-        raise InputError(f"timecode {text!r}: frame {frame} does not exist at {fps:g} fps")
-    return timecode_seconds(hours, minutes, seconds, frame, fraction, fps)
+    for base in (fps, fps * 1.001):
+        if base > 0 and abs(base - round(base)) < 1e-6:
+            return int(round(base))
+    raise InputError(f"{fps:g} fps has no timecode: expected a whole rate (24, 25, 30, 60) "
+                     "or an NTSC one (23.976, 29.97, 59.94)")
+
+
+def dropped_frames(fps: float) -> int:
+    """Frame labels SMPTE drop-frame skips each minute but every tenth: 2 at 29.97, 4 at 59.94."""
+    base = timecode_base(fps)
+    if base % 30 or math.isclose(fps, base):
+        raise InputError(f"drop-frame timecode counts at 29.97 or 59.94 fps, not {fps:g}")
+    return base // 15
+
+
+def missing_frames(minutes: np.ndarray, seconds: np.ndarray, frame: np.ndarray, fps: float,
+                   drop_frame: bool) -> np.ndarray:
+    """True where a frame label does not exist at ``fps``: past the last frame of a second,
+    or one that drop-frame skips (frames 0, 1 of each minute but every tenth, at 29.97)."""
+    missing = np.asarray(frame) >= timecode_base(fps)
+    if drop_frame:
+        skipped = (np.asarray(seconds) == 0) & (np.asarray(minutes) % 10 != 0)
+        missing = missing | (skipped & (np.asarray(frame) < dropped_frames(fps)))
+    return missing
 
 
 def timecode_seconds(hours: float | np.ndarray, minutes: float | np.ndarray,
                      seconds: float | np.ndarray, frame: float | np.ndarray,
-                     fraction: float | np.ndarray, fps: float) -> float | np.ndarray:
-    """Seconds of the parts :func:`split_timecode` gives, at ``fps`` (numbers or arrays).
+                     fraction: float | np.ndarray, fps: float, *,
+                     drop_frame: bool = False) -> float | np.ndarray:
+    """Seconds since ``00:00:00:00`` of the parts :func:`split_timecode` gives (numbers or
+    arrays), at ``fps``.
 
-    No drop-frame skipping; the parts are not checked (see :func:`parse_timecode`).
+    Frames are counted with :func:`timecode_base` labels per second (60 at 59.94 fps, whose
+    timecode reads like 60's), less the labels drop-frame skips, then divided by ``fps``:
+    an hour of 59.94 drop-frame timecode is 215784 frames, 3599.9964 s. The parts are not
+    checked (see :func:`missing_frames`).
     """
-    return hours * 3600.0 + minutes * 60.0 + seconds + (frame + fraction) / fps
+    base = timecode_base(fps)
+    total_minutes = hours * 60 + minutes
+    count = (total_minutes * 60 + seconds) * base + frame
+    if drop_frame:
+        count = count - dropped_frames(fps) * (total_minutes - total_minutes // 10)
+    return (count + fraction) / fps
 
 
 def format_timecode(seconds: float, fps: float) -> str:
-    """``HH:MM:SS:FF.mmm`` of ``seconds`` at a whole ``fps`` (inverse of :func:`parse_timecode`)."""
+    """``HH:MM:SS:FF.fff`` of ``seconds`` at a whole ``fps``, as Live Link Face writes it."""
     if not float(fps).is_integer() or fps <= 0:
         raise InputError(f"timecode counts whole frames per second; {fps:g} fps is not whole")
     if not math.isfinite(seconds) or seconds < 0:

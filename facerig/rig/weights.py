@@ -10,7 +10,7 @@ from __future__ import annotations
 import io
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -45,16 +45,21 @@ class WeightTable:
     weights: dict[str, np.ndarray]
 
 
-def load_curves(path: str | os.PathLike, fps: float) -> dict[str, Curve]:
-    """The curves of a file, ``fps`` being the rate of files in frames that do not state one.
+def load_curves(path: str | os.PathLike, fps: float, *, take_fps: float | None = None,
+                gaps: str | None = None, animation: int | str | None = None,
+                report: Callable[[str], None] | None = None) -> dict[str, Curve]:
+    """The curves of a file to be sampled at ``fps`` frames per second.
 
-    A Live Link Face take keeps the timecode rate it is recorded at (found from its
-    timecodes): the rate the weights are sampled at is not the rate of the capture.
+    ``fps`` is also the rate of a file in frames that states none; which rate applies
+    to which format is the reader registry's to say
+    (:data:`facerig.curves.readers.READERS`): a Live Link Face take keeps its own
+    timecode rate, or ``take_fps``, since the rate the weights are sampled at is not the
+    rate of the capture. The other options are :func:`~facerig.curves.readers.read_curves`'s.
     """
     from facerig.curves.readers import read_curves
 
-    is_take = Path(path).suffix.lower() == ".csv"
-    return read_curves(path, fps=None if is_take else fps)
+    return read_curves(path, fps=fps, take_fps=take_fps, gaps=gaps, animation=animation,
+                       report=report)
 
 
 def curve_frames(curves: Mapping[str, Curve], fps: float) -> np.ndarray:

@@ -25,12 +25,12 @@ from __future__ import annotations
 import math
 import os
 import re
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from facerig.curves.curve import INFINITY_TYPES, Curve, CurveError, Key
-from facerig.errors import InputError
+from facerig.errors import InputError, located
 from facerig.io.files import write_text
 from facerig.curves.timing import FRAME_RATES, parse_fps, rate_name
 
@@ -81,7 +81,7 @@ class _Parser:
         self.position = 0
 
     def error(self, line: int, message: str) -> InputError:
-        return InputError(f"{self.source}: line {line}: {message}")
+        return InputError(f"{located(self.source, line)}: {message}")
 
     def statements(self, opened: _Statement | None = None) -> list[_Statement]:
         """Statements up to the ``}`` closing ``opened`` (or the end of the file)."""
@@ -304,17 +304,25 @@ def _decode(data: bytes | str, source: str | os.PathLike) -> str:
 
 
 def parse_anim(data: bytes | str, *, source: str | os.PathLike = "<anim>",
-               fps: float | None = None) -> dict[str, Curve]:
-    """Curves of a ``.anim`` file, keyed by attribute leaf name (``node.attr`` on clashes).
+               fps: float | None = None,
+               report: Callable[[str], None] | None = None) -> dict[str, Curve]:
+    """Curves of a ``.anim`` file, keyed by attribute leaf name (``jawOpen``).
 
-    ``fps`` is the time unit when the file's header names none (else Maya's ``film``).
+    Where two attributes share a leaf name, each is keyed by its node and full attribute
+    path instead, as Maya names the plug (``faceA.weight.smile``). ``fps`` is the time unit
+    when the header names none (else Maya's ``film``); ``report`` receives the unit used.
     Errors name the file and line.
     """
     text = _decode(data, source)
     parser = _Parser(text, str(source))
-    targets = list(_walk(parser, parser.statements(), _Header(fps=fps or 24.0)))
+    header = _Header(fps=fps or 24.0)
+    targets = list(_walk(parser, parser.statements(), header))
     if not targets:
         raise InputError(f"{source}: holds no animated attributes (no anim + animData)")
+    if report is not None:
+        origin = ("its timeUnit" if "timeUnit" in header.seen else
+                  "no timeUnit; the fps given" if fps else "no timeUnit; Maya's default film")
+        report(f"{source}: key times in frames at {header.fps:g} fps ({origin})")
     leaf = [t.full.rsplit(".", 1)[-1] for t in targets]
     result: dict[str, Curve] = {}
     for name, target in zip(leaf, targets):

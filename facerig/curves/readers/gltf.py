@@ -7,8 +7,10 @@ accessors", 3.11 "Animations" and appendix C "Animation sampler interpolation mo
   file named by a relative URI (read through the ``load_uri`` callback);
 * accessors are read with numpy, honouring ``byteStride``, ``normalized`` integer weights
   (``c / 127``, ``c / 255``, ``c / 32767``, ``c / 65535``) and sparse substitution;
-* channels whose ``target.path`` is ``weights`` become one curve per morph target, named by
-  the mesh's ``extras.targetNames`` (else ``target<i>``);
+* channels whose ``target.path`` is ``weights`` become one curve per morph target, named
+  where exporters put the names: the mesh's ``extras.targetNames`` (Blender, three.js),
+  the names of the targets' accessors, the primitive's ``extras.targetNames``, in that
+  order, else ``target<i>``;
 * ``LINEAR`` samples become linear tangents, ``STEP`` holds, and ``CUBICSPLINE`` reads
   (in-tangent, value, out-tangent) triplets as the Hermite spline of appendix C, whose
   tangents are scaled by the time between keys: fixed tangents with those slopes.
@@ -27,7 +29,7 @@ from urllib.parse import unquote
 import numpy as np
 
 from facerig.curves.curve import Curve, slope_angle
-from facerig.errors import InputError
+from facerig.errors import InputError, located
 
 __all__ = ["parse_gltf", "COMPONENT_TYPES", "INTERPOLATIONS"]
 
@@ -54,7 +56,7 @@ class _Document:
         try:
             self.json: dict[str, Any] = json.loads(text)
         except json.JSONDecodeError as exc:
-            raise self.error(f"line {exc.lineno}, column {exc.colno}: not valid JSON "
+            raise InputError(f"{located(source, exc.lineno, exc.colno)}: not valid JSON "
                              f"({exc.msg})") from None
         if not isinstance(self.json, dict) or "asset" not in self.json:
             raise self.error("not a glTF document (no 'asset')")
@@ -166,17 +168,56 @@ class _Document:
         return result
 
 
+def _usable(names: object, count: int) -> bool:
+    return (isinstance(names, list) and len(names) == count and len(set(names)) == count
+            and all(isinstance(n, str) and n for n in names))
+
+
+def _accessor_names(doc: _Document, targets: list[Any]) -> list[Any]:
+    """Each morph target's name from its accessors (POSITION's first), None where unnamed."""
+    names = []
+    for target in targets:
+        attributes = target if isinstance(target, dict) else {}
+        order = sorted(attributes, key=lambda a: a != "POSITION")
+        found = [doc.json.get("accessors", [])[attributes[a]].get("name") for a in order
+                 if isinstance(attributes[a], int)
+                 and 0 <= attributes[a] < len(doc.json.get("accessors", []))]
+        names.append(next((n for n in found if n), None))
+    return names
+
+
 def _target_names(doc: _Document, node_index: int, where: str) -> tuple[str, list[str]]:
+    """The node's name and its morph targets' names, from where exporters put them:
+    ``mesh.extras.targetNames``, the targets' accessor names, ``primitive.extras
+    .targetNames``, in that order; ``target<i>`` when none names every target once."""
     node = doc.item("nodes", node_index, where)
     if "mesh" not in node:
         raise doc.error(f"{where}: node {node_index} animates weights but has no mesh")
     mesh = doc.item("meshes", node["mesh"], f"node {node_index}")
-    primitives = mesh.get("primitives") or [{}]
-    count = len(primitives[0].get("targets", mesh.get("weights", [])))
-    names = (mesh.get("extras") or {}).get("targetNames")
-    if not isinstance(names, list) or len(names) != count:
-        names = [f"target{i}" for i in range(count)]
+    primitive = (mesh.get("primitives") or [{}])[0]
+    targets = primitive.get("targets", [])
+    count = len(targets) if targets else len(mesh.get("weights", []))
+    candidates = ((mesh.get("extras") or {}).get("targetNames"),
+                  _accessor_names(doc, targets),
+                  (primitive.get("extras") or {}).get("targetNames"))
+    names = next((c for c in candidates if _usable(c, count)),
+                 [f"target{i}" for i in range(count)])
     return str(node.get("name", f"node{node_index}")), [str(n) for n in names]
+
+
+def _choose(doc: _Document, animations: list[dict[str, Any]],
+            animation: int | str | None) -> int:
+    """The index of the animation named or indexed (the first when None)."""
+    if animation is None:
+        return 0
+    named = [i for i, a in enumerate(animations) if a.get("name") == animation]
+    if named:
+        return named[0]
+    text = str(animation).strip()
+    if text.lstrip("-").isdigit() and 0 <= int(text) < len(animations):
+        return int(text)
+    listed = ", ".join(f"#{i} {a.get('name', '(unnamed)')!r}" for i, a in enumerate(animations))
+    raise doc.error(f"no animation named or numbered {animation!r}; it has {listed}")
 
 
 def _curves_of(times: np.ndarray, output: np.ndarray, mode: str, names: list[str],
@@ -206,7 +247,8 @@ def _curves_of(times: np.ndarray, output: np.ndarray, mode: str, names: list[str
 def parse_gltf(data: bytes, *, source: str | os.PathLike = "<gltf>",
                load_uri: Callable[[str], bytes] | None = None,
                animation: int | str | None = None) -> dict[str, Curve]:
-    """Morph-target weight curves of one glTF animation (the first unless named or indexed).
+    """Morph-target weight curves of one glTF animation: the first, or ``animation`` by
+    name, else by index (``2`` or ``"2"``); the error for a wrong one lists them all.
 
     Keyed by target name; a name animated on two nodes becomes ``node.target``.
     """
@@ -214,16 +256,7 @@ def parse_gltf(data: bytes, *, source: str | os.PathLike = "<gltf>",
     animations = doc.json.get("animations", [])
     if not animations:
         raise doc.error("holds no animations")
-    if animation is None:
-        chosen = 0
-    elif isinstance(animation, int):
-        chosen = animation
-    else:
-        named = [i for i, a in enumerate(animations) if a.get("name") == animation]
-        if not named:
-            listed = ", ".join(repr(a.get("name", f"#{i}")) for i, a in enumerate(animations))
-            raise doc.error(f"no animation named {animation!r}; it has {listed}")
-        chosen = named[0]
+    chosen = _choose(doc, animations, animation)
     spec = doc.item("animations", chosen, "animation")
     label = f"{doc.source}: animation {spec.get('name', chosen)!r}"
     found: list[tuple[str, str, Curve]] = []

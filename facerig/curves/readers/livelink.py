@@ -1,14 +1,35 @@
-"""Live Link Face CSV captures (Epic Games' iOS app): parse and write.
+"""Live Link Face CSV takes (Epic Games' iOS app), as the app writes them: parse and write.
 
-A take is one row per sample: ``Timecode,BlendShapeCount,EyeBlinkLeft,...`` with ARKit's
-52 blendshapes in PascalCase, then head and eye rotations (``HeadYaw`` ... ``RightEyeRoll``).
-The timecode is ``HH:MM:SS:FF.mmm``, frames at the take's timecode rate (60 or 30) and a
-fraction of a frame after the dot. Columns are found by name, never by position; the 52
-blendshapes and the timecode must all be there, the head and eye columns may be absent
-(older versions of the app), ``BlendShapeCount`` is checked and dropped, and any other
-column is an error. Samples become curves with linear tangents, so a take sampled at
-another rate is interpolated between its samples, not dropped or held. Times start at 0
-on the first row.
+A take is a header line, then one row per sample (measured on the app's own exports)::
+
+    Timecode,BlendShapeCount,EyeBlinkLeft,...,TongueOut,HeadYaw,HeadPitch,...,RightEyeRoll
+    13:13:04:31.652,61,0.0182390027,...
+    13:13:04:33.652,0
+
+* Columns are found by name, in any order and any case (exports spell the count column
+  ``BlendShapeCount`` and ``BlendshapeCount``). ``Timecode`` and ARKit's blendshapes in
+  PascalCase are required, except ``TongueOut``, which takes of ARKit's first 51 shapes
+  lack; each of the nine head and eye rotations (:data:`ROTATION_COLUMNS`) may be absent.
+  A column of none of these names is reported and ignored.
+* ``BlendShapeCount`` is 61 on current takes (52 blendshapes and 9 rotations), 52 where
+  only the shapes are written, 51 on old takes; a count equal to the number of curve
+  columns is accepted too. A row whose count is 0 is a dropout: tracking was lost and the
+  app wrote only ``TIMECODE,0``.
+* A dropout row is never a sample (a wrinkle must not flash off and on across a gap).
+  Dropouts are reported once (how many, the longest gap), and the curves cross a gap by
+  :data:`GAP_RULES`: ``hold`` (the default) keeps the last tracked values until tracking
+  returns, as a live Live Link stream shows them; ``linear`` runs straight from the last
+  sample before the gap to the first after it.
+* The timecode is ``HH:MM:SS:FF.fff``: frames at the take's timecode rate and a fraction
+  of a frame after the dot; samples may fall on every frame, every other frame or between
+  frames (the app's 59.94 Hz samples against 60 fps timecode advance ``.001`` a row). The
+  rate is the ``fps`` given; else, for drop-frame timecode (``;``), 59.94 if any frame
+  number reaches 30 and 29.97 if none does; else 60 if any frame number reaches 30 and 30
+  if none does. 59.94 and 29.97 non-drop timecode reads like 60 and 30: only a given rate
+  tells them apart. The rate used is reported.
+* Times start at 0 on the first row (a dropout row included) and run on past midnight.
+  Samples become curves with linear tangents, so a take read at another frame rate is
+  interpolated between its samples, never held or dropped.
 """
 
 from __future__ import annotations
@@ -16,155 +37,285 @@ from __future__ import annotations
 import csv
 import io
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
 from facerig.curves.curve import Curve
-from facerig.errors import InputError, did_you_mean
-from facerig.curves.names import ARKIT_BLENDSHAPES, livelink_name
-from facerig.curves.timing import format_timecode, split_timecode, timecode_seconds
+from facerig.curves.names import ARKIT_BLENDSHAPES, ROTATIONS, livelink_name
+from facerig.curves.timing import (
+    format_timecode,
+    missing_frames,
+    split_timecode,
+    timecode_base,
+    timecode_seconds,
+)
+from facerig.errors import InputError, did_you_mean, located
 
-__all__ = ["BLENDSHAPE_COLUMNS", "HEAD_COLUMNS", "COLUMNS", "parse_livelink", "format_livelink"]
+__all__ = ["BLENDSHAPE_COLUMNS", "ROTATION_COLUMNS", "COLUMNS", "COUNTS", "GAP_RULES",
+           "parse_livelink", "format_livelink"]
 
 #: The 52 blendshape columns, in ARKit's order.
 BLENDSHAPE_COLUMNS: tuple[str, ...] = tuple(livelink_name(n) for n in ARKIT_BLENDSHAPES)
-#: Head and eye rotation columns (radians as the app writes them; kept as written).
-HEAD_COLUMNS: tuple[str, ...] = (
-    "HeadYaw", "HeadPitch", "HeadRoll",
-    "LeftEyeYaw", "LeftEyePitch", "LeftEyeRoll",
-    "RightEyeYaw", "RightEyePitch", "RightEyeRoll",
-)
-#: Every column of a take, in the order the app writes them.
-COLUMNS: tuple[str, ...] = ("Timecode", "BlendShapeCount", *BLENDSHAPE_COLUMNS, *HEAD_COLUMNS)
+#: Head and eye rotation columns, normalised -1..1 as the app writes them; kept as written.
+ROTATION_COLUMNS: tuple[str, ...] = ROTATIONS
+#: Every column of a current take, in the order the app writes them.
+COLUMNS: tuple[str, ...] = ("Timecode", "BlendShapeCount", *BLENDSHAPE_COLUMNS,
+                            *ROTATION_COLUMNS)
+#: The BlendShapeCount values takes are known to carry: current, shapes only, old.
+COUNTS: tuple[int, ...] = (61, 52, 51)
+#: How curves cross a dropout gap.
+GAP_RULES: tuple[str, ...] = ("hold", "linear")
+
+_OPTIONAL = {"BlendShapeCount", "TongueOut", *ROTATION_COLUMNS}
+_BY_KEY = {name.lower(): name for name in COLUMNS}
+_SECONDS_PER_DAY = 86400.0
+
+Report = Callable[[str], None]
 
 
-def _check_header(header: list[str], source: str) -> None:
-    seen: set[str] = set()
-    for column, name in enumerate(header, start=1):
-        if name in seen:
-            raise InputError(f"{source}: line 1, column {column}: {name!r} appears twice")
-        seen.add(name)
-    unknown = [n for n in header if n not in COLUMNS]
-    if unknown:
-        hints = "; ".join(f"{n!r}{did_you_mean(n, COLUMNS)}" for n in unknown)
-        raise InputError(f"{source}: line 1: unknown column(s): {hints}; a Live Link Face "
-                         "take has Timecode, BlendShapeCount, the 52 ARKit blendshapes and "
-                         "head/eye rotations")
-    missing = [n for n in ("Timecode", *BLENDSHAPE_COLUMNS) if n not in seen]
+@dataclass(frozen=True)
+class _Header:
+    timecode: int                # index of the Timecode column
+    count: int | None            # index of BlendShapeCount, when there is one
+    curves: dict[str, int]       # curve name -> column index, in file order
+    width: int                   # number of columns
+
+
+def _read_header(names: list[str], source: str, report: Report | None) -> _Header:
+    found: dict[str, int] = {}
+    unknown: list[str] = []
+    for index, name in enumerate(names):
+        known = _BY_KEY.get(name.lower())
+        if known is None:
+            unknown.append(f"{name!r} (column {index + 1}{did_you_mean(name, COLUMNS)})")
+        elif known in found:
+            raise InputError(f"{located(source, 1, index + 1)}: {name!r} appears twice "
+                             f"(first in column {found[known] + 1})")
+        else:
+            found[known] = index
+    missing = [n for n in COLUMNS if n not in found and n not in _OPTIONAL]
     if missing:
-        raise InputError(f"{source}: line 1: missing column(s): {', '.join(missing)}")
+        raise InputError(f"{located(source, 1)}: missing column(s): {', '.join(missing)}; a "
+                         "Live Link Face take has Timecode, BlendShapeCount, the 52 ARKit "
+                         "blendshapes and, optionally, the 9 head and eye rotations")
+    if unknown and report is not None:
+        report(f"{located(source, 1)}: ignoring column(s) that are not Live Link Face's: "
+               f"{', '.join(unknown)}")
+    curves = {name: index for name, index in sorted(found.items(), key=lambda item: item[1])
+              if name not in ("Timecode", "BlendShapeCount")}
+    return _Header(found["Timecode"], found.get("BlendShapeCount"), curves, len(names))
 
 
-def _table(rows: list[tuple[int, list[str]]], header: list[str],
-           source: str) -> np.ndarray:
-    """The numeric columns (all but Timecode) as float64, naming the first bad cell."""
-    numeric = [i for i, n in enumerate(header) if n != "Timecode"]
-    cells = [[fields[i] for i in numeric] for _, fields in rows]
+def _is_dropout(fields: list[str], header: _Header) -> bool:
+    if header.count is None or len(fields) <= header.count:
+        return False
     try:
-        table = np.array(cells, dtype=np.float64).reshape(len(rows), len(numeric))
+        return float(fields[header.count]) == 0.0
     except ValueError:
-        table = None
-    if table is None or not np.all(np.isfinite(table)):
-        for line, fields in rows:
-            for i in numeric:
-                try:
-                    ok = np.isfinite(float(fields[i]))
-                except ValueError:
-                    ok = False
-                if not ok:
-                    raise InputError(f"{source}: line {line}, column {i + 1} ({header[i]}): "
-                                     f"{fields[i]!r} is not a finite number")
-    assert table is not None
-    return table
+        return False
 
 
-def _seconds(rows: list[tuple[int, list[str]]], column: int, fps: float | None,
+def _numbers(rows: list[tuple[int, list[str]]], columns: list[int], names: list[str],
              source: str) -> np.ndarray:
-    """Seconds from the first row; the timecode rate is ``fps``, else found from the frames."""
+    """The cells of ``columns`` as float64 (rows, columns), naming the first bad cell."""
+    cells = [[fields[i] for i in columns] for _, fields in rows]
+    try:
+        table = np.array(cells, dtype=np.float64).reshape(len(rows), len(columns))
+        if np.all(np.isfinite(table)):
+            return table
+    except ValueError:
+        pass
+    for line, fields in rows:
+        for i, name in zip(columns, names):
+            try:
+                ok = bool(np.isfinite(float(fields[i])))
+            except ValueError:
+                ok = False
+            if not ok:
+                raise InputError(f"{located(source, line, i + 1)}: {name} {fields[i]!r} is "
+                                 "not a finite number")
+    raise AssertionError("unreachable: a cell failed to parse but none is bad")
+
+
+def _rate(stamps: np.ndarray, drop: bool, fps: float | None) -> tuple[float, str]:
+    """The timecode rate and why it is that rate."""
+    if fps is not None:
+        return fps, "as given"
+    high = bool(stamps[:, 3].max() >= 30)
+    if drop:
+        return ((60000 / 1001, "drop-frame timecode (';') with frame numbers reaching 30")
+                if high else (30000 / 1001, "drop-frame timecode (';') with no frame number "
+                                            "reaching 30"))
+    if high:
+        return 60.0, ("a frame number reaches 30; 59.94 fps timecode reads the same: give "
+                      "the take's rate (--take-fps 59.94) if it is that")
+    return 30.0, ("no frame number reaches 30; 29.97 fps timecode, or a 60 fps take shorter "
+                  "than half a second, reads the same: give the take's rate (--take-fps) "
+                  "if so")
+
+
+def _rate_text(fps: float) -> str:
+    return f"{round(fps, 3):g} fps"
+
+
+def _seconds(rows: list[tuple[int, list[str]]], column: int, fps: float | None, source: str,
+             report: Report | None) -> np.ndarray:
+    """Seconds of every row from the first (samples and dropouts alike)."""
     parts = []
     for line, fields in rows:
         try:
             parts.append(split_timecode(fields[column]))
         except InputError as exc:
-            raise InputError(f"{source}: line {line}, column {column + 1} (Timecode): "
-                             f"{exc}") from None
-    stamps = np.array(parts, dtype=np.float64).reshape(-1, 5)
-    rate = fps if fps is not None else (60.0 if stamps[:, 3].max() >= 30 else 30.0)
-    late = np.flatnonzero(stamps[:, 3] >= rate)
-    if late.size:
-        line = rows[late[0]][0]
-        raise InputError(f"{source}: line {line}: timecode frame {stamps[late[0], 3]:.0f} "
-                         f"does not exist at {rate:g} fps")
-    seconds = timecode_seconds(*stamps.T, rate)
+            raise InputError(f"{located(source, line, column + 1)}: {exc}") from None
+    stamps = np.array(parts, dtype=np.float64).reshape(-1, 6)
+    drop = stamps[:, 5].astype(bool)
+    if drop.any() and not drop.all():
+        first = int(np.flatnonzero(drop != drop[0])[0])
+        raise InputError(f"{located(source, rows[first][0], column + 1)}: timecode "
+                         f"{rows[first][1][column]} mixes drop-frame (';') and non-drop "
+                         f"(':') timecode with line {rows[0][0]} ({rows[0][1][column]})")
+    rate, reason = _rate(stamps, bool(drop[0]), fps)
+    try:
+        timecode_base(rate)
+        missing = missing_frames(stamps[:, 1], stamps[:, 2], stamps[:, 3], rate, bool(drop[0]))
+    except InputError as exc:
+        raise InputError(f"{located(source, rows[0][0], column + 1)}: {exc}") from None
+    if missing.any():
+        line, fields = rows[int(np.flatnonzero(missing)[0])]
+        kind = "drop-frame " if drop[0] else ""
+        raise InputError(f"{located(source, line, column + 1)}: timecode {fields[column]} "
+                         f"names a frame that {kind}timecode at {_rate_text(rate)} does not "
+                         f"have (frames run 0 to {timecode_base(rate) - 1})")
+    seconds = timecode_seconds(*stamps[:, :5].T, rate, drop_frame=bool(drop[0]))
+    steps = np.diff(seconds)
+    seconds = seconds + _SECONDS_PER_DAY * np.concatenate(
+        [[0], np.cumsum(steps < -_SECONDS_PER_DAY / 2)])  # a take that runs past midnight
     late = np.flatnonzero(np.diff(seconds) <= 0)
     if late.size:
         (line, fields), (_, before) = rows[late[0] + 1], rows[late[0]]
-        raise InputError(f"{source}: line {line}: timecode {fields[column]} does not come "
-                         f"after {before[column]} on the line before; samples must be in "
+        raise InputError(f"{located(source, line, column + 1)}: timecode {fields[column]} does "
+                         f"not come after {before[column]} on the row before; rows must be in "
                          "increasing time order")
+    if report is not None:
+        report(f"{source}: timecode at {_rate_text(rate)} ({reason})")
     return seconds - seconds[0]
 
 
-def parse_livelink(data: bytes | str, *, source: str | os.PathLike = "<csv>",
-                   fps: float | None = None) -> dict[str, Curve]:
-    """Curves of a Live Link Face take, keyed by column (``EyeBlinkLeft``, ``HeadYaw``).
+def _check_counts(counts: np.ndarray, rows: list[tuple[int, list[str]]], header: _Header,
+                  source: str) -> None:
+    allowed = sorted({len(header.curves), *COUNTS}, reverse=True)
+    bad = np.flatnonzero(~np.isin(counts, allowed))
+    if bad.size:
+        line = rows[int(bad[0])][0]
+        assert header.count is not None
+        raise InputError(f"{located(source, line, header.count + 1)}: BlendShapeCount is "
+                         f"{counts[bad[0]]:g}; expected {', '.join(map(str, allowed))} (the "
+                         f"header has {len(header.curves)} curve columns) or 0 on a dropout row")
 
-    ``fps`` is the timecode rate; when not given it is 60 if any frame number reaches 30,
-    else 30. Errors name the file, line and column.
+
+def _report_gaps(is_sample: np.ndarray, seconds: np.ndarray, lines: list[int], gaps: str,
+                 source: str, report: Report) -> None:
+    """One line: how many dropout rows, in how many gaps, the longest and where."""
+    dropped = ~is_sample
+    edges = np.diff(np.concatenate([[0], dropped.astype(np.int8), [0]]))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
+    last = is_sample.size - 1
+    # a gap runs from the sample before it to the sample after it (or the take's ends)
+    spans = seconds[np.minimum(ends + 1, last)] - seconds[np.maximum(starts - 1, 0)]
+    longest = int(np.argmax(spans))
+    rule = "held" if gaps == "hold" else "interpolated linearly"
+    report(f"{source}: {int(dropped.sum())} dropout row(s) (tracking lost, TIMECODE,0) "
+           f"skipped, in {starts.size} gap(s); the longest {spans[longest]:.3f} s, lines "
+           f"{lines[starts[longest]]}-{lines[ends[longest]]}; curves {rule} across gaps "
+           f"(gaps: {gaps})")
+
+
+def parse_livelink(data: bytes | str, *, source: str | os.PathLike = "<csv>",
+                   fps: float | None = None, gaps: str = "hold",
+                   report: Report | None = None) -> dict[str, Curve]:
+    """Curves of a Live Link Face take, keyed by column as the app names it (``EyeBlinkLeft``,
+    ``HeadYaw``).
+
+    ``fps`` is the timecode rate (found from the timecode when not given); ``gaps`` is how
+    curves cross a dropout (:data:`GAP_RULES`); ``report`` receives the rate used, the
+    dropout summary and ignored columns, one line each. Errors name the file, line and
+    column.
     """
     source = str(source)
+    if gaps not in GAP_RULES:
+        raise InputError(f"gaps {gaps!r}: expected one of {', '.join(GAP_RULES)}")
     text = data.decode("utf-8-sig", errors="replace") if isinstance(data, bytes) else data
     records = [(n, [f.strip() for f in r]) for n, r in
                enumerate(csv.reader(io.StringIO(text)), start=1) if any(f.strip() for f in r)]
     if not records:
         raise InputError(f"{source}: is empty; expected a Live Link Face CSV header")
-    (_, header), rows = records[0], records[1:]
-    _check_header(header, source)
+    (_, names), rows = records[0], records[1:]
+    header = _read_header(names, source, report)
     if not rows:
         raise InputError(f"{source}: has a header but no samples")
-    for line, fields in rows:
-        if len(fields) != len(header):
-            raise InputError(f"{source}: line {line}: {len(fields)} fields for "
-                             f"{len(header)} columns")
-    seconds = _seconds(rows, header.index("Timecode"), fps, source)
-    table = _table(rows, header, source)
-    names = [n for n in header if n != "Timecode"]
-    if "BlendShapeCount" in names:
-        counts = table[:, names.index("BlendShapeCount")]
-        bad = np.flatnonzero(counts != len(BLENDSHAPE_COLUMNS))
-        if bad.size:
-            raise InputError(f"{source}: line {rows[bad[0]][0]}: BlendShapeCount is "
-                             f"{counts[bad[0]]:g}; expected {len(BLENDSHAPE_COLUMNS)}")
-    curves: dict[str, Curve] = {}
-    for index, name in enumerate(names):
-        if name == "BlendShapeCount":
-            continue
-        curves[name] = Curve(seconds, table[:, index], in_types="linear",
-                             out_types="linear", name=f"{source}: {name}")
-    return curves
+    is_sample = np.ones(len(rows), dtype=bool)
+    for index, (line, fields) in enumerate(rows):
+        if _is_dropout(fields, header):
+            is_sample[index] = False
+        elif len(fields) != header.width:
+            expected = (" or TIMECODE,0 for a dropout" if header.count is not None else "")
+            raise InputError(f"{located(source, line)}: {len(fields)} fields; expected "
+                             f"{header.width}, one per column{expected}")
+        if len(fields) <= header.timecode:
+            raise InputError(f"{located(source, line)}: no Timecode field (column "
+                             f"{header.timecode + 1})")
+    seconds = _seconds(rows, header.timecode, fps, source, report)
+    samples = [row for row, keep in zip(rows, is_sample) if keep]
+    if not samples:
+        raise InputError(f"{source}: every row is a dropout (BlendShapeCount 0): tracking "
+                         "never found a face")
+    named = dict(header.curves)
+    if header.count is not None:
+        named = {"BlendShapeCount": header.count, **named}
+    table = _numbers(samples, list(named.values()), list(named), source)
+    if header.count is not None:
+        _check_counts(table[:, 0], samples, header, source)
+        table = table[:, 1:]
+    if not is_sample.all() and report is not None:
+        _report_gaps(is_sample, seconds, [line for line, _ in rows], gaps, source, report)
+    positions = np.flatnonzero(is_sample)
+    out_types = np.full(positions.size, "linear", dtype=object)
+    if gaps == "hold":
+        out_types[:-1][np.diff(positions) > 1] = "step"  # hold until tracking returns
+    times = seconds[positions]
+    return {name: Curve(times, table[:, k], in_types="linear", out_types=list(out_types),
+                        name=f"{source}: {name}")
+            for k, name in enumerate(header.curves)}
 
 
 def format_livelink(seconds: Sequence[float] | np.ndarray, columns: Mapping[str, np.ndarray],
-                    *, fps: float = 60.0, start: float = 0.0) -> str:
-    """A Live Link Face CSV of samples at ``seconds`` (timecode ``start + seconds`` at ``fps``).
+                    *, fps: float = 60.0, start: float = 0.0, rotations: bool = True,
+                    dropouts: Iterable[float] = ()) -> str:
+    """A Live Link Face take in the app's layout: samples at ``seconds`` (timecode ``start +
+    seconds`` at a whole ``fps``) and ``TIMECODE,0`` rows at the ``dropouts`` times.
 
-    ``columns`` maps column names to per-sample values; blendshapes not given are 0 and
-    head/eye columns not given are left out.
+    ``columns`` maps column names to per-sample values, 0 where not given. With
+    ``rotations`` the nine rotation columns are written and the count is 61; without, the
+    52 shapes only and the count 52.
     """
     seconds = np.asarray(seconds, dtype=np.float64)
-    unknown = [n for n in columns if n not in COLUMNS[2:]]
+    names = [*BLENDSHAPE_COLUMNS, *(ROTATION_COLUMNS if rotations else ())]
+    unknown = [n for n in columns if n not in names]
     if unknown:
-        raise InputError(f"unknown Live Link Face column(s): {', '.join(unknown)}")
-    names = [*BLENDSHAPE_COLUMNS, *(n for n in HEAD_COLUMNS if n in columns)]
+        raise InputError(f"unknown Live Link Face column(s) for this layout: "
+                         f"{', '.join(unknown)}")
     values = np.zeros((seconds.size, len(names)))
     for i, name in enumerate(names):
         if name in columns:
             values[:, i] = np.broadcast_to(np.asarray(columns[name], np.float64), seconds.shape)
+    values += 0.0  # the app writes no negative zeros
+    rows = [(t, [format_timecode(start + t, fps), str(len(names)),
+                 *(f"{v:.10f}" for v in row)]) for t, row in zip(seconds, values)]
+    rows += [(t, [format_timecode(start + t, fps), "0"]) for t in dropouts]
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(["Timecode", "BlendShapeCount", *names])
-    for t, row in zip(seconds, values):
-        writer.writerow([format_timecode(start + t, fps), len(BLENDSHAPE_COLUMNS),
-                         *(f"{v:.6g}" for v in row)])
+    writer.writerows(fields for _, fields in sorted(rows, key=lambda row: row[0]))
     return out.getvalue()
