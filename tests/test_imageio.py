@@ -282,3 +282,33 @@ def test_a_write_into_a_read_only_place_is_bad_input(tmp_path):
     """/proc refuses new files whoever runs the test, root included."""
     with pytest.raises(InputError, match="cannot write"):
         write_image("/proc/facerig-test.png", np.zeros((2, 2, 3)))
+
+
+def _png_header_only(width: int, height: int) -> bytes:
+    """A PNG whose header claims ``width`` x ``height`` RGB but holds almost no pixels."""
+    import struct
+    import zlib
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return (struct.pack(">I", len(data)) + kind + data
+                + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+
+    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header)
+            + chunk(b"IDAT", zlib.compress(b"\x00" * 16)) + chunk(b"IEND", b""))
+
+
+def test_a_header_that_claims_a_huge_image_is_refused(tmp_path):
+    bomb = tmp_path / "bomb.png"
+    bomb.write_bytes(_png_header_only(40000, 40000))  # 4.8 GB claimed in 68 bytes
+    with pytest.raises(InputError, match="bomb.png: exists but cannot be read"):
+        read_image(bomb)
+
+
+def test_an_image_past_the_size_limit_is_refused_before_its_pixels_are_read(tmp_path, monkeypatch):
+    from facerig.io import images
+
+    write_image(tmp_path / "big.tif", np.zeros((16, 16, 3)))
+    monkeypatch.setattr(images, "MAX_VALUES", 16 * 16 * 3 - 1)  # the limit, lowered to this file
+    with pytest.raises(InputError, match=r"big.tif: 16x16x3 is past the limit of 767 values"):
+        read_image(tmp_path / "big.tif")

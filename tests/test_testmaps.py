@@ -119,3 +119,8 @@ def test_undesired_keeps_the_cross_unaffected(maps):
 def test_bad_sizes_are_refused(size):
     with pytest.raises(InputError, match="size"):
         make_test_maps(size)
+
+
+def test_a_test_map_past_the_size_limit_is_refused_before_any_work():
+    with pytest.raises(InputError, match="from 16 to 4096 .*got 100000"):
+        make_test_maps(100000)

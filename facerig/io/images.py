@@ -90,6 +90,18 @@ def resolve_bits(path: str | os.PathLike, bits: str | int | None = None) -> BitD
     return BIT_DEPTHS[key]
 
 
+#: The most values (texels times channels) an image read may hold: a 16K RGBA map; more
+#: is refused from the header, before anything is allocated.
+MAX_VALUES = 16384 * 16384 * 4
+
+
+def _check_size(path: Path, spec: oiio.ImageSpec) -> None:
+    values = spec.width * spec.height * max(spec.depth, 1) * spec.nchannels
+    if values > MAX_VALUES:
+        raise InputError(f"{path}: {spec.width}x{spec.height}x{spec.nchannels} is past the "
+                         f"limit of {MAX_VALUES} values (a 16384x16384 RGBA map) per image")
+
+
 def read_image(path: str | os.PathLike) -> np.ndarray:
     """Read the first subimage of ``path`` as float32 HxWxC (integer data scaled to 0..1)."""
     path = check_readable(path)
@@ -97,6 +109,7 @@ def read_image(path: str | os.PathLike) -> np.ndarray:
     if image is None:
         raise InputError(f"{path}: exists but cannot be read as an image ({oiio.geterror()})")
     try:
+        _check_size(path, image.spec())
         pixels = image.read_image(format="float")
         error = image.geterror()
     finally:

@@ -22,6 +22,8 @@ __all__ = ["TestGeometry", "TestMaps", "uv_grid", "make_test_maps"]
 
 # Central-difference step for differentiating surface positions (UV units, float64).
 _STEP = 1e-5
+#: The largest test map side: 4096² is 1.2 GB of float64 geometry while it is computed.
+MAX_SIZE = 4096
 
 
 @dataclass(frozen=True)
@@ -104,8 +106,9 @@ def _heightfield(height):
 
 def make_test_maps(size: int = 512, geometry: TestGeometry | None = None) -> TestMaps:
     """Compute the base, cross, truth and undesired-outcome normal maps at ``size``²."""
-    if not isinstance(size, (int, np.integer)) or size < 16:
-        raise InputError(f"test map size must be an integer of at least 16, got {size!r}")
+    if not isinstance(size, (int, np.integer)) or not 16 <= size <= MAX_SIZE:
+        raise InputError(f"test map size must be an integer from 16 to {MAX_SIZE} (the limit: "
+                         f"each map takes 24 bytes a texel while it is computed), got {size!r}")
     g = geometry or TestGeometry()
     u, v = uv_grid(size)
 
