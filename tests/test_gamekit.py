@@ -15,6 +15,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import texture2ddecoder
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
 
 from facerig.engine import LayerStack, composite
 from facerig.errors import InputError
@@ -299,3 +302,38 @@ def test_check_writes_nothing_and_a_bad_config_lists_every_problem(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "tiny_brow_normal.png" in result.stdout
     assert not (tmp_path / "out").exists()
+
+
+def test_mips_and_toksvig_roughness_are_written_for_each_level(tmp_path):
+    config = make_config(tmp_path, "size: 32\nmips: true\ntoksvig: true\nroughness: 0.3\n")
+    plan = plan_prepare(config)
+    run_prepare(plan)
+    out = tmp_path / "out"
+    sizes = [read_image(out / f"tiny_base_roughness{suffix}.png").shape[0]
+             for suffix in ["", *(f"_mip{k}" for k in range(1, 6))]]
+    assert sizes == [32, 16, 8, 4, 2, 1]
+    levels = [read_image(out / f"tiny_base_roughness{s}.png")[..., 0] for s in ("", "_mip3")]
+    assert np.all(levels[0] >= 0.3 - STEP)
+    # the 4x4 level averages 16x16 texel blocks of a bumpy map: wider than the top level
+    assert levels[1].mean() > levels[0].mean() + 2 * STEP
+    mip = decode(read_image(out / "tiny_base_normal_mip1.png"))
+    full = decode(read_image(tmp_path / "base_normal.png"))
+    assert np.abs(mip - resize_normals(full, 16)[0]).max() < 2 * STEP
+
+
+@given(st.lists(hnp.arrays(np.uint8, (8, 8)), min_size=1, max_size=4))
+def test_packed_masks_unpack_to_their_codes(codes):
+    from facerig.gamekit.masks import manifest, pack_masks
+
+    names = [f"layer{i}" for i in range(len(codes))]
+    packed = quantise(pack_masks([c / np.float32(255) for c in codes]), 8)
+    entries = manifest({"t": names}, {"t": "t.png"}, {"g": names}, size=8, bits=8)["layers"]
+    for name, code in zip(names, codes):
+        assert np.array_equal(np.rint(unpack_mask(packed, entries[name]) * 255), code)
+
+
+@given(hnp.arrays(np.float32, (9, 11, 2), elements=st.floats(0, 1, width=32)))
+def test_dithered_codes_are_within_a_step(values):
+    for bits in (8, 16):
+        step = 1 / ((1 << bits) - 1)
+        assert np.abs(quantise(values, bits, dither=True) - values).max() <= step * (1 + 1e-5)
