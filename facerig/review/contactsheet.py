@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 import OpenImageIO as oiio
 
-__all__ = ["Card", "resize", "contact_sheet"]
+__all__ = ["Card", "resize", "contact_sheet", "labelled"]
 
 _BACKGROUND = 0.12
 _TEXT = (0.92, 0.92, 0.92)
@@ -16,10 +16,11 @@ _TEXT = (0.92, 0.92, 0.92)
 
 @dataclass(frozen=True)
 class Card:
-    """A title above a row of tiles (each HxW or HxWx3, 0..1, any size)."""
+    """A title above a row of tiles (each HxW or HxWx3, 0..1, any size), notes below."""
 
     title: str
     tiles: Sequence[np.ndarray]
+    notes: Sequence[str] = ()
 
 
 def _rgb(image: np.ndarray) -> np.ndarray:
@@ -43,12 +44,21 @@ def resize(image: np.ndarray, size: int) -> np.ndarray:
     return np.clip(pixels, image.min(), image.max())
 
 
-def _draw_titles(canvas: np.ndarray, titles: Sequence[tuple[int, int, str]], size: int) -> None:
-    """Render each ``(x, y, text)`` onto ``canvas``: one copy into OpenImageIO and back."""
+def _draw_titles(canvas: np.ndarray, titles: Sequence[tuple[int, int, str, int]]) -> None:
+    """Render each ``(x, y, text, size)`` onto ``canvas``: one copy into OpenImageIO and back."""
     buffer = oiio.ImageBuf(canvas)
-    for x, y, text in titles:
+    for x, y, text, size in titles:
         oiio.ImageBufAlgo.render_text(buffer, x, y, text, size, "DroidSans", list(_TEXT))
     canvas[...] = buffer.get_pixels(oiio.FLOAT).reshape(canvas.shape)
+
+
+def labelled(image: np.ndarray, text: str, *, font: int = 15) -> np.ndarray:
+    """A copy of ``image`` (HxWx3 0..1) with ``text`` on a dark band along its top."""
+    out = _rgb(image).copy()
+    band = min(out.shape[0], font + 8)
+    out[:band] = out[:band] * 0.35 + _BACKGROUND * 0.65
+    _draw_titles(out, [(6, font + 1, text, font)])
+    return out
 
 
 def contact_sheet(
@@ -57,8 +67,10 @@ def contact_sheet(
     """Lay ``cards`` out ``columns`` to a row; every card has as many tile slots as the widest."""
     slots = max(len(card.tiles) for card in cards)
     title = font + 10
+    note = font - 3
+    notes = max(len(card.notes) for card in cards)
     card_w = slots * tile + (slots - 1) * gap
-    card_h = title + tile
+    card_h = title + tile + notes * (note + 4)
     rows = -(-len(cards) // columns)
     width = columns * card_w + (columns + 1) * gap * 2
     height = rows * card_h + (rows + 1) * gap * 2
@@ -68,9 +80,11 @@ def contact_sheet(
         row, col = divmod(index, columns)
         x0 = gap * 2 + col * (card_w + gap * 2)
         y0 = gap * 2 + row * (card_h + gap * 2)
-        titles.append((x0, y0 + font, card.title))
+        titles.append((x0, y0 + font, card.title, font))
         for slot, image in enumerate(card.tiles):
             x = x0 + slot * (tile + gap)
             canvas[y0 + title : y0 + title + tile, x : x + tile] = resize(image, tile)
-    _draw_titles(canvas, titles, font)  # each title lies above its card's tiles
+        titles += [(x0, y0 + title + tile + (line + 1) * (note + 4), text, note)
+                   for line, text in enumerate(card.notes)]
+    _draw_titles(canvas, titles)  # each title lies above its card's tiles, notes below
     return canvas

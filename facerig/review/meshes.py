@@ -3,18 +3,15 @@
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 import numpy as np
 
 from facerig.errors import InputError
+from facerig.io.bundled import BUNDLED_HEAD
 from facerig.io.files import check_readable
 from facerig.review.tangents import SurfaceMesh, tangent_mesh
 
-__all__ = ["BUNDLED_HEAD", "surface_mesh", "load_mesh"]
-
-#: The demo head (``facerig.demo.face`` made it), with the demo maps' UV layout.
-BUNDLED_HEAD = Path(__file__).resolve().parents[2] / "maps" / "head.obj"
+__all__ = ["surface_mesh", "load_mesh"]
 
 
 def surface_mesh(mesh, source: str = "the mesh") -> SurfaceMesh:

@@ -25,7 +25,6 @@ BACKGROUND = (0.12, 0.12, 0.12)
 MAX_SIZE = 8192
 #: ``shaded``: lit; ``normals``: the normal map as colour; ``wireframe``: lit with edges.
 VIEWS = ("shaded", "normals", "wireframe")
-_SAMPLES = 4
 _EDGE_COLOUR = (0.95, 0.75, 0.2, 0.4)  # drawn blended over the surface
 _FLOATS_PER_VERTEX = 12  # position 3, normal 3, tangent 4, uv 2
 
@@ -82,7 +81,8 @@ def _check_map(name: str, image: np.ndarray) -> np.ndarray:
 
 
 class Renderer:
-    """Draws one :class:`SurfaceMesh` at ``size`` pixels into a multisampled float target.
+    """Draws one :class:`SurfaceMesh` at ``size`` pixels into a multisampled float target
+    (``samples`` per pixel, 0 for none).
 
     Use as a context manager (or call :meth:`close`): it holds a GL context and its objects.
     """
@@ -94,10 +94,12 @@ class Renderer:
         *,
         lights: LightRig = STUDIO,
         background: tuple[float, float, float] = BACKGROUND,
+        samples: int = 4,
     ) -> None:
         self.width, self.height = _check_size(size)
         self.lights = lights
         self.background = background
+        self.samples = int(samples)  # multisampling: 4 doubles the cost of 0 on a CPU
         self._context = GLContext()
         gl = self._gl = _gl()
         self._program = _compile(gl, VERTEX, FRAGMENT)
@@ -141,7 +143,7 @@ class Renderer:
         return texture
 
     def _make_targets(self) -> tuple[list[int], list[int]]:
-        """A 4x multisampled float colour + depth target, and a plain float one to resolve to."""
+        """A multisampled float colour + depth target, and a plain float one to resolve to."""
         gl = self._gl
         framebuffers = [int(f) for f in gl.glGenFramebuffers(2)]
         colour, depth, resolved = (int(r) for r in gl.glGenRenderbuffers(3))
@@ -149,7 +151,7 @@ class Renderer:
         for buffer, kind, attachment in ((colour, gl.GL_RGBA32F, gl.GL_COLOR_ATTACHMENT0),
                                          (depth, gl.GL_DEPTH_COMPONENT24, gl.GL_DEPTH_ATTACHMENT)):
             gl.glBindRenderbuffer(gl.GL_RENDERBUFFER, buffer)
-            gl.glRenderbufferStorageMultisample(gl.GL_RENDERBUFFER, _SAMPLES, kind,
+            gl.glRenderbufferStorageMultisample(gl.GL_RENDERBUFFER, self.samples, kind,
                                                 self.width, self.height)
             gl.glFramebufferRenderbuffer(gl.GL_FRAMEBUFFER, attachment, gl.GL_RENDERBUFFER, buffer)
         gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, framebuffers[1])

@@ -1,0 +1,115 @@
+"""Verbs that look at results: ``turntable`` and ``review``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+__all__ = ["register"]
+
+_VIEWS = {"wireframe": "wireframe", "normals": "normals"}
+
+
+def _progress(args: argparse.Namespace):
+    if args.quiet:
+        return None
+    return lambda line: print(line, file=sys.stderr, flush=True)
+
+
+def _methods(text: str | None) -> list[str]:
+    return [name.strip() for name in text.split(",") if name.strip()] if text else []
+
+
+def _turntable(args: argparse.Namespace) -> None:
+    from facerig.curves.timing import parse_fps
+    from facerig.review.jobs import run_turntable
+
+    view = next((name for name in _VIEWS if getattr(args, name)), "shaded")
+    result = run_turntable(
+        args.output, mesh=args.mesh, rig=args.rig, curves=args.curves, frames=args.frames,
+        maps=args.maps or (), convention=args.convention, count=args.count, turn=args.yaw,
+        size=args.size, frame=args.frame, methods=_methods(args.compare), split=args.split,
+        view=view, fps=parse_fps(args.fps), progress=_progress(args))
+    if not args.quiet:
+        print(f"{result.pattern} ({len(result.frames)} frames)")
+        print("\n".join(str(p) for p in (result.mp4, result.gif, result.sheet)))
+
+
+def _review(args: argparse.Namespace) -> None:
+    from facerig.curves.timing import parse_fps
+    from facerig.review.jobs import run_review
+
+    kwargs = {"methods": _methods(args.compare)} if args.compare else {}
+    review = run_review(
+        args.output, rig=args.rig, curves=args.curves, mesh=args.mesh, frames=args.frames,
+        count=args.count, size=args.size, frame=args.frame, bake_frame=args.bake_frame,
+        fps=parse_fps(args.fps), check=args.check, progress=_progress(args), **kwargs)
+    if not args.quiet:
+        print(review.index)
+
+
+def _shared(p: argparse.ArgumentParser, count_help: str) -> None:
+    p.add_argument("mesh", metavar="MESH", nargs="?",
+                   help="OBJ, glTF/GLB or PLY with UVs (default: the bundled head)")
+    p.add_argument("--frames", metavar="RANGE",
+                   help="take frames, e.g. 1001-1240 or 1-100x2 (default: the curves' span)")
+    p.add_argument("--count", type=int, metavar="N", help=count_help)
+    p.add_argument("--fps", default="24", metavar="F", help="frame rate (default 24)")
+    p.add_argument("--size", type=int, default=512, metavar="PX",
+                   help="render size of each view, square (default 512)")
+    p.add_argument("--frame", choices=("face", "head"), default="face",
+                   help="framing from the mesh's bounds: the face, close, or the whole head "
+                        "(default face)")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "turntable", help="a lit head turning while a performance plays",
+        description="Render MESH turning one revolution under a key/fill/rim light rig while "
+                    "RIG, driven by CURVES, plays through the engine (or fixed --maps), one GL "
+                    "context for every frame. Writes the PNG sequence and, beside it, an MP4 "
+                    "(H.264), a GIF and a contact sheet.",
+    )
+    _shared(p, "turntable frames, spread evenly over the take (default 48, or every frame "
+               "of --frames)")
+    source = p.add_argument_group("what plays (one of)")
+    source.add_argument("--rig", metavar="RIG", help="rig file; with --curves")
+    source.add_argument("--curves", metavar="CURVES",
+                        help=".anim, Live Link Face .csv, keyframes .yaml/.json, glTF")
+    source.add_argument("--maps", nargs="+", metavar="MAP",
+                        help="a fixed NORMAL map and optionally its ALBEDO (sRGB)")
+    p.add_argument("--convention", choices=("gl", "dx"), default="gl",
+                   help="green of the --maps normal map: gl (+Y up) or dx (default gl)")
+    p.add_argument("-o", "--output", required=True, metavar="TEMPLATE",
+                   help="PNG sequence, e.g. out/turntable.####.png (####, %%04d, $F4, @@@@)")
+    p.add_argument("--yaw", type=float, default=360.0, metavar="DEG",
+                   help="degrees turned over the sequence (default 360; 0 holds still)")
+    p.add_argument("--compare", metavar="M1,M2",
+                   help="the same frames through several blend methods, side by side")
+    p.add_argument("--split", action="store_true", help="neutral beside the expression")
+    views = p.add_mutually_exclusive_group()
+    views.add_argument("--wireframe", action="store_true", help="edges over the lit surface")
+    views.add_argument("--normals", action="store_true", help="the normal map as colour")
+    p.set_defaults(func=_turntable)
+
+    p = subparsers.add_parser(
+        "review", help="the review page of a take: index.html and its pictures",
+        description="Write FOLDER/index.html: the take's weight plot, a turntable (MP4, GIF "
+                    "fallback), its contact sheet, the blend methods side by side and the "
+                    "baked maps at one frame, and a table of the run. One folder, relative "
+                    "links: it opens from file://.",
+    )
+    _shared(p, "turntable frames, spread over the take (default 48)")
+    p.add_argument("--rig", required=True, metavar="RIG")
+    p.add_argument("--curves", required=True, metavar="CURVES")
+    p.add_argument("-o", "--output", default="out/review", metavar="FOLDER",
+                   help="the page's folder (default out/review)")
+    p.add_argument("--compare", metavar="M1,M2",
+                   help="methods in the comparison strip (default compound,average,udn,whiteout)")
+    p.add_argument("--bake-frame", type=int, metavar="F",
+                   help="the frame whose maps and method strip are shown (default: where the "
+                        "weights peak)")
+    p.add_argument("--check", action="store_true",
+                   help="then open the page in headless Chromium; fail unless all of it loads")
+    p.set_defaults(func=_review, count=48)
