@@ -9,13 +9,13 @@ import sys
 from collections.abc import Sequence
 
 from facerig import __version__
-from facerig.cli import batch, demo, gamekit, maps, paper, rig
+from facerig.cli import batch, demo, gamekit, maps, paper, review, rig
 from facerig.errors import FacerigError
 
 __all__ = ["main", "build_parser"]
 
 # Each module adds its verbs with register(subparsers); adding a group is one line here.
-COMMAND_GROUPS = (maps, paper, rig, batch, demo, gamekit)
+COMMAND_GROUPS = (maps, paper, rig, batch, review, demo, gamekit)
 
 
 def build_parser() -> argparse.ArgumentParser:
