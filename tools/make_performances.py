@@ -105,7 +105,7 @@ def capture(curves: dict[str, Curve], rate: float) -> tuple[np.ndarray, dict[str
     """Live Link Face columns sampled at ``rate``: the keyed performance plus blinks,
     jitter, gaze, head and eye rotations."""
     rng = np.random.default_rng(SEED)
-    t = np.arange(math.floor(SECONDS * rate) + 1) / rate
+    t = np.arange(math.ceil(SECONDS * rate) + 1) / rate  # on to 10 s at least
     columns: dict[str, np.ndarray] = {}
     for name, curve in curves.items():
         jitter = rng.normal(0.0, 0.01, t.size)
