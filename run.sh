@@ -61,9 +61,19 @@ setup() {
     setup_venv
 }
 
+# The review page's tests open it in Debian's chromium; without it they skip.
+install_test_browser() {
+    [ -x /usr/bin/chromium ] && return 0
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+        apt_install chromium
+    else
+        echo "facerig: no /usr/bin/chromium, the browser tests will skip (sudo apt-get install -y chromium)" >&2
+    fi
+}
+
 case "${1:-demo}" in
     setup) setup ;;
     demo) setup; shift || true; .venv/bin/facerig demo -o out "$@" ;;
-    test) setup; shift || true; .venv/bin/python -m pytest -q -n 2 "$@" ;;
+    test) setup; install_test_browser; shift || true; .venv/bin/python -m pytest -q -n 2 "$@" ;;
     *) echo "usage: ./run.sh [demo|test|setup]" >&2; exit 2 ;;
 esac
