@@ -143,8 +143,7 @@ def prepared(tmp_path: Path):
 
 def test_prepare_writes_exactly_the_planned_files(prepared):
     plan, out = prepared
-    assert sorted(p.name for p in out.iterdir()) == sorted(plan.files)
-    assert not [p for p in out.parent.iterdir() if "staging" in p.name]
+    assert sorted(p.name for p in out.iterdir()) == sorted(plan.files)  # no temporaries left
 
 
 def test_unpacking_the_masks_with_the_manifest_gives_each_mask_exactly(prepared):
@@ -281,6 +280,18 @@ def test_bad_config_is_refused_and_old_outputs_survive(tmp_path, extra, expected
         run_prepare(plan_prepare(config))
     assert old.read_bytes() == b"old" and sorted(p.name for p in old.parent.iterdir()) == [
         old.name]
+
+
+def test_a_write_failing_midway_leaves_every_old_output(tmp_path):
+    config = make_config(tmp_path)
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "tiny_base_normal.png").write_bytes(b"old")
+    (out / "tiny_masks.json").mkdir()  # written after the maps, and it cannot be
+    with pytest.raises(InputError, match="tiny_masks.json"):
+        run_prepare(plan_prepare(config))
+    assert (out / "tiny_base_normal.png").read_bytes() == b"old"
+    assert sorted(p.name for p in out.iterdir()) == ["tiny_base_normal.png", "tiny_masks.json"]
 
 
 def test_a_missing_map_is_placed_in_the_rig(tmp_path):

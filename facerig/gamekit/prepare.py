@@ -2,16 +2,14 @@
 
 Every problem (config, preset fields, rig, the rig's files, the layout, sizes, the take,
 the poses) is collected before anything is computed; one :class:`InputError` lists them
-all. The files are then made in a staging folder beside the output folder and moved into
-it only when every one is complete, so a failed run leaves the old outputs as they were.
+all. The files are then written staged: they land together only when every one is
+complete, so a failed run leaves the old outputs as they were.
 """
 
 from __future__ import annotations
 
 import json
 import os
-import shutil
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,7 +26,7 @@ from facerig.gamekit.layout import Layout, plan_layout
 from facerig.gamekit.masks import manifest, pack_masks
 from facerig.gamekit.presets import DDS_KINDS, Settings
 from facerig.gamekit.shader import SUFFIXES, ShaderLayer, ShaderPlan, shader_source
-from facerig.io.files import ensure_folder, write_text
+from facerig.io.files import ensure_folder, staged, write_text
 from facerig.io.images import read_image, write_image
 from facerig.io.mapfiles import read_mask, read_normals
 from facerig.maps.colour import linear_to_srgb, srgb_to_linear
@@ -347,23 +345,14 @@ def _write_all(plan: Plan, folder: Path) -> None:
 
 
 def run_prepare(plan: Plan, *, progress: Callable[[str], None] | None = None) -> list[Path]:
-    """Write every file of ``plan`` into its output folder, all or nothing."""
+    """Write every file of ``plan`` into its output folder, all or nothing: the writes are
+    staged (:func:`facerig.io.files.staged`) and land together once every one is complete."""
     output = plan.config.output
-    ensure_folder(output.parent)
-    staging = Path(tempfile.mkdtemp(prefix=f".{output.name}.staging-", dir=output.parent))
-    try:
-        _write_all(plan, staging)
-        made = sorted(p.name for p in staging.iterdir())
-        if sorted(plan.files) != made:
-            raise InputError(f"prepare made {made} but planned {sorted(plan.files)}")
+    with staged():
         ensure_folder(output)
-        written = []
-        for file_name in plan.files:
-            os.replace(staging / file_name, output / file_name)
-            written.append(output / file_name)
-            if progress:
-                progress(str(output / file_name))
-        return written
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
-
+        _write_all(plan, output)
+    written = [output / name for name in plan.files]
+    for path in written:
+        if progress:
+            progress(str(path))
+    return written
