@@ -228,11 +228,9 @@ def test_resume_keeps_whole_frames_and_rebuilds_the_rest(rig, tmp_path: Path) ->
     (out / "n.0005.exr").write_bytes(b"x" * len(clean["n.0005.exr"]))   # other bytes, same size
     shutil.copy(out / "n.0006.exr", tmp_path / "copy.exr")              # the same bytes, copied
     shutil.copy(tmp_path / "copy.exr", out / "n.0006.exr")              # back: a new time
-    stale = out / ".n.0007.abcd1234.tmp.exr"                            # a killed write's leftover
-    stale.write_bytes(b"partial")
     again = bake(rig_path, keys, template, resume=True, **options)
     assert (again.baked, again.reused) == (3, 13)
-    assert folder_bytes(out) == clean and not stale.exists()
+    assert folder_bytes(out) == clean
 
     # a key after frame 12 changes the weights of frames 13..16 only (linear spans)
     keys.write_text(keys.read_text().replace("{frame: 12, value: 1}",

@@ -4,6 +4,7 @@ The plan (:mod:`facerig.batch.plan`) checks everything first; the manifest is wr
 before the first frame and again, atomically, as frames finish (at most every
 :data:`MANIFEST_EVERY` seconds, and at the end). A frame finished but not yet in the
 manifest when the bake is killed is baked again on ``--resume``: same inputs, same bytes.
+The temporary file a killed worker was writing is removed at the end of the next bake.
 """
 
 from __future__ import annotations
@@ -19,8 +20,9 @@ from pathlib import Path
 from facerig.batch.manifest import FrameRecord, Manifest, read_manifest, write_manifest
 from facerig.batch.plan import BakePlan, Chunk, frame_ranges, plan_bake
 from facerig.batch.runners import cores, run_dask, run_local
-from facerig.batch.worker import FrameResult, temporary_files
+from facerig.batch.worker import FrameResult
 from facerig.errors import FacerigError, InputError
+from facerig.io.files import remove_stale_temps
 
 __all__ = ["MANIFEST_EVERY", "BakeSummary", "bake", "run_plan"]
 
@@ -61,12 +63,11 @@ class BakeSummary:
         return lines
 
 
-def _clear_temporaries(plan: BakePlan, frames: Sequence[int]) -> None:
-    """Remove what interrupted atomic writes of these frames (or of the manifest) left."""
-    paths = [p for f in frames for p in plan.outputs[f].values()] + [plan.manifest.path]
-    for path in paths:
-        for stale in temporary_files(path):
-            stale.unlink(missing_ok=True)
+def _clear_temporaries(plan: BakePlan) -> None:
+    """Remove what writes interrupted by a dead worker left in the output folders."""
+    folders = {p.parent for files in plan.outputs.values() for p in files.values()}
+    for folder in sorted(folders | {plan.manifest.path.parent}):
+        remove_stale_temps(folder)
 
 
 def _results(plan: BakePlan, tasks: list, workers: int, dask: str | None) -> Iterator[FrameResult]:
@@ -94,7 +95,6 @@ def run_plan(plan: BakePlan, *, workers: int | None = None, dask: str | None = N
         if kept is None:
             todo.append(record)
     reused = len(plan.frames) - len(todo)
-    _clear_temporaries(plan, [record.frame for record in todo])
     write_manifest(manifest)
     tasks = [plan.task(record) for record in todo]
     used: set[str] = set()
@@ -118,7 +118,7 @@ def run_plan(plan: BakePlan, *, workers: int | None = None, dask: str | None = N
         raise
     bar.close()
     write_manifest(manifest)
-    _clear_temporaries(plan, [record.frame for record in plan.frames])
+    _clear_temporaries(plan)
     return BakeSummary([r.frame for r in plan.frames], len(tasks), reused, plan.channels,
                        {c: plan.sequence.pattern(c) for c in plan.channels}, manifest.path,
                        time.perf_counter() - start, len(used), plan.notes)

@@ -16,7 +16,7 @@ from facerig.batch.manifest import FileRecord, record_file
 from facerig.batch.outputs import Encoding, write_frame
 from facerig.errors import FacerigError, InputError
 
-__all__ = ["StackSpec", "FrameTask", "FrameResult", "run_frame", "temporary_files"]
+__all__ = ["StackSpec", "FrameTask", "FrameResult", "run_frame"]
 
 
 @dataclass(frozen=True)
@@ -104,18 +104,4 @@ def run_frame(spec: StackSpec, encoding: Encoding, task: FrameTask) -> FrameResu
         raise FacerigError(f"frame {task.frame}: {exc}") from None
     return FrameResult(task.frame, files, f"{os.uname().nodename}:{os.getpid()}",
                        time.perf_counter() - start)
-
-
-def temporary_files(path: Path) -> list[Path]:
-    """Temporary files an interrupted atomic write of ``path`` may have left beside it
-    (see :func:`facerig.io.files.atomic_target`)."""
-    folder = path.parent
-    if not folder.is_dir():
-        return []
-    return sorted(folder.glob(f".{_escape(path.stem)}.*.tmp{_escape(path.suffix)}"))
-
-
-def _escape(text: str) -> str:
-    """``text`` with glob's special characters taken literally."""
-    return "".join(f"[{c}]" if c in "*?[" else c for c in text)
 

@@ -82,4 +82,4 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--mkdir", action="store_true", help="create missing output folders")
     add_repair_option(p)
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
-    p.set_defaults(func=_bake)
+    p.set_defaults(func=_bake, staged=False)  # frames land as they finish: see batch.bake

@@ -30,6 +30,7 @@ __all__ = [
     "check_readable",
     "ensure_folder",
     "read_bytes",
+    "remove_stale_temps",
     "staged",
     "write_error",
     "write_text",
@@ -132,6 +133,15 @@ def _remove_stale_temps(folder: Path) -> None:
         pid = name[len(mine):].split(".", 1)[0]
         if pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
             (folder / name).unlink(missing_ok=True)
+
+
+def remove_stale_temps(folder: str | os.PathLike) -> None:
+    """Remove now (not only on the first write there) the temporaries that dead processes
+    of this host left in ``folder``: a bake does when done, as a worker killed mid-write
+    leaves one."""
+    folder = Path(folder)
+    _CLEANED.discard(folder)
+    _remove_stale_temps(folder)
 
 
 def _sync(path: Path) -> None:
