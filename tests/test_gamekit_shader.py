@@ -67,3 +67,17 @@ def test_the_glsl_snippet_reproduces_the_offline_frame(exported, method):
     if method == "compound":
         albedo = run_glsl(snippet, "facerig_wrinkle_albedo", used, uniforms)
         assert np.abs(albedo - frame["albedo"]).max() <= STEP
+
+
+def test_two_channel_directx_exports_rebuild_z_in_the_shader(tmp_path):
+    plan = plan_prepare(make_config(tmp_path, "bits: 16\ndither: false\nnormal_channels: 2\n"
+                                              "convention: dx\n"))
+    run_prepare(plan)
+    textures = _textures(plan, tmp_path / "out")
+    assert np.all(textures["facerig_base_normal"][..., 2] == 0)
+    snippet = shader_source("glsl", shader_plan(plan.rig, plan.layout, plan.settings))
+    uniforms = {f"facerig_w_{identifier(k)}": v for k, v in WEIGHTS.items()}
+    shaded = run_glsl(snippet, "facerig_wrinkle_normal",
+                      {k: v for k, v in textures.items() if k in snippet}, uniforms)
+    frame = composite(LayerStack.from_rig(plan.rig), WEIGHTS)
+    assert np.abs(encode(shaded) - encode(frame["normal"], convention="dx")).max() <= STEP

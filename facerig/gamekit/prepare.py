@@ -241,8 +241,9 @@ def shader_plan(rig: Rig, layout: Layout, s: Settings) -> ShaderPlan:
         ShaderLayer(layer.name, layout.group_of(layer.name), layout.channel_of(layer.name),
                     layer.mode("albedo") if albedo and "albedo" in layer.maps else None)
         for layer in rig.layers)
+    two_channel = s.normal_channels == 2 or "normal" in s.dds  # BC5 holds X and Y only
     return ShaderPlan(rig.name, rig.method, s.convention, layers, tuple(layout.groups),
-                      tuple(layout.textures), s.normal_channels == 2, albedo)
+                      tuple(layout.textures), two_channel, albedo)
 
 
 class _Writer:
