@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import signal
 import sys
@@ -11,6 +12,7 @@ from collections.abc import Sequence
 from facerig import __version__
 from facerig.cli import batch, demo, gamekit, maps, paper, review, rig
 from facerig.errors import FacerigError
+from facerig.io.files import staged
 
 __all__ = ["main", "build_parser"]
 
@@ -18,10 +20,27 @@ __all__ = ["main", "build_parser"]
 COMMAND_GROUPS = (maps, paper, rig, batch, review, demo, gamekit)
 
 
+class _Parser(argparse.ArgumentParser):
+    """Argument errors read as every other error, ``facerig ERROR: <verb>: ...`` (exit 2),
+    with the usage line after it."""
+
+    def error(self, message: str) -> None:
+        verb = self.prog.split()[-1] if " " in self.prog else "usage"
+        sys.stderr.write(f"facerig ERROR: {verb}: {message}\n")
+        self.print_usage(sys.stderr)
+        raise SystemExit(2)
+
+
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM (render farms, ``timeout``) ends a verb as Ctrl-C does: cleaned up."""
+
+
+def _terminate(signum: int, frame: object) -> None:
+    raise _Terminated()
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="facerig", description="Expression-driven facial wrinkle animation."
-    )
+    parser = _Parser(prog="facerig", description="Expression-driven facial wrinkle animation.")
     parser.add_argument("--version", action="version", version=f"facerig {__version__}")
     subparsers = parser.add_subparsers(dest="verb", metavar="VERB", required=True)
     for group in COMMAND_GROUPS:
@@ -45,12 +64,23 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _run(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    # a verb's outputs land together or not at all, unless it writes as it goes (a bake)
+    outputs = staged() if getattr(args, "staged", True) else contextlib.nullcontext()
+    previous = signal.signal(signal.SIGTERM, _terminate)
     try:
-        args.func(args)
+        with outputs:
+            args.func(args)
     except FacerigError as exc:
         print(f"facerig ERROR: {args.verb}: {exc}", file=sys.stderr)
         return exc.exit_code
-    except KeyboardInterrupt:
-        print(f"facerig ERROR: {args.verb}: interrupted", file=sys.stderr)
-        return 1
+    except (RecursionError, MemoryError) as exc:  # a reader met an input past every limit
+        print(f"facerig ERROR: {args.verb}: an input is too large or too deeply nested to "
+              f"read ({type(exc).__name__})", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt as exc:
+        what = "terminated" if isinstance(exc, _Terminated) else "interrupted"
+        print(f"facerig ERROR: {args.verb}: {what}; nothing was written", file=sys.stderr)
+        return 128 + (signal.SIGTERM if isinstance(exc, _Terminated) else signal.SIGINT)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     return 0

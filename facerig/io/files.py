@@ -182,24 +182,22 @@ def atomic_target(path: str | os.PathLike,
     if path.is_dir():
         raise InputError(f"{path}: cannot write, it is a folder")
     _remove_stale_temps(folder)
+    tmp: Path | None = None
     try:
         handle, name = tempfile.mkstemp(prefix=f"{_TEMP}{_HOST}.{os.getpid()}.",
                                         suffix=path.suffix, dir=folder)
-    except OSError as exc:
-        raise write_error(path, exc.strerror, exc.errno) from exc
-    os.close(handle)
-    tmp = Path(name)
-    try:
+        tmp = Path(name)
+        os.close(handle)
         os.chmod(tmp, 0o666 & ~_umask())
         yield tmp
         _sync(tmp)
         if verify is not None and _low_on_space(folder):
             verify(tmp)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise write_error(path, exc.strerror or str(exc), exc.errno) from exc
-    except BaseException:
-        tmp.unlink(missing_ok=True)
+    except BaseException as exc:
+        if tmp is not None:
+            tmp.unlink(missing_ok=True)
+        if isinstance(exc, OSError):
+            raise write_error(path, exc.strerror or str(exc), exc.errno) from exc
         raise
     stage = _STAGE.get()
     if stage is None:
