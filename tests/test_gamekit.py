@@ -348,3 +348,15 @@ def test_dithered_codes_are_within_a_step(values):
     for bits in (8, 16):
         step = 1 / ((1 << bits) - 1)
         assert np.abs(quantise(values, bits, dither=True) - values).max() <= step * (1 + 1e-5)
+
+
+def test_a_group_whose_different_maps_overlap_is_refused(tmp_path):
+    config = make_config(tmp_path)
+    config.write_text(CONFIG.format(extra="").replace(
+        "{brow: [brow_L, brow_R], cheek: [cheek_L, cheek_R]}",
+        "{mixed: [brow_L, cheek_L], rest: [brow_R, cheek_R]}"))
+    plan_prepare(config)  # the masks are apart: one layer map holds both
+    write_image(tmp_path / "cheek_L_mask.png", np.ones((SIZE, SIZE)), bits=8)
+    with pytest.raises(InputError, match="layers 'brow_L' and 'cheek_L' have different "
+                                         "normal maps where their masks overlap"):
+        plan_prepare(config)

@@ -31,7 +31,7 @@ from facerig.io.images import read_image, write_image
 from facerig.io.mapfiles import read_mask, read_normals
 from facerig.maps.colour import linear_to_srgb, srgb_to_linear
 from facerig.maps.normals import FLAT, encode
-from facerig.rig import Rig, RigError, load_rig
+from facerig.rig import Layer, Rig, RigError, load_rig
 from facerig.rig.weights import load_curves, rig_weights
 
 __all__ = ["Plan", "plan_prepare", "run_prepare", "group_maps", "shader_plan"]
@@ -148,7 +148,7 @@ def plan_prepare(path: str | os.PathLike) -> Plan:
             except Exception as exc:
                 problems.append(str(exc))
         if not problems:
-            problems += _overlaps(rig, layout)
+            group_maps(rig, layout, problems)
         files = _file_names(config, rig, layout, "albedo" in rig.base, size)
         repeated = sorted({f for f in files if files.count(f) > 1})
         if repeated:
@@ -178,59 +178,51 @@ class _Maps:
                 self._cache[key] = read_mask(path, channel)
         return self._cache[key]
 
-    def mask(self, layer) -> np.ndarray | None:
+    def mask(self, layer: Layer) -> np.ndarray | None:
+        """The layer's mask (float32 HxW 0..1), or None when it has none."""
         return None if layer.mask is None else self.get("mask", layer.mask.file.path,
                                                         layer.mask.channel)
 
 
-def _overlaps(rig: Rig, layout: Layout) -> list[str]:
-    """Layers of one group with different maps whose masks overlap: one layer map per
-    group cannot hold both."""
-    maps = _Maps(rig)
-    layers = {layer.name: layer for layer in rig.layers}
-    problems = []
-    for group, names in layout.groups.items():
-        for kind in ("normal", "albedo"):
-            owners: list[tuple[str, Path, np.ndarray]] = []
-            for name in names:
-                layer = layers[name]
-                if kind not in layer.maps:
-                    continue
-                mask = maps.mask(layer)
-                inside = np.ones(_rig_shape(maps), bool) if mask is None else mask > 0
-                for other, path, region in owners:
-                    if path != layer.maps[kind].path and np.any(region & inside):
-                        problems.append(f"group {group!r}: layers {other!r} and {name!r} have "
-                                        f"different {kind} maps where their masks overlap; "
-                                        f"put them in different groups")
-                owners.append((name, layer.maps[kind].path, inside))
-    return problems
-
-
-def _rig_shape(maps: _Maps) -> tuple[int, int]:
-    return maps.get("normal", maps.rig.base["normal"].path).shape[:2]
-
-
-def group_maps(rig: Rig, layout: Layout) -> dict[str, dict[str, np.ndarray]]:
+def group_maps(rig: Rig, layout: Layout,
+               problems: list[str] | None = None) -> dict[str, dict[str, np.ndarray]]:
     """Each group's layer maps: ``normal`` (unit OpenGL) and ``albedo`` (linear, when a
     layer of the group has one): each layer's map wherever its mask is above 0, flat
-    normals and white elsewhere."""
+    normals and white elsewhere.
+
+    Two layers of a group whose different maps overlap cannot share one layer map: each
+    such pair is appended to ``problems`` (when None, the first raises :class:`InputError`).
+    """
     maps = _Maps(rig)
     layers = {layer.name: layer for layer in rig.layers}
-    height, width = _rig_shape(maps)
+    height, width = maps.get("normal", rig.base["normal"].path).shape[:2]
+    found: list[str] = []
     out = {}
     for group, names in layout.groups.items():
         held = {"normal": np.broadcast_to(FLAT, (height, width, 3)).copy()}
         if any("albedo" in layers[n].maps for n in names):
             held["albedo"] = np.ones((height, width, 3), np.float32)
-        for name in names:
-            layer = layers[name]
-            mask = maps.mask(layer)
-            inside = np.ones((height, width), bool) if mask is None else mask > 0
-            for kind in held:
-                if kind in layer.maps:
-                    held[kind][inside] = maps.get(kind, layer.maps[kind].path)[inside]
+        for kind, pixels in held.items():
+            owner = np.full((height, width), -1)  # the layer whose map each texel holds
+            for index, name in enumerate(names):
+                layer = layers[name]
+                if kind not in layer.maps:
+                    continue
+                mask = maps.mask(layer)
+                inside = np.ones((height, width), bool) if mask is None else mask > 0
+                path = layer.maps[kind].path
+                for other in np.unique(owner[inside & (owner >= 0)]):
+                    if layers[names[other]].maps[kind].path != path:
+                        found.append(f"group {group!r}: layers {names[other]!r} and {name!r} "
+                                     f"have different {kind} maps where their masks overlap; "
+                                     f"put them in different groups")
+                pixels[inside] = maps.get(kind, path)[inside]
+                owner[inside] = index
         out[group] = held
+    if found and problems is None:
+        raise InputError(found[0])
+    if problems is not None:
+        problems += found
     return out
 
 
