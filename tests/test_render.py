@@ -86,3 +86,19 @@ def test_normal_map_is_read_in_the_opengl_convention():
 def test_a_mesh_without_uvs_is_refused():
     with pytest.raises(InputError, match="UV"):
         render_views(trimesh.creation.box(), grey(), size=16)
+
+
+def test_closing_one_renderer_leaves_another_drawing():
+    from facerig.review.framing import frame_mesh
+    from facerig.review.renderer import Renderer
+    from facerig.review.meshes import surface_mesh
+
+    mesh = surface_mesh(with_uv(trimesh.creation.icosphere(subdivisions=2)))
+    framing = frame_mesh(mesh.positions, "head")
+    first, second = Renderer(mesh, 32), Renderer(mesh, 32)
+    before = first.render(framing)
+    second.close()
+    after = first.render(framing)
+    first.close()
+    assert covered(before).mean() > 0.3
+    np.testing.assert_array_equal(before, after)

@@ -124,3 +124,16 @@ def test_without_gl_the_error_names_the_packages(tmp_path):
     assert run.returncode == 1
     assert "libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 libxrender1" in run.stderr
     assert not (tmp_path / "t.0001.png").exists()
+
+
+@pytest.mark.parametrize("suffix", [".obj", ".glb", ".ply"])
+def test_meshes_keep_their_uvs_through_each_format(tmp_path, suffix):
+    sphere = trimesh.creation.icosphere(subdivisions=1)
+    uv = np.column_stack([sphere.vertices[:, 0] * 0.4 + 0.5, sphere.vertices[:, 1] * 0.3 + 0.5])
+    sphere.visual = trimesh.visual.TextureVisuals(uv=uv)
+    path = tmp_path / f"ball{suffix}"
+    sphere.export(path)
+    mesh = load_mesh(path)
+    # every vertex comes back with the UV its position was given (v up, whatever the format)
+    expected = np.column_stack([mesh.positions[:, 0] * 0.4 + 0.5, mesh.positions[:, 1] * 0.3 + 0.5])
+    np.testing.assert_allclose(mesh.uv, expected, atol=1e-5)

@@ -40,25 +40,34 @@ def pyrender_module():
 
 
 class GLContext:
-    """An EGL context made current for as long as it is open (one per renderer).
+    """An EGL context of its own, current while its renderer draws (one per renderer).
 
-    pyrender's offscreen renderer creates the context (device choice, GL 4.1 core profile);
-    drawing goes to framebuffers of the caller's own, so pyrender's default framebuffer
-    size is irrelevant.
+    It is made by pyrender's EGL platform (the one its ``OffscreenRenderer`` uses: device by
+    ``EGL_DEVICE_ID``, GL 4.1 core profile), without the renderer around it, whose ``delete``
+    calls ``eglTerminate`` on the display every context of the process shares: closing one
+    renderer would break every other. Closing here destroys this context alone.
     """
 
     def __init__(self) -> None:
-        pyrender = pyrender_module()
+        pyrender_module()
         try:
-            self._offscreen = pyrender.OffscreenRenderer(16, 16)
+            from pyrender.platforms import egl
+
+            device = egl.get_device_by_index(int(os.environ.get("EGL_DEVICE_ID", "0")))
+            self._platform = egl.EGLPlatform(16, 16, device=device)
+            self._platform.init_context()
         except Exception as exc:  # EGL reports missing drivers with assorted exception types
             raise FacerigError(INSTALL_HINT.format(reason=exc)) from exc
-        self.make_current()
 
     def make_current(self) -> None:
-        self._offscreen._platform.make_current()
+        self._platform.make_current()
 
     def close(self) -> None:
-        if self._offscreen is not None:
-            self._offscreen.delete()
-            self._offscreen = None
+        if self._platform is None:
+            return
+        from OpenGL import EGL
+
+        display = self._platform._egl_display
+        EGL.eglMakeCurrent(display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, EGL.EGL_NO_CONTEXT)
+        EGL.eglDestroyContext(display, self._platform._egl_context)
+        self._platform = None
