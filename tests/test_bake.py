@@ -23,7 +23,7 @@ import pytest
 
 from facerig import __version__
 from facerig.batch import bake as batch_bake
-from facerig.batch import read_manifest
+from facerig.batch import DEFAULT_EXR_COMPRESSION, read_manifest
 from facerig.cli import main
 from facerig.errors import InputError
 from facerig.io.images import read_image, write_image
@@ -141,7 +141,7 @@ def test_two_channel_bake_files_tags_and_manifest(rig, tmp_path: Path, capsys) -
     spec = image.spec()
     image.close()
     assert str(spec.format) == "half" and spec.nchannels == 3
-    assert spec.get_string_attribute("compression") == "zips"
+    assert spec.get_string_attribute("compression") == DEFAULT_EXR_COMPRESSION == "piz"
     assert spec.get_string_attribute("oiio:ColorSpace").lower() in ("raw", "data")
     image = oiio.ImageInput.open(str(out / "face_albedo.0005.exr"))
     assert "srgb" in image.spec().get_string_attribute("oiio:ColorSpace").lower()
@@ -155,7 +155,7 @@ def test_two_channel_bake_files_tags_and_manifest(rig, tmp_path: Path, capsys) -
     assert document["inputs"] == {name: sha256(tmp_path / name) for name in (
         "base.png", "base_albedo.png", "masks.png", "raise.png", "raise_albedo.png",
         "squint.png")}
-    assert document["settings"] == {"format": ".exr", "bits": "half", "compression": "zips",
+    assert document["settings"] == {"format": ".exr", "bits": "half", "compression": "piz",
                                     "convention": "gl", "repair": False}
     weights = expected_weights(rig_path, keys, frames)
     assert [item["frame"] for item in document["frames"]] == frames
@@ -244,10 +244,10 @@ def test_resume_keeps_whole_frames_and_rebuilds_the_rest(rig, tmp_path: Path) ->
     # a map that changes, a codec that changes: nothing is trusted
     write_image(tmp_path / "masks.png", np.ones((SIZE, SIZE, 3)), bits=8)
     assert bake(rig_path, keys, template, resume=True, **options).reused == 0
-    assert bake(rig_path, keys, template, resume=True, compression="piz", **options).reused == 0
-    assert bake(rig_path, keys, template, resume=True, compression="piz", **options).reused == 16
+    assert bake(rig_path, keys, template, resume=True, compression="zip", **options).reused == 0
+    assert bake(rig_path, keys, template, resume=True, compression="zip", **options).reused == 16
     # without --resume every frame is baked again
-    assert bake(rig_path, keys, template, compression="piz", **options).reused == 0
+    assert bake(rig_path, keys, template, compression="zip", **options).reused == 0
 
 
 def test_resume_ignores_a_manifest_that_is_not_one(rig, tmp_path: Path) -> None:

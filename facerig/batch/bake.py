@@ -32,7 +32,8 @@ MANIFEST_EVERY = 0.5
 
 @dataclass(frozen=True)
 class BakeSummary:
-    """What a bake did: frames baked and reused (from the manifest), files, time, where."""
+    """What a bake did: frames baked and reused (from the manifest), files, time, where;
+    ``finished`` holds the second (from the start) each baked frame finished at."""
 
     frames: list[int]
     baked: int
@@ -42,6 +43,7 @@ class BakeSummary:
     manifest: Path
     seconds: float
     workers: int
+    finished: tuple[float, ...] = ()
     notes: list[str] = field(default_factory=list)
 
     @property
@@ -49,12 +51,25 @@ class BakeSummary:
         """Frames baked per second (reused frames left out)."""
         return self.baked / self.seconds if self.seconds > 0 else 0.0
 
+    @property
+    def steady_rate(self) -> float:
+        """Frames per second once every worker has finished its first frame (its start:
+        spawn, imports, the stack read); 0 where too few frames were baked to tell."""
+        first = self.workers  # the frames that carried each worker's start
+        if len(self.finished) <= first:
+            return 0.0
+        span = self.finished[-1] - self.finished[first - 1]
+        return (len(self.finished) - first) / span if span > 0 else 0.0
+
     def lines(self) -> list[str]:
         """The summary a user reads at the end of a bake."""
         lines = [f"baked {self.baked} of {len(self.frames)} frame(s) "
                  f"({frame_ranges(self.frames)}) in {self.seconds:.1f} s, "
                  f"{self.rate:.2f} frames/s, {self.workers} worker(s); "
                  f"{self.baked * len(self.channels)} file(s) written"]
+        if self.steady_rate:
+            lines.append(f"  first frame after {self.finished[0]:.1f} s, then "
+                         f"{self.steady_rate:.2f} frames/s")
         if self.reused:
             lines.append(f"  reused {self.reused} frame(s) the manifest vouches for")
         lines += [f"  {channel:<9} {pattern}" for channel, pattern in self.sequences.items()]
@@ -98,6 +113,7 @@ def run_plan(plan: BakePlan, *, workers: int | None = None, dask: str | None = N
     write_manifest(manifest)
     tasks = [plan.task(record) for record in todo]
     used: set[str] = set()
+    finished: list[float] = []
     bar = tqdm(total=len(plan.frames), initial=reused, unit="frame", desc="bake",
                disable=not progress, file=sys.stderr, dynamic_ncols=True, smoothing=0.1)
     written = time.monotonic()
@@ -107,6 +123,7 @@ def run_plan(plan: BakePlan, *, workers: int | None = None, dask: str | None = N
             files = {c: r.beside(manifest.folder) for c, r in result.files.items()}
             manifest.frames[result.frame] = FrameRecord(record.frame, record.weights, files)
             used.add(result.worker)
+            finished.append(time.perf_counter() - start)
             bar.update(1)
             if time.monotonic() - written >= MANIFEST_EVERY:
                 write_manifest(manifest)
@@ -121,7 +138,7 @@ def run_plan(plan: BakePlan, *, workers: int | None = None, dask: str | None = N
     _clear_temporaries(plan)
     return BakeSummary([r.frame for r in plan.frames], len(tasks), reused, plan.channels,
                        {c: plan.sequence.pattern(c) for c in plan.channels}, manifest.path,
-                       time.perf_counter() - start, len(used), plan.notes)
+                       time.perf_counter() - start, len(used), tuple(finished), plan.notes)
 
 
 def bake(

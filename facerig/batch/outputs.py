@@ -2,9 +2,11 @@
 
 Normals are encoded (``n * 0.5 + 0.5``, the rig's convention) and, like roughness and
 cavity, tagged as data; albedo is linear inside the engine and sRGB-encoded on write,
-tagged sRGB. EXR is half by default with :data:`DEFAULT_EXR_COMPRESSION` (chosen by
-``tools/bench_bake.py``: the fastest universally readable lossless codec to write at
-4K); PNG and TIFF are 16-bit. Lossy codecs (DWAA, DWAB, B44, JPEG) are refused for data
+tagged sRGB. EXR is half by default with :data:`DEFAULT_EXR_COMPRESSION`, PIZ, chosen
+by ``tools/bench_bake.py`` on a 4K frame: of the lossless codecs every OpenEXR reader
+knows, the fastest to write that compresses (``none`` and ``rle`` write faster but keep
+84-100 % of the bytes; ``zstd`` writes faster still, but readers before OpenEXR 3.4
+cannot open it) and the smallest. PNG and TIFF are 16-bit. Lossy codecs (DWAA, DWAB, B44, JPEG) are refused for data
 channels: they bend normals.
 """
 
@@ -38,7 +40,7 @@ CHANNELS = ("normal", "albedo", "roughness", "cavity")
 #: Channels that are data, not colour: tagged ``Raw``, never lossily compressed.
 DATA_CHANNELS = ("normal", "roughness", "cavity")
 #: The EXR codec a bake uses unless told: see the module docstring and the README's table.
-DEFAULT_EXR_COMPRESSION = "zips"
+DEFAULT_EXR_COMPRESSION = "piz"
 
 #: Per format: the lossless codecs and the lossy ones (OpenImageIO's names).
 COMPRESSIONS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
