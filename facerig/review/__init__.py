@@ -1,5 +1,6 @@
-"""Looking at results: pyrender views of the head, shading of flat maps, contact sheets
-and weight plots.
+"""Looking at results: the renderer (one EGL context, MikkTSpace tangents, float maps,
+camera-fixed lights), turntables and their movies, still views, shading of flat maps,
+contact sheets, the review page and its check in headless Chromium.
 
 May import, of facerig: ``engine`` and everything below it (``errors``, ``maps``, ``io``,
 ``curves``, ``rig``). Heavy libraries (pyrender, trimesh, matplotlib) are imported inside

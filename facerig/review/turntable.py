@@ -26,7 +26,7 @@ from facerig.review.framing import frame_mesh
 from facerig.review.meshes import load_mesh
 from facerig.review.renderer import VIEWS, Renderer
 from facerig.review.tangents import SurfaceMesh
-from facerig.review.video import to_bytes, write_gif, write_mp4
+from facerig.review.video import movies
 
 __all__ = [
     "MAX_FRAMES", "Turntable", "pick_frames", "weight_notes", "render_turntable", "compare_strip",
@@ -184,32 +184,32 @@ def render_turntable(
     framing = frame_mesh(mesh.positions, frame)
     yaws = [turn * i / count for i in range(count)]
     every = max(1, -(-count // _SHEET_CARDS))  # every k-th frame on the contact sheet
-    written, images, cards = [], [], []
+    written, cards = [], []
     compose = render = 0.0
+    mp4, gif = sequence.beside(".mp4"), sequence.beside(".gif")
     with Renderer(mesh, size) as renderer:  # no GL, no output folder
         ensure_folder(sequence.path(1).parent)
-        for index, (yaw, weights) in enumerate(zip(yaws, rows)):
-            started = time.perf_counter()
-            panel_maps = maps(weights)
-            composed = time.perf_counter()
-            panels = _panels(renderer, framing, maps.labels, panel_maps, yaw, view)
-            render += time.perf_counter() - composed
-            compose += composed - started
-            image = np.concatenate(panels, axis=1)
-            written.append(write_image(sequence.path(index + 1), image, bits=8,
-                                       colorspace="sRGB"))
-            images.append(to_bytes(image))  # a quarter of the memory of floats
-            if index % every == 0:
-                cards.append(Card(f"{index + 1:04d}  frame {numbers[index]}  yaw {yaw:.0f}",
-                                  panels, weight_notes(weights) if stack is not None else ()))
-            if progress is not None:
-                progress(f"frame {index + 1}/{count} (take frame {numbers[index]}, "
-                         f"yaw {yaw:.0f})")
+        with movies(mp4, gif, fps, count) as add_to_movies:
+            for index, (yaw, weights) in enumerate(zip(yaws, rows)):
+                started = time.perf_counter()
+                panel_maps = maps(weights)
+                composed = time.perf_counter()
+                panels = _panels(renderer, framing, maps.labels, panel_maps, yaw, view)
+                render += time.perf_counter() - composed
+                compose += composed - started
+                image = np.concatenate(panels, axis=1)
+                written.append(write_image(sequence.path(index + 1), image, bits=8,
+                                           colorspace="sRGB"))
+                add_to_movies(image)
+                if index % every == 0:
+                    cards.append(Card(f"{index + 1:04d}  frame {numbers[index]}  yaw {yaw:.0f}",
+                                      panels, weight_notes(weights) if stack is not None else ()))
+                if progress is not None:
+                    progress(f"frame {index + 1}/{count} (take frame {numbers[index]}, "
+                             f"yaw {yaw:.0f})")
     sheet = write_image(sequence.beside(".sheet.png"),
                         contact_sheet(cards, columns=4 if len(maps.labels) == 1 else 2,
                                       tile=192), bits=8, colorspace="sRGB")
-    mp4 = write_mp4(sequence.beside(".mp4"), images, fps)
-    gif = write_gif(sequence.beside(".gif"), images, fps)
     return Turntable(
         frames=tuple(written), mp4=mp4, gif=gif, sheet=sheet, pattern=sequence.pattern(),
         yaws=tuple(yaws), numbers=tuple(numbers), weights=tuple(rows), panels=maps.labels,
