@@ -228,6 +228,29 @@ def test_bc5_dds_decodes_within_the_block_budget(tmp_path):
         "...i,...i", reconstruct_z(xy), decode(png / 255)), -1, 1))).max() < 3.0
 
 
+def test_every_dds_reads_back_through_openimageio_with_its_mips(tmp_path):
+    import OpenImageIO as oiio
+
+    run_prepare(plan_prepare(make_config(tmp_path, "dds: [normal, colour, mask]\nmips: true\n")))
+    out = tmp_path / "out"
+    for name, compression, channels in (("tiny_base_normal", "BC5", 2),
+                                        ("tiny_base_albedo", "DXT1", 4),
+                                        ("tiny_masks1", "DXT5", 4)):
+        image = oiio.ImageInput.open(str(out / f"{name}.dds"))
+        assert image is not None, oiio.geterror()
+        spec = image.spec()
+        assert (spec.get_string_attribute("compression"), spec.nchannels) == (compression,
+                                                                             channels)
+        pixels = image.read_image(format="float")
+        levels = 1
+        while image.seek_subimage(0, levels):
+            levels += 1
+        image.close()
+        assert levels == 7
+        png = read_image(out / f"{name}.png")
+        assert np.abs(pixels[..., :2] - png[..., :2]).mean() < 4 * STEP
+
+
 def test_normal_aware_resize_averages_then_renormalises_and_toksvig_widens():
     t = np.radians(30)
     n = np.zeros((4, 4, 3), np.float32)
