@@ -4,16 +4,10 @@ from __future__ import annotations
 
 import argparse
 
-from facerig.maps.blend import describe, method_names, resolve, ALIASES
-from facerig.engine import LayerStack, composite
+import math
+
 from facerig.errors import InputError
-from facerig.io.images import resolve_bits
-from facerig.io.mapfiles import (
-    check_same_size,
-    read_mask,
-    read_normals,
-    write_normals,
-)
+from facerig.maps.blend import ALIASES, describe, method_names, resolve
 from facerig.maps.channels import parse_mask_spec
 from facerig.maps.normals import CONVENTIONS, ENCODINGS
 
@@ -57,13 +51,20 @@ def _parse_weights(text: str | None, count: int) -> list[float]:
     weights = []
     for item in items:
         try:
-            weights.append(float(item))
+            weight = float(item)
         except ValueError:
             raise InputError(f"--weights: {item!r} is not a number") from None
+        if not math.isfinite(weight):  # nan, inf and overflowing literals such as 1e400
+            raise InputError(f"--weights: {item!r} is not a finite number")
+        weights.append(weight)
     return weights
 
 
 def _blend(args: argparse.Namespace) -> None:
+    from facerig.engine import LayerStack, composite
+    from facerig.io.images import resolve_bits
+    from facerig.io.mapfiles import check_same_size, read_mask, read_normals, write_normals
+
     method = resolve(args.method)
     bits = "32" if args.float else args.bits
     resolve_bits(args.output, bits)  # refuse an impossible depth before reading anything

@@ -6,19 +6,9 @@ import argparse
 from pathlib import Path
 
 from facerig.cli.maps import add_bits_option, add_repair_option
-from facerig.io.images import resolve_bits
-from facerig.io.mapfiles import write_normals
-from facerig.rig import load_rig
-from facerig.engine.rigfiles import pose_normals, validate_rig
 from facerig.curves.readers.livelink import GAP_RULES
 from facerig.curves.timing import parse_fps, parse_frame_range
-from facerig.rig.weights import (
-    check_plot_path,
-    load_curves,
-    plot_weights,
-    rig_weights,
-    write_weights_csv,
-)
+from facerig.rig import load_rig
 
 __all__ = ["register"]
 
@@ -29,6 +19,8 @@ def _names(items: list[str] | tuple[str, ...] | dict) -> str:
 
 
 def _validate(args: argparse.Namespace) -> None:
+    from facerig.engine.rigfiles import validate_rig
+
     rig = validate_rig(args.rig)
     print(f"{args.rig}: OK")
     print(f"  name {rig.name}, method {rig.method}, convention {rig.convention}")
@@ -40,6 +32,10 @@ def _validate(args: argparse.Namespace) -> None:
 
 
 def _weights(args: argparse.Namespace) -> None:
+    from facerig.review.plots import check_plot_path, plot_weights
+    from facerig.rig.tables import write_weights_csv
+    from facerig.rig.weights import load_curves, rig_weights
+
     fps = parse_fps(args.fps)
     take_fps = None if args.take_fps is None else parse_fps(args.take_fps)
     frames = None if args.frames is None else parse_frame_range(args.frames)
@@ -55,6 +51,10 @@ def _weights(args: argparse.Namespace) -> None:
 
 
 def _pose(args: argparse.Namespace) -> None:
+    from facerig.engine.rigfiles import pose_normals
+    from facerig.io.images import resolve_bits
+    from facerig.io.mapfiles import write_normals
+
     resolve_bits(args.output, args.bits)  # refuse an impossible depth before reading anything
     rig = load_rig(args.rig)
     normals = pose_normals(rig, args.name, repair=args.repair)

@@ -17,7 +17,9 @@ from facerig.paper.testmaps import make_test_maps
 from facerig.review.contactsheet import Card, contact_sheet
 from facerig.review.shading import diffuse
 from facerig.rig import Rig, load_rig
-from facerig.rig.weights import WeightTable, load_curves, plot_weights, rig_weights, write_weights_csv
+from facerig.review.plots import plot_weights
+from facerig.rig.tables import write_weights_csv
+from facerig.rig.weights import WeightTable, load_curves, rig_weights
 
 __all__ = ["DEMO_FPS", "pose_sheet", "run_rig_demo", "run_demo"]
 

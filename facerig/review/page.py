@@ -162,7 +162,7 @@ def write_review(
     the frame where the weights peak) is the frame the method strip and baked maps show.
     """
     from facerig.engine import LayerStack, composite
-    from facerig.rig.weights import plot_weights
+    from facerig.review.plots import plot_weights
 
     started = time.perf_counter()
     frames = [int(f) for f in table.frames]

@@ -1,4 +1,4 @@
-"""Per-frame layer weights of a rig driven by animation curves: sampling, CSV and plot.
+"""Per-frame layer weights of a rig driven by animation curves: sampling.
 
 Frame ``f`` at ``fps`` frames per second is the time ``f / fps`` seconds; every curve is
 evaluated there (interpolated, whatever rate it was recorded at), so a 60 fps capture
@@ -7,18 +7,15 @@ sampled at 24 fps reads between its samples rather than dropping any.
 
 from __future__ import annotations
 
-import io
 import math
 import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from pathlib import Path
-
 import numpy as np
 
 from facerig.curves.curve import Curve
+from facerig.curves.timing import MAX_FRAMES
 from facerig.errors import InputError
-from facerig.io.files import atomic_target, write_text
 from facerig.rig.schema import Rig
 
 __all__ = [
@@ -26,9 +23,6 @@ __all__ = [
     "load_curves",
     "curve_frames",
     "rig_weights",
-    "write_weights_csv",
-    "check_plot_path",
-    "plot_weights",
 ]
 
 # Frames within this many frames of a curve's ends count as inside it (float time).
@@ -62,15 +56,26 @@ def load_curves(path: str | os.PathLike, fps: float, *, take_fps: float | None =
                        report=report)
 
 
-def curve_frames(curves: Mapping[str, Curve], fps: float) -> np.ndarray:
-    """The whole frames from the earliest curve start to the latest curve end at ``fps``."""
+def curve_frames(curves: Mapping[str, Curve], fps: float, *,
+                 source: str = "the curves") -> np.ndarray:
+    """The whole frames from the earliest curve start to the latest curve end at ``fps``.
+
+    A span of more than :data:`~facerig.curves.timing.MAX_FRAMES` frames (a take whose
+    timecode jumps by days) is refused before any frame is made; ``source`` names the
+    curves' file in that message.
+    """
     if not curves:
-        raise InputError("no curves to take a frame range from")
-    start = min(curve.start for curve in curves.values())
-    end = max(curve.end for curve in curves.values())
-    first = math.ceil(start * fps - _FRAME_SLACK)
-    last = math.floor(end * fps + _FRAME_SLACK)
-    return np.arange(first, max(first, last) + 1, dtype=np.int64)
+        raise InputError(f"{source}: no curves to take a frame range from")
+    first_curve = min(curves.values(), key=lambda curve: curve.start)
+    last_curve = max(curves.values(), key=lambda curve: curve.end)
+    first = math.ceil(first_curve.start * fps - _FRAME_SLACK)
+    last = max(first, math.floor(last_curve.end * fps + _FRAME_SLACK))
+    if last - first + 1 > MAX_FRAMES:
+        raise InputError(
+            f"{source}: the curves span frames {first} ({first_curve.name}) to {last} "
+            f"({last_curve.name}) at {fps:g} fps, {last - first + 1:,} frames, past the limit "
+            f"of {MAX_FRAMES:,} frames; give a frame range within it")
+    return np.arange(first, last + 1, dtype=np.int64)
 
 
 def rig_weights(
@@ -87,7 +92,8 @@ def rig_weights(
     curves that are not inputs of the rig are ignored and rig inputs with no curve read
     0, but curves sharing none of the rig's inputs are refused (the wrong rig, most likely).
     """
-    frames = curve_frames(curves, fps) if frames is None else np.asarray(frames, dtype=np.int64)
+    frames = (curve_frames(curves, fps, source=source) if frames is None
+              else np.asarray(frames, dtype=np.int64))
     seconds = frames / fps
     wanted = set(rig.inputs)
     inputs: dict[str, np.ndarray] = {}
@@ -106,51 +112,3 @@ def rig_weights(
         )
     ordered = {name: inputs[name] for name in rig.inputs if name in inputs}
     return WeightTable(frames, seconds, ordered, rig.evaluate(ordered))
-
-
-def write_weights_csv(path: str | os.PathLike, table: WeightTable) -> Path:
-    """Write ``frame,seconds,<layer>...``, one row per frame, atomically."""
-    values = np.column_stack([table.seconds, *table.weights.values()])
-    out = io.StringIO()
-    out.write(",".join(["frame", "seconds", *table.weights]) + "\n")
-    for frame, row in zip(table.frames, values):
-        out.write(f"{frame}," + ",".join(f"{v:.6f}" for v in row) + "\n")
-    return write_text(path, out.getvalue())
-
-
-def check_plot_path(path: str | os.PathLike) -> None:
-    """Refuse a plot file type matplotlib cannot write, before any work is done."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    suffix = Path(path).suffix.lower().lstrip(".")
-    supported = FigureCanvasAgg.get_supported_filetypes()
-    if suffix not in supported:
-        raise InputError(f"{path}: cannot plot to a {suffix or 'suffix-less'!r} file; "
-                         f"expected one of {', '.join(sorted(supported))}")
-
-
-def plot_weights(path: str | os.PathLike, table: WeightTable, *, title: str = "") -> Path:
-    """Draw every input (top) and every layer weight (bottom) over time; write atomically."""
-    check_plot_path(path)
-    from matplotlib import colormaps
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    palette = colormaps["tab20"]
-    figure = Figure(figsize=(12, 7), layout="constrained")
-    FigureCanvasAgg(figure)
-    top, bottom = figure.subplots(2, 1, sharex=True)
-    for axes, series, label in ((top, table.inputs, "input"), (bottom, table.weights, "weight")):
-        for i, (name, values) in enumerate(series.items()):  # 20 colours, then dashes
-            axes.plot(table.seconds, values, linewidth=1.0, label=name, color=palette(i % 20),
-                      linestyle=("-", "--", ":")[i // 20 % 3])
-        axes.set_ylabel(label)
-        axes.grid(True, alpha=0.3)
-        axes.legend(fontsize=6, ncol=max(1, math.ceil(len(series) / 12)),
-                    loc="upper left", bbox_to_anchor=(1.0, 1.0))
-    bottom.set_xlabel("seconds")
-    top.set_title(title)
-    path = Path(path)
-    with atomic_target(path) as tmp:
-        figure.savefig(tmp, format=path.suffix.lstrip(".").lower(), dpi=100)
-    return path
