@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import shutil
 from html.parser import HTMLParser
 from pathlib import Path
@@ -84,3 +85,23 @@ def test_the_checker_sees_a_broken_image_and_a_console_error(page, tmp_path):
     assert not report.ok
     assert [src for src, ok in report.images if not ok][0].endswith(".png")
     assert any(error.startswith("console: x") for error in report.errors)
+
+
+@needs_chromium
+def test_a_video_that_cannot_play_gives_way_to_the_gif(page, tmp_path):
+    copy = shutil.copytree(page.parent, tmp_path / "nocodec")
+    movie = next((copy / "turntable").glob("*.mp4"))
+    movie.write_bytes(b"\0" * 4096)  # not a video any decoder reads
+    report = check_page(copy / "index.html")
+    assert report.videos == []
+    gifs = [ok for src, ok in report.images if src.endswith(".gif")]
+    assert gifs == [True], report.images
+
+
+def test_a_frame_outside_the_take_is_refused_before_anything_is_written(tmp_path, capsys):
+    folder = tmp_path / "review"
+    code = main(["review", "--rig", str(BUNDLED_RIG), "--curves", str(BUNDLED_TAKE),
+                 "--bake-frame", "99999", "-o", str(folder), "--quiet"])
+    assert code == 2
+    assert re.search(r"frame 99999 is not in the take's frames 0\.\.\d+$", capsys.readouterr().err)
+    assert not folder.exists()

@@ -43,7 +43,7 @@ def _review(args: argparse.Namespace) -> None:
     review = run_review(
         args.output, rig=args.rig, curves=args.curves, mesh=args.mesh, frames=args.frames,
         count=args.count, size=args.size, frame=args.frame, bake_frame=args.bake_frame,
-        fps=parse_fps(args.fps), check=args.check, progress=_progress(args), **kwargs)
+        fps=parse_fps(args.fps), progress=_progress(args), **kwargs)
     if not args.quiet:
         print(review.index)
 
@@ -110,6 +110,4 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--bake-frame", type=int, metavar="F",
                    help="the frame whose maps and method strip are shown (default: where the "
                         "weights peak)")
-    p.add_argument("--check", action="store_true",
-                   help="then open the page in headless Chromium; fail unless all of it loads")
     p.set_defaults(func=_review, count=48)

@@ -140,6 +140,8 @@ class _Pipe:
 
 
 def _errors(events: list[dict]) -> list[str]:
+    urls = {event["params"]["requestId"]: event["params"]["request"]["url"]
+            for event in events if event.get("method") == "Network.requestWillBeSent"}
     errors = []
     for event in events:
         method, params = event.get("method"), event.get("params", {})
@@ -154,7 +156,8 @@ def _errors(events: list[dict]) -> list[str]:
             entry = params["entry"]
             errors.append(f"log: {entry.get('text')} {entry.get('url', '')}".strip())
         elif method == "Network.loadingFailed" and not params.get("canceled"):
-            errors.append(f"load failed: {params.get('errorText')}")
+            errors.append(f"load failed: {params.get('errorText')} "
+                          f"{urls.get(params.get('requestId'), '')}".strip())
     return errors
 
 

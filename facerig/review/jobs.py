@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from facerig.errors import FacerigError, InputError
+from facerig.errors import InputError
 from facerig.maps.blend import resolve
 from facerig.review.meshes import load_mesh
 from facerig.review.page import COMPARED_METHODS, Review, write_review
@@ -112,24 +112,14 @@ def run_review(
     methods: Sequence[str] = COMPARED_METHODS,
     bake_frame: int | None = None,
     fps: float = 24.0,
-    check: bool = False,
     progress: Callable[[str], None] | None = None,
 ) -> Review:
     """The review page of a take (every frame of ``frames``, or the curves' span) in
-    ``folder``; ``check`` then opens it in headless Chromium and fails unless all loads."""
+    ``folder``."""
     methods = [resolve(name) for name in methods]
     surface = load_mesh(mesh)
     stack, table = _stack_and_table(rig, curves, frames, None, fps)
-    review = write_review(folder, rig=stack.rig, table=table, take=str(curves), stack=stack,
+    return write_review(folder, rig=stack.rig, table=table, take=str(curves), stack=stack,
                           mesh=surface, count=count, size=size, frame=frame, methods=methods,
                           bake_frame=bake_frame, fps=fps, progress=progress)
-    if check:
-        from facerig.review.browser import check_page
-
-        report = check_page(review.index)
-        broken = [src for src, ok in report.images + report.videos if not ok]
-        if not report.ok:
-            raise FacerigError(f"{review.index}: the page does not load whole in Chromium: "
-                               + "; ".join(broken + report.errors))
-    return review
 

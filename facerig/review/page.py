@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import html
 import os
-import shutil
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -62,15 +61,14 @@ def _link(folder: Path, path: Path) -> str:
     return quote(Path(os.path.relpath(path, folder)).as_posix())
 
 
-def _inside(folder: Path, turntable: Turntable) -> Turntable:
-    """The turntable's movie, GIF and sheet copied into ``folder/turntable`` if elsewhere."""
-    target = ensure_folder(folder / "turntable")
-    moved = {}
-    for name in ("mp4", "gif", "sheet"):
-        path = getattr(turntable, name)
-        if folder.resolve() not in path.resolve().parents:
-            moved[name] = Path(shutil.copy2(path, target / path.name))
-    return turntable if not moved else Turntable(**{**turntable.__dict__, **moved})
+def _check_inside(folder: Path, turntable: Turntable) -> None:
+    """A turntable given to the page must lie in its folder: the folder is the page."""
+    for path in (turntable.mp4, turntable.gif, turntable.sheet):
+        if folder.resolve() not in Path(path).resolve().parents:
+            raise InputError(f"{path}: the review page shows only files inside its folder "
+                             f"{folder}; render the turntable there (e.g. "
+                             f"{folder / 'turntable' / 'turntable.####.png'}) or let the "
+                             f"page render it")
 
 
 def _rows(pairs: Sequence[tuple[str, str]]) -> str:
@@ -157,7 +155,7 @@ def write_review(
     """Write the review of ``table`` (a ``WeightTable`` of ``rig`` over a take, every frame)
     into ``folder``: ``index.html`` beside its pictures.
 
-    ``turntable`` reuses one already rendered (copied in when it lies elsewhere); otherwise
+    ``turntable`` reuses one already rendered inside ``folder``; otherwise
     ``count`` frames spread over the take are rendered at ``size``. ``bake_frame`` (default:
     the frame where the weights peak) is the frame the method strip and baked maps show.
     """
@@ -180,7 +178,7 @@ def write_review(
         turntable = render_turntable(folder / "turntable" / "turntable.####.png", mesh=mesh,
                                      stack=stack, table=rows, size=size, frame=frame, fps=fps,
                                      progress=progress)
-    turntable = _inside(folder, turntable)
+    _check_inside(folder, turntable)
     plot = plot_weights(folder / "weights.png", table, title=title)
 
     row = frames.index(bake)
