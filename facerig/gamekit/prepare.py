@@ -49,7 +49,13 @@ class Plan:
 
     @property
     def settings(self) -> Settings:
+        """The preset with the config's overrides."""
         return self.config.settings
+
+
+def _poses(config: PrepareConfig, rig: Rig) -> list[str]:
+    """The poses the config asks for, ``all`` being every pose of the rig."""
+    return list(rig.poses) if config.poses == "all" else list(config.poses)
 
 
 def _file_names(config: PrepareConfig, rig: Rig, layout: Layout, albedo: bool,
@@ -68,8 +74,7 @@ def _file_names(config: PrepareConfig, rig: Rig, layout: Layout, albedo: bool,
         if albedo:
             images.append((s.name("wrinkle_albedo", name, group=group), "colour"))
     images += [(s.name("masks", name, masks=t), "mask") for t in layout.textures]
-    poses = list(rig.poses) if config.poses == "all" else list(config.poses)
-    for pose in poses:
+    for pose in _poses(config, rig):
         images.append((s.name("pose_normal", name, pose=pose), "normal"))
         if albedo:
             images.append((s.name("pose_albedo", name, pose=pose), "colour"))
@@ -132,8 +137,7 @@ def plan_prepare(path: str | os.PathLike) -> Plan:
             size = _check_size(rig, s, problems)
         if s.format == "tga" and s.bits != 8:
             problems.append(f"format tga stores 8 bits only, not {s.bits}")
-        wanted = list(rig.poses) if config.poses == "all" else config.poses
-        for pose in wanted:
+        for pose in _poses(config, rig):
             if pose not in rig.poses:
                 problems.append(f"{config.path}: unknown pose {pose!r}; poses of {rig.path}: "
                                 f"{', '.join(rig.poses) or '(none)'}")
@@ -279,10 +283,19 @@ class _Writer:
         return texture.data_mips(top) if self.s.mips else [top]
 
     def colour(self, stem: str, linear: np.ndarray) -> None:
+        """Write a colour map given in linear light (stored sRGB)."""
         self._image(stem, "colour", [linear_to_srgb(level) for level in self._levels(linear)])
 
-    def data(self, stem: str, pixels: np.ndarray, kind: str = "mask") -> None:
-        self._image(stem, kind, self._levels(pixels))
+    def data(self, stem: str, pixels: np.ndarray) -> None:
+        """Write a data map (packed masks: never dithered)."""
+        self._image(stem, "mask", self._levels(pixels))
+
+    def roughness(self, stem: str, rough: np.ndarray, lengths: list[np.ndarray]) -> None:
+        """Write an HxW roughness map, each level widened by Toksvig from the normal map's
+        average lengths at that level."""
+        levels = self._levels(rough[..., None])
+        self._image(stem, "data", [texture.toksvig_roughness(level[..., 0], length)[..., None]
+                                   for level, length in zip(levels, lengths)])
 
 
 def _write_all(plan: Plan, folder: Path) -> None:
@@ -298,10 +311,7 @@ def _write_all(plan: Plan, folder: Path) -> None:
     if s.toksvig:
         rough = (read_image(rig.base["roughness"].path)[..., 0] if "roughness" in rig.base
                  else np.full(stack.shape, s.roughness, np.float32))
-        levels = out._levels(rough[..., None])
-        widened = [texture.toksvig_roughness(level[..., 0], length)
-                   for level, length in zip(levels, lengths)]
-        out._image(s.name("base_roughness", name), "data", [w[..., None] for w in widened])
+        out.roughness(s.name("base_roughness", name), rough, lengths)
     layer_maps = group_maps(rig, layout)
     for group, members in layout.groups.items():
         frame = composite(stack, {layer: 1.0 for layer in members})
@@ -320,8 +330,7 @@ def _write_all(plan: Plan, folder: Path) -> None:
     if layout.textures:
         data = manifest(layout.textures, files, layout.groups, size=plan.size, bits=8)
         write_text(folder / s.name("manifest", name), json.dumps(data, indent=1) + "\n")
-    poses = list(rig.poses) if config.poses == "all" else list(config.poses)
-    for pose in poses:
+    for pose in _poses(config, rig):
         frame = composite(stack, rig.pose_weights(pose))
         out.normals(s.name("pose_normal", name, pose=pose), frame["normal"])
         if albedo:
