@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import argparse
 
-from facerig.gamekit.presets import preset_fields, preset_names
-from facerig.gamekit.prepare import plan_prepare, run_prepare
-
 __all__ = ["register"]
 
 
 def _prepare(args: argparse.Namespace) -> None:
+    from facerig.gamekit.prepare import plan_prepare, run_prepare
+
     plan = plan_prepare(args.config)
     s = plan.settings
     print(f"{args.config}: rig {plan.rig.name} ({plan.rig.method}), preset {s.preset}, "
@@ -28,6 +27,8 @@ def _prepare(args: argparse.Namespace) -> None:
 
 
 def _presets(args: argparse.Namespace) -> None:
+    from facerig.gamekit.presets import preset_fields, preset_names
+
     for name in preset_names():
         print(f"{name:10s} {preset_fields(name).get('description', '')}")
 
