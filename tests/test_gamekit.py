@@ -203,7 +203,8 @@ def test_shader_snippets_name_every_weight_and_texture(prepared):
         for layer in ("brow_L", "brow_R", "cheek_L", "cheek_R"):
             assert f"facerig_w_{layer}" in text
         assert "facerig_masks_masks1" in text
-    assert "float3" in (out / "tiny_wrinkles.hlsl").read_text()
+    hlsl = (out / "tiny_wrinkles.hlsl").read_text()
+    assert "float3" in hlsl and "vec" not in hlsl and "texture(" not in hlsl
     assert "NORMAL_MAP" in (out / "tiny_wrinkles.gdshader").read_text()
 
 
@@ -290,6 +291,13 @@ def test_two_channel_normals_leave_blue_at_zero_and_rebuild(tmp_path):
     ("power_of_two: true\nsize: 48\n", "size 48 is not a power of two"),
     ("size: 128\n", "no upscaling"),
     ("convention: up\nmips: 3\n", "convention must be gl or dx"),
+    ("groups: {a: [brow_L, brow_R, cheek_L, cheek_R], b: [cheek_R]}\n",
+     "'cheek_R' is in group 'a' and 'b'"),
+    ("masks: {m: [brow_L, brow_R, cheek_L]}\n", "'cheek_R' has a mask but no mask texture"),
+    ("masks: {m: [brow_L, brow_R, cheek_L, cheek_R], n: [nose]}\n", "names 'nose', which is no"),
+    ("poses: [frown, grin]\n", "unknown pose 'grin'"),
+    ("take: nowhere.anim\n", "nowhere.anim"),
+    ("sizee: 32\n", "unknown setting 'sizee'; did you mean 'size'"),
 ])
 def test_bad_config_is_refused_and_old_outputs_survive(tmp_path, extra, expected):
     config = make_config(tmp_path, extra)
