@@ -53,13 +53,14 @@ _TEMP = ".~fr."  # every temporary file starts so: .~fr.<host>.<pid>.<random><su
 _CLEANED: set[Path] = set()
 
 
-def write_error(path: str | os.PathLike, reason: str, code: int | None = None) -> FacerigError:
+def write_error(path: str | os.PathLike, reason: str, code: int | None = None, *,
+                doing: str = "cannot write") -> FacerigError:
     """The error for a failed write of ``path``: an :class:`InputError` (exit 2) when the
     path itself cannot be written (``code`` a permission or missing-folder errno), else a
     :class:`FacerigError` (exit 1: the disk is full, a quota is reached, the device failed).
     """
     kind = InputError if code in _PATH_ERRNOS else FacerigError
-    return kind(f"{path}: cannot write ({reason})")
+    return kind(f"{path}: {doing} ({reason})")
 
 
 @dataclass
@@ -250,8 +251,8 @@ def ensure_folder(path: str | os.PathLike) -> Path:
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise write_error(path, f"cannot create the output folder: {exc.strerror}",
-                          exc.errno) from exc
+        raise write_error(path, exc.strerror, exc.errno,
+                          doing="cannot create the output folder") from exc
     stage = _STAGE.get()
     if stage is not None:
         stage.created += reversed(missing)
