@@ -42,6 +42,11 @@ Infinity before the first and after the last key follows AnimX ``evaluateInfinit
 ``constant`` holds the end value, ``linear`` extends along the end key's tangent,
 ``cycle`` repeats, ``cycleRelative`` repeats offset by the change in value over one
 cycle, ``oscillate`` repeats back and forth.
+
+Limits no real curve comes near (:data:`MAX_KEYS`, :data:`MAX_FILE_KEYS`, :data:`MAX_VALUE`, :data:`MAX_TIME`,
+:data:`MIN_SPACING`, :data:`MAX_WEIGHT`) bound every number a curve holds, so that no
+tangent, span or polynomial overflows: a curve built within them evaluates to finite
+values at any time a frame range can name, and :meth:`Curve.evaluate` refuses the rest.
 """
 
 from __future__ import annotations
@@ -57,6 +62,12 @@ __all__ = [
     "TANGENT_TYPES",
     "INFINITY_TYPES",
     "CLAMP_TOLERANCE",
+    "MAX_KEYS",
+    "MAX_FILE_KEYS",
+    "MAX_VALUE",
+    "MAX_TIME",
+    "MIN_SPACING",
+    "MAX_WEIGHT",
     "CurveError",
     "Key",
     "Curve",
@@ -69,6 +80,19 @@ TANGENT_TYPES: tuple[str, ...] = (
 INFINITY_TYPES: tuple[str, ...] = ("constant", "linear", "cycle", "cycleRelative", "oscillate")
 #: Two key values closer than this count as equal for ``clamped`` tangents.
 CLAMP_TOLERANCE = 1e-6
+#: The most keys a curve (and a curve file) may hold.
+MAX_KEYS = 1_000_000
+#: The most keys all the curves of one file may hold together (readers check it before
+#: building curves): 45 minutes of a 61-column Live Link take at 60 fps, 1.6 GB of curves.
+MAX_FILE_KEYS = 10_000_000
+#: The largest key value (either sign) a curve may hold.
+MAX_VALUE = 1e6
+#: The latest (and, negated, the earliest) key time, in seconds: about 116 days.
+MAX_TIME = 1e7
+#: The least time between two keys, in seconds.
+MIN_SPACING = 1e-6
+#: The longest tangent (a ``fixed`` tangent's weight).
+MAX_WEIGHT = 1e6
 
 _THIRD = 1.0 / 3.0
 
@@ -121,8 +145,12 @@ def _types(name: str, what: str, given: str | Sequence[str], count: int) -> np.n
 
 
 def _floats(name: str, what: str, given: float | Sequence[float] | None, default: float,
-            count: int) -> np.ndarray:
-    given = np.asarray(default if given is None else given, np.float64)
+            count: int, limit: float | None = None) -> np.ndarray:
+    """One float per key, finite and, where ``limit`` is given, within ``±limit``."""
+    try:
+        given = np.asarray(default if given is None else given, np.float64)
+    except (TypeError, ValueError):
+        raise CurveError(f"{name}: the {what}s are not numbers") from None
     if given.ndim > 1 or given.size not in (1, count):
         raise CurveError(f"{name}: {given.size} {what}s for {count} keys")
     array = np.broadcast_to(given.reshape(-1), (count,)).copy()
@@ -130,6 +158,11 @@ def _floats(name: str, what: str, given: float | Sequence[float] | None, default
     if bad.size:
         raise CurveError(f"{name}: key {bad[0]} has a non-finite {what} {array[bad[0]]}",
                          int(bad[0]))
+    if limit is not None:
+        bad = np.flatnonzero(np.abs(array) > limit)
+        if bad.size:
+            raise CurveError(f"{name}: key {bad[0]} has a {what} of {array[bad[0]]:g}, past "
+                             f"the limit of ±{limit:g}", int(bad[0]))
     return array
 
 
@@ -166,14 +199,16 @@ class Curve:
         name: str = "curve",
     ) -> None:
         self.name = name
-        times = np.atleast_1d(np.asarray(times, dtype=np.float64))
-        count = times.size
+        count = np.size(times)
         if count == 0:
             raise CurveError(f"{name}: the curve has no keys; expected at least one")
-        self.times = _floats(name, "time", times, 0.0, count)
+        if count > MAX_KEYS:
+            raise CurveError(f"{name}: {count} keys, past the limit of {MAX_KEYS} keys a "
+                             "curve may hold")
+        self.times = _floats(name, "time", times, 0.0, count, MAX_TIME)
         if np.size(values) != count:
             raise CurveError(f"{name}: {np.size(values)} values for {count} key times")
-        self.values = _floats(name, "value", values, 0.0, count)
+        self.values = _floats(name, "value", values, 0.0, count, MAX_VALUE)
         for side, kind in (("pre", pre_infinity), ("post", post_infinity)):
             if kind not in INFINITY_TYPES:
                 raise CurveError(f"{name}: unknown {side}-infinity {kind!r}; expected one of "
@@ -184,6 +219,12 @@ class Curve:
             raise CurveError(
                 f"{name}: key {i} at {self.times[i]:.6g} s does not come after key {i - 1} at "
                 f"{self.times[i - 1]:.6g} s; keys must be in increasing time order", i)
+        close = np.flatnonzero(np.diff(self.times) < MIN_SPACING)
+        if close.size:
+            i = int(close[0]) + 1
+            raise CurveError(
+                f"{name}: key {i} at {self.times[i]:.9g} s is {self.times[i] - self.times[i - 1]:g} s "
+                f"after key {i - 1}, closer than the limit of {MIN_SPACING:g} s between keys", i)
         self.weighted = bool(weighted)
         self.pre_infinity = pre_infinity
         self.post_infinity = post_infinity
@@ -191,8 +232,8 @@ class Curve:
         self.out_types = _types(name, "out", out_types, count)
         self.in_angles = _floats(name, "in angle", in_angles, 0.0, count)
         self.out_angles = _floats(name, "out angle", out_angles, 0.0, count)
-        self.in_weights = _floats(name, "in weight", in_weights, 1.0, count)
-        self.out_weights = _floats(name, "out weight", out_weights, 1.0, count)
+        self.in_weights = _floats(name, "in weight", in_weights, 1.0, count, MAX_WEIGHT)
+        self.out_weights = _floats(name, "out weight", out_weights, 1.0, count, MAX_WEIGHT)
         for what, types, angles, weights in (("in", self.in_types, self.in_angles,
                                               self.in_weights),
                                              ("out", self.out_types, self.out_angles,
@@ -392,7 +433,10 @@ class Curve:
     # -- evaluation ---------------------------------------------------------------------
 
     def evaluate(self, seconds: np.ndarray | float) -> np.ndarray:
-        """Values at ``seconds`` (any shape), float64, with the curve's infinities outside."""
+        """Values at ``seconds`` (any shape), float64, with the curve's infinities outside.
+
+        Times so far outside the keys that an infinity would overflow are refused.
+        """
         seconds = np.asarray(seconds, dtype=np.float64)
         t = seconds.reshape(-1)
         if not np.all(np.isfinite(t)):
@@ -402,19 +446,25 @@ class Curve:
         inside = t.copy()
         offset = np.zeros_like(t)
         extend = np.zeros_like(t)
-        for side, kind in (("pre", self.pre_infinity), ("post", self.post_infinity)):
-            mask = t < first if side == "pre" else t > last
-            if not mask.any():
-                continue
-            if kind == "constant" or length == 0:
-                inside[mask] = first if side == "pre" else last
-            elif kind == "linear":
-                inside[mask] = first if side == "pre" else last
-                slope = self.in_slopes[0] if side == "pre" else self.out_slopes[-1]
-                extend[mask] = (t[mask] - inside[mask]) * slope
-            else:
-                inside[mask], offset[mask] = self._fold(t[mask], side, kind)
-        return (self._evaluate_inside(inside) + offset + extend).reshape(seconds.shape)
+        with np.errstate(over="ignore", invalid="ignore"):  # overflow is refused below
+            for side, kind in (("pre", self.pre_infinity), ("post", self.post_infinity)):
+                mask = t < first if side == "pre" else t > last
+                if not mask.any():
+                    continue
+                if kind == "constant" or length == 0:
+                    inside[mask] = first if side == "pre" else last
+                elif kind == "linear":
+                    inside[mask] = first if side == "pre" else last
+                    slope = self.in_slopes[0] if side == "pre" else self.out_slopes[-1]
+                    extend[mask] = (t[mask] - inside[mask]) * slope
+                else:
+                    inside[mask], offset[mask] = self._fold(t[mask], side, kind)
+            result = self._evaluate_inside(inside) + offset + extend
+        bad = np.flatnonzero(~np.isfinite(result))
+        if bad.size:
+            raise InputError(f"{self.name}: evaluating at {t[bad[0]]:g} s overflows "
+                             f"({self.pre_infinity}/{self.post_infinity} infinity)")
+        return result.reshape(seconds.shape)
 
     def _fold(self, t: np.ndarray, side: str, kind: str) -> tuple[np.ndarray, np.ndarray]:
         """Times inside the keys and value offsets for cycle, cycleRelative and oscillate."""

@@ -6,6 +6,10 @@ Rates follow Maya's time units (``game`` 15, ``film`` 24, ``pal`` 25, ``ntsc`` 3
 Maya's ``23.976fps`` unit does), not the rounded decimal. Frame ranges follow the habits
 of the field (oiiotool, Nuke, render farms): ``1001-1240``, ``1-100x2``, ``5``,
 ``1-10,20-30``.
+
+A frame range holds at most :data:`MAX_FRAMES` frames, each numbered within
+±:data:`MAX_FRAME_NUMBER`; rates lie between :data:`MIN_FPS` and :data:`MAX_FPS`. No real
+shot comes near these; past them the error names the limit.
 """
 
 from __future__ import annotations
@@ -20,6 +24,10 @@ from facerig.errors import InputError
 
 __all__ = [
     "FRAME_RATES",
+    "MAX_FRAMES",
+    "MAX_FRAME_NUMBER",
+    "MIN_FPS",
+    "MAX_FPS",
     "parse_fps",
     "rate_name",
     "parse_frame_range",
@@ -51,6 +59,14 @@ FRAME_RATES: dict[str, float] = {
     "millisec": 1000.0,
 }
 
+#: The most frames one range (or one curve file's span) may hold: 11.6 hours at 24 fps.
+MAX_FRAMES = 1_000_000
+#: The largest frame number, either sign.
+MAX_FRAME_NUMBER = 1_000_000_000
+#: The slowest rate (one frame an hour is Maya's ``hour`` unit) and the fastest.
+MIN_FPS = 1 / 3600
+MAX_FPS = 1e6
+
 _FPS_SUFFIX = re.compile(r"\s*fps$", re.IGNORECASE)
 _NTSC = tuple(name for name in FRAME_RATES if name[0].isdigit())  # the rates named by decimals
 
@@ -75,6 +91,9 @@ def parse_fps(text: str | float) -> float:
         value = float(text)
     if not math.isfinite(value) or value <= 0:
         raise InputError(f"frame rate {text!r} must be a positive number of frames per second")
+    if not MIN_FPS * (1 - 1e-12) <= value <= MAX_FPS:
+        raise InputError(f"frame rate {text!r} is outside the limits of {MIN_FPS:.6g} (one "
+                         f"frame an hour) to {MAX_FPS:g} frames per second")
     return FRAME_RATES[f"{value:g}"] if f"{value:g}" in _NTSC else value
 
 
@@ -86,16 +105,19 @@ def rate_name(fps: float) -> str | None:
     return None
 
 
-_RANGE_ITEM = re.compile(r"^(-?\d+)(?:-(-?\d+)(?:x(\d+))?)?$")
+_RANGE_ITEM = re.compile(r"^(-?\d{1,20})(?:-(-?\d{1,20})(?:x(\d{1,20}))?)?$")
 
 
 def parse_frame_range(text: str) -> np.ndarray:
     """Integer frames of ``1001-1240``, ``1-100x2`` (every second frame), ``5``, ``1-10,20-30``.
 
     Items are comma-separated and kept in the order given; each range includes both ends
-    (``1-100x2`` is 1, 3, ..., 99). A range must not run backwards and a step must be >= 1.
+    (``1-100x2`` is 1, 3, ..., 99). A range must not run backwards and a step must be >= 1;
+    frame numbers stay within ±:data:`MAX_FRAME_NUMBER` and the frames, all items together,
+    number at most :data:`MAX_FRAMES` (counted before any is made).
     """
-    frames: list[np.ndarray] = []
+    spans: list[tuple[int, int, int]] = []
+    total = 0
     items = [item.strip() for item in str(text).split(",")]
     for item in items:
         match = _RANGE_ITEM.match(item.replace(" ", ""))
@@ -110,11 +132,19 @@ def parse_frame_range(text: str) -> np.ndarray:
             raise InputError(f"frame range {text!r}: {item!r} runs backwards ({first} > {last})")
         if step < 1:
             raise InputError(f"frame range {text!r}: {item!r} has step {step}; expected >= 1")
-        frames.append(np.arange(first, last + 1, step, dtype=np.int64))
-    return np.concatenate(frames)
+        if max(abs(first), abs(last)) > MAX_FRAME_NUMBER:
+            raise InputError(f"frame range {text!r}: {item!r} numbers a frame past the limit "
+                             f"of ±{MAX_FRAME_NUMBER:,}")
+        total += (last - first) // step + 1
+        if total > MAX_FRAMES:
+            raise InputError(f"frame range {text!r} holds {total:,} frames or more, past the "
+                             f"limit of {MAX_FRAMES:,} frames")
+        spans.append((first, last, min(step, last - first + 1)))
+    return np.concatenate([np.arange(first, last + 1, step, dtype=np.int64)
+                           for first, last, step in spans])
 
 
-_TIMECODE = re.compile(r"^(\d+):(\d{1,2}):(\d{1,2})([:;])(\d+)(?:\.(\d+))?$")
+_TIMECODE = re.compile(r"^(\d{1,2}):(\d{1,2}):(\d{1,2})([:;])(\d{1,3})(?:\.(\d{1,12}))?$")
 
 
 class Timecode(NamedTuple):
@@ -131,16 +161,21 @@ class Timecode(NamedTuple):
 def split_timecode(text: str) -> Timecode:
     """Hours, minutes, seconds, frame, fraction of a frame and drop-frame flag of a timecode.
 
+    SMPTE timecode runs from ``00:00:00:00`` to ``23:59:59:FF``, with at most three digits
+    of frame and twelve of fraction.
+
     ``HH:MM:SS:FF`` counts every frame; ``HH:MM:SS;FF`` is SMPTE drop-frame; the digits
     after a dot are a fraction of a frame (Live Link Face's ``13:13:04:31.652``).
     """
     match = _TIMECODE.match(str(text).strip())
     if match is None:
-        raise InputError(f"timecode {text!r} is not HH:MM:SS:FF, HH:MM:SS;FF (drop-frame) "
+        shown = text if len(str(text)) <= 40 else f"{str(text)[:40]}..."
+        raise InputError(f"timecode {shown!r} is not HH:MM:SS:FF, HH:MM:SS;FF (drop-frame) "
                          "or HH:MM:SS:FF.fff")
     hours, minutes, seconds = (int(g) for g in match.groups()[:3])
-    if minutes >= 60 or seconds >= 60:
-        raise InputError(f"timecode {text!r}: minutes and seconds must be below 60")
+    if hours >= 24 or minutes >= 60 or seconds >= 60:
+        raise InputError(f"timecode {text!r}: hours must be below 24, minutes and seconds "
+                         "below 60")
     fraction = float(f"0.{match.group(6)}") if match.group(6) else 0.0
     return Timecode(hours, minutes, seconds, int(match.group(5)), fraction,
                     match.group(4) == ";")
@@ -199,7 +234,8 @@ def timecode_seconds(hours: float | np.ndarray, minutes: float | np.ndarray,
 
 
 def format_timecode(seconds: float, fps: float) -> str:
-    """``HH:MM:SS:FF.fff`` of ``seconds`` at a whole ``fps``, as Live Link Face writes it."""
+    """``HH:MM:SS:FF.fff`` of ``seconds`` at a whole ``fps``, as Live Link Face writes it
+    (past midnight the hours start again at 00)."""
     if not float(fps).is_integer() or fps <= 0:
         raise InputError(f"timecode counts whole frames per second; {fps:g} fps is not whole")
     if not math.isfinite(seconds) or seconds < 0:
@@ -208,4 +244,4 @@ def format_timecode(seconds: float, fps: float) -> str:
     whole_seconds, frame = divmod(frames, int(fps))
     minutes, second = divmod(whole_seconds, 60)
     hour, minute = divmod(minutes, 60)
-    return f"{hour:02d}:{minute:02d}:{second:02d}:{frame:02d}.{fraction:03d}"
+    return f"{hour % 24:02d}:{minute:02d}:{second:02d}:{frame:02d}.{fraction:03d}"

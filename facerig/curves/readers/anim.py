@@ -29,12 +29,12 @@ from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from facerig.curves.curve import INFINITY_TYPES, Curve, CurveError, Key
+from facerig.curves.curve import INFINITY_TYPES, MAX_KEYS, Curve, CurveError, Key
 from facerig.errors import InputError, located
 from facerig.io.files import write_text
 from facerig.curves.timing import FRAME_RATES, parse_fps, rate_name
 
-__all__ = ["parse_anim", "format_anim", "write_anim", "ANGULAR_UNITS"]
+__all__ = ["parse_anim", "format_anim", "write_anim", "ANGULAR_UNITS", "MAX_NESTING"]
 
 #: Degrees per angular unit of the format.
 ANGULAR_UNITS: dict[str, float] = {"deg": 1.0, "rad": 180.0 / math.pi, "min": 1 / 60,
@@ -45,6 +45,8 @@ _BLOCK = ("input", "output", "weighted", "preInfinity", "postInfinity", "inputUn
           "outputUnit", "timeUnit", "linearUnit", "angularUnit", "tangentAngleUnit")
 _OUTPUTS = ("unitless", "linear", "angular", "time", "bool", "int")
 _TOKEN = re.compile(r"[{};]|[^\s{};]+")
+#: The deepest nesting of blocks read; a .anim nests two (``animData { keys { } }``).
+MAX_NESTING = 8
 
 
 @dataclass
@@ -71,35 +73,49 @@ class _Header:
     seen: set[str] = field(default_factory=set)
 
 
+def _tokens(text: str) -> Iterator[tuple[str, int]]:
+    """Each token of ``text`` with its line, comments left out, read as needed."""
+    for number, raw in enumerate(text.splitlines(), start=1):
+        code = re.split(r"//|#", raw, maxsplit=1)[0]
+        for token in _TOKEN.findall(code):
+            yield token, number
+
+
 class _Parser:
+    """Statements and blocks of a .anim text, at most :data:`MAX_NESTING` deep and with
+    at most :data:`~facerig.curves.curve.MAX_KEYS` statements inside blocks (the keys)."""
+
     def __init__(self, text: str, source: str) -> None:
         self.source = source
-        self.tokens: list[tuple[str, int]] = []
-        for number, raw in enumerate(text.splitlines(), start=1):
-            code = re.split(r"//|#", raw, maxsplit=1)[0]
-            self.tokens.extend((t, number) for t in _TOKEN.findall(code))
-        self.position = 0
+        self.tokens = _tokens(text)
+        self.inner = 0  # statements inside blocks so far
 
     def error(self, line: int, message: str) -> InputError:
         return InputError(f"{located(self.source, line)}: {message}")
 
-    def statements(self, opened: _Statement | None = None) -> list[_Statement]:
+    def statements(self, opened: _Statement | None = None, depth: int = 0) -> list[_Statement]:
         """Statements up to the ``}`` closing ``opened`` (or the end of the file)."""
         result: list[_Statement] = []
         words: list[str] = []
         line = 0
-        while self.position < len(self.tokens):
-            token, number = self.tokens[self.position]
-            self.position += 1
+        for token, number in self.tokens:
             if not words:
                 line = number
             if token == ";":
                 if words:
                     result.append(_Statement(words, line))
+                    self.inner += depth > 0
+                    if self.inner > MAX_KEYS:
+                        raise self.error(line, f"more than {MAX_KEYS:,} keys and settings "
+                                               "in blocks, past the limit")
                 words = []
             elif token == "{":
+                if depth >= MAX_NESTING:
+                    raise self.error(number, f"blocks nested deeper than the limit of "
+                                             f"{MAX_NESTING} (a .anim nests 2: animData "
+                                             "{ keys { } })")
                 block = _Statement(words, line)
-                block.body = self.statements(block)
+                block.body = self.statements(block, depth + 1)
                 result.append(block)
                 words = []
             elif token == "}":

@@ -19,16 +19,19 @@ accessors", 3.11 "Animations" and appendix C "Animation sampler interpolation mo
 from __future__ import annotations
 
 import base64
+import binascii
 import json
+import math
 import os
 import struct
+import sys
 from collections.abc import Callable
 from typing import Any
 from urllib.parse import unquote
 
 import numpy as np
 
-from facerig.curves.curve import Curve, slope_angle
+from facerig.curves.curve import MAX_FILE_KEYS, MAX_KEYS, Curve, slope_angle
 from facerig.errors import InputError, located
 
 __all__ = ["parse_gltf", "COMPONENT_TYPES", "INTERPOLATIONS"]
@@ -38,35 +41,65 @@ COMPONENT_TYPES: dict[int, tuple[str, float]] = {
     5120: ("<i1", 127.0), 5121: ("<u1", 255.0), 5122: ("<i2", 32767.0),
     5123: ("<u2", 65535.0), 5125: ("<u4", 0.0), 5126: ("<f4", 0.0),
 }
+_INDEX_TYPES = (5121, 5123, 5125)  # sparse indices are unsigned (spec 3.6.2.3)
 _WIDTHS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT2": 4, "MAT3": 9, "MAT4": 16}
 INTERPOLATIONS = ("LINEAR", "STEP", "CUBICSPLINE")
 _GLB_MAGIC, _JSON_CHUNK, _BIN_CHUNK = b"glTF", 0x4E4F534A, 0x004E4942
 
 
+def _finite(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"the number {text} is not finite")
+    return value
+
+
+def _no_constant(text: str) -> float:
+    raise ValueError(f"{text} is not a number JSON allows")
+
+
+def _shown(value: Any) -> str:
+    """A member's value as a message quotes it: short, strings in quotes."""
+    text = repr(value) if isinstance(value, str) else json.dumps(value)
+    return text if len(text) <= 40 else f"{text[:40]}..."
+
+
 class _Document:
+    """A glTF document whose every member is checked for its shape as it is read: each
+    getter names what it expected and where (``accessor 3: count``)."""
+
     def __init__(self, data: bytes, source: str,
                  load_uri: Callable[[str], bytes] | None) -> None:
         self.source = source
         self.load_uri = load_uri
         self.binary: bytes | None = None
-        if data[:4] == _GLB_MAGIC:
-            text = self._split_glb(data)
-        else:
-            text = data.decode("utf-8-sig", errors="replace")
+        text = self._split_glb(data) if data[:4] == _GLB_MAGIC else self._text(data, "file")
         try:
-            self.json: dict[str, Any] = json.loads(text)
+            document = json.loads(text, parse_float=_finite, parse_constant=_no_constant)
         except json.JSONDecodeError as exc:
             raise InputError(f"{located(source, exc.lineno, exc.colno)}: not valid JSON "
                              f"({exc.msg})") from None
-        if not isinstance(self.json, dict) or "asset" not in self.json:
-            raise self.error("not a glTF document (no 'asset')")
-        version = str(self.json["asset"].get("version", ""))
-        if not version.startswith("2."):
+        except ValueError as exc:
+            raise self.error(f"not valid JSON ({exc})") from None
+        except RecursionError:
+            raise self.error(f"JSON nested deeper than the limit of about "
+                             f"{sys.getrecursionlimit()} levels the reader follows") from None
+        if not isinstance(document, dict) or not isinstance(document.get("asset"), dict):
+            raise self.error("not a glTF document (no 'asset' object)")
+        self.json: dict[str, Any] = document
+        version = document["asset"].get("version")
+        if not isinstance(version, str) or not version.startswith("2."):
             raise self.error(f"glTF version {version!r}; expected 2.x")
         self.buffers: dict[int, bytes] = {}
 
     def error(self, message: str) -> InputError:
         return InputError(f"{self.source}: {message}")
+
+    def _text(self, data: bytes, what: str) -> str:
+        try:
+            return data.decode("utf-8-sig")
+        except UnicodeDecodeError as exc:
+            raise self.error(f"the JSON {what} is not UTF-8 text (byte {exc.start})") from None
 
     def _split_glb(self, data: bytes) -> str:
         if len(data) < 20:
@@ -83,7 +116,7 @@ class _Document:
             if len(chunk) != size:
                 raise self.error(f"GLB chunk at byte {offset} is truncated")
             if kind == _JSON_CHUNK and text is None:
-                text = chunk.decode("utf-8")
+                text = self._text(chunk, "chunk")
             elif kind == _BIN_CHUNK and self.binary is None:
                 self.binary = chunk
             offset += 8 + size + (-size % 4)
@@ -91,81 +124,154 @@ class _Document:
             raise self.error("GLB has no JSON chunk")
         return text
 
+    # -- members, checked -------------------------------------------------------------
+
+    def member(self, owner: dict[str, Any], key: str, kind: type | tuple[type, ...],
+               where: str, default: Any = None) -> Any:
+        """``owner[key]`` when it is of ``kind``; ``default`` when absent (None: required)."""
+        if key not in owner:
+            if default is None:
+                raise self.error(f"{where} has no {key!r}")
+            return default
+        value = owner[key]
+        kinds = kind if isinstance(kind, tuple) else (kind,)
+        if not isinstance(value, kinds) or isinstance(value, bool) and bool not in kinds:
+            names = " or ".join(k.__name__ for k in kinds)
+            raise self.error(f"{where}: {key} is {_shown(value)}; expected a JSON {names}")
+        return value
+
+    def count(self, owner: dict[str, Any], key: str, where: str, default: int | None = None,
+              minimum: int = 0) -> int:
+        """A whole number ``owner[key]`` of at least ``minimum`` (offsets, lengths, indices)."""
+        value = self.member(owner, key, int, where, default)
+        if value < minimum:
+            raise self.error(f"{where}: {key} is {value}; expected at least {minimum}")
+        return value
+
+    def items(self, kind: str) -> list[Any]:
+        return self.member(self.json, kind, list, "the document", [])
+
     def item(self, kind: str, index: Any, where: str) -> dict[str, Any]:
-        items = self.json.get(kind, [])
-        if not isinstance(index, int) or not 0 <= index < len(items):
-            raise self.error(f"{where}: {kind} index {index!r} does not exist "
+        items = self.items(kind)
+        if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < len(items):
+            raise self.error(f"{where}: {kind} index {_shown(index)} does not exist "
                              f"(the file has {len(items)})")
+        if not isinstance(items[index], dict):
+            raise self.error(f"{kind} {index} is not an object")
         return items[index]
 
     def buffer(self, index: int, where: str) -> bytes:
         if index not in self.buffers:
             spec = self.item("buffers", index, where)
-            uri = spec.get("uri")
-            if uri is None:
+            where = f"buffer {index}"
+            uri = self.member(spec, "uri", str, where, "")
+            length = self.count(spec, "byteLength", where, minimum=1)
+            if not uri:
                 if self.binary is None:
-                    raise self.error(f"buffer {index} has no uri and there is no GLB BIN chunk")
+                    raise self.error(f"{where} has no uri and there is no GLB BIN chunk")
                 data = self.binary
             elif uri.startswith("data:"):
                 header, _, payload = uri.partition(",")
                 if not header.endswith(";base64"):
-                    raise self.error(f"buffer {index}: only base64 data URIs are read")
-                data = base64.b64decode(payload)
+                    raise self.error(f"{where}: only base64 data URIs are read")
+                try:
+                    data = base64.b64decode(payload, validate=True)
+                except (binascii.Error, ValueError) as exc:
+                    raise self.error(f"{where}: the data URI is not whole base64 ({exc})") \
+                        from None
             elif self.load_uri is None:
-                raise self.error(f"buffer {index} names the file {uri!r}, which cannot be "
-                                 "read from here")
+                raise self.error(f"{where} names the file {uri!r}, which cannot be read "
+                                 "from here")
             else:
-                data = self.load_uri(unquote(uri))
-            if len(data) < spec.get("byteLength", 0):
-                raise self.error(f"buffer {index} has {len(data)} bytes; byteLength says "
-                                 f"{spec['byteLength']}")
+                data = self._load(unquote(uri), where)
+            if len(data) < length:
+                raise self.error(f"{where} has {len(data)} bytes; byteLength says {length}")
             self.buffers[index] = data
         return self.buffers[index]
 
-    def _view(self, view_index: int, offset: int, dtype: np.dtype, count: int, width: int,
+    def _load(self, uri: str, where: str) -> bytes:
+        """The bytes of the file a buffer's relative ``uri`` names, errors placed here."""
+        assert self.load_uri is not None
+        try:
+            if "\0" in uri:
+                raise InputError(f"{uri!r} holds a NUL character")
+            return self.load_uri(uri)
+        except InputError as exc:
+            raise self.error(f"{where}: {exc}") from None
+        except (OSError, ValueError) as exc:
+            raise self.error(f"{where}: the file {uri[:80]!r} cannot be read ({exc})") from None
+
+    def _view(self, view_index: Any, offset: int, dtype: np.dtype, count: int, width: int,
               where: str) -> np.ndarray:
         view = self.item("bufferViews", view_index, where)
-        data = self.buffer(view.get("buffer"), f"bufferView {view_index}")
+        name = f"bufferView {view_index}"
+        data = self.buffer(view.get("buffer"), name)
+        view_offset = self.count(view, "byteOffset", name, 0)
+        view_length = self.count(view, "byteLength", name, minimum=1)
         item = dtype.itemsize * width
-        stride = view.get("byteStride") or item
-        start = view.get("byteOffset", 0) + offset
+        stride = self.count(view, "byteStride", name, item, minimum=item)
+        start = view_offset + offset
         end = start + stride * (count - 1) + item if count else start
-        if end > view.get("byteOffset", 0) + view["byteLength"] or end > len(data):
-            raise self.error(f"{where}: {count} items run past the end of bufferView "
-                             f"{view_index}")
+        if end > view_offset + view_length or end > len(data):
+            raise self.error(f"{where}: {count} items of {item} bytes from byte {offset} run "
+                             f"past the end of {name} ({view_length} bytes at {view_offset} "
+                             f"in a buffer of {len(data)})")
         return np.ndarray((count, width), dtype, buffer=data, offset=start,
                           strides=(stride, dtype.itemsize)).copy()
 
-    def accessor(self, index: int, where: str) -> np.ndarray:
+    def accessor(self, index: Any, where: str) -> np.ndarray:
         """An accessor's data as float64 (count, width), normalized integers scaled."""
         spec = self.item("accessors", index, where)
         where = f"accessor {index}"
         kind = spec.get("componentType")
-        if kind not in COMPONENT_TYPES or spec.get("type") not in _WIDTHS:
-            raise self.error(f"{where}: componentType {kind!r} / type {spec.get('type')!r} "
-                             "is not one glTF defines")
+        shape = spec.get("type")
+        if kind not in COMPONENT_TYPES or isinstance(kind, bool) or shape not in _WIDTHS:
+            raise self.error(f"{where}: componentType {_shown(kind)} / type "
+                             f"{_shown(shape)} is not one glTF defines")
         code, divisor = COMPONENT_TYPES[kind]
-        dtype, width, count = np.dtype(code), _WIDTHS[spec["type"]], spec.get("count", 0)
+        dtype, width = np.dtype(code), _WIDTHS[shape]
+        count = self.count(spec, "count", where, minimum=1)
+        if count * width > MAX_FILE_KEYS * 3:
+            raise self.error(f"{where}: {count:,} items of {width}, past the limit of "
+                             f"{MAX_FILE_KEYS * 3:,} values an accessor may hold")
         if "bufferView" in spec:
-            values = self._view(spec["bufferView"], spec.get("byteOffset", 0), dtype, count,
-                                width, where)
+            values = self._view(spec["bufferView"], self.count(spec, "byteOffset", where, 0),
+                                dtype, count, width, where)
         else:
             values = np.zeros((count, width), dtype)
-        sparse = spec.get("sparse")
-        if sparse:
-            indices = sparse["indices"]
-            index_type = np.dtype(COMPONENT_TYPES[indices["componentType"]][0])
-            at = self._view(indices["bufferView"], indices.get("byteOffset", 0), index_type,
-                            sparse["count"], 1, f"{where} sparse indices")[:, 0]
-            if at.size and at.max() >= count:
-                raise self.error(f"{where}: sparse index {at.max()} is past count {count}")
-            values[at] = self._view(sparse["values"]["bufferView"],
-                                    sparse["values"].get("byteOffset", 0), dtype,
-                                    sparse["count"], width, f"{where} sparse values")
+        if "sparse" in spec:
+            self._sparse(self.member(spec, "sparse", dict, where), values, dtype, where)
         result = values.astype(np.float64)
-        if spec.get("normalized") and divisor:
+        if spec.get("normalized") is True and divisor:
             result = np.maximum(result / divisor, -1.0)
+        bad = np.flatnonzero(~np.isfinite(result.reshape(-1)))
+        if bad.size:
+            raise self.error(f"{where}: item {bad[0] // width} is not a finite number "
+                             f"({result.reshape(-1)[bad[0]]})")
         return result
+
+    def _sparse(self, sparse: dict[str, Any], values: np.ndarray, dtype: np.dtype,
+                where: str) -> None:
+        """Substitute an accessor's sparse values into ``values`` (spec 3.6.2.3)."""
+        where = f"{where} sparse"
+        count = self.count(sparse, "count", where, minimum=1)
+        if count > values.shape[0]:
+            raise self.error(f"{where}: count {count} is past the accessor's "
+                             f"{values.shape[0]} items")
+        indices = self.member(sparse, "indices", dict, where)
+        kind = indices.get("componentType")
+        if kind not in _INDEX_TYPES or isinstance(kind, bool):
+            raise self.error(f"{where} indices: componentType {_shown(kind)}; "
+                             f"expected one of {', '.join(map(str, _INDEX_TYPES))}")
+        at = self._view(indices.get("bufferView"), self.count(indices, "byteOffset", where, 0),
+                        np.dtype(COMPONENT_TYPES[kind][0]), count, 1,
+                        f"{where} indices")[:, 0]
+        if at.max() >= values.shape[0]:
+            raise self.error(f"{where}: index {at.max()} is past count {values.shape[0]}")
+        substitutes = self.member(sparse, "values", dict, where)
+        values[at] = self._view(substitutes.get("bufferView"),
+                                self.count(substitutes, "byteOffset", where, 0), dtype, count,
+                                values.shape[1], f"{where} values")
 
 
 def _usable(names: object, count: int) -> bool:
@@ -175,18 +281,24 @@ def _usable(names: object, count: int) -> bool:
 
 def _accessor_names(doc: _Document, targets: list[Any]) -> list[Any]:
     """Each morph target's name from its accessors (POSITION's first), None where unnamed."""
+    accessors = doc.items("accessors")
     names = []
     for target in targets:
         attributes = target if isinstance(target, dict) else {}
         order = sorted(attributes, key=lambda a: a != "POSITION")
-        found = [doc.json.get("accessors", [])[attributes[a]].get("name") for a in order
-                 if isinstance(attributes[a], int)
-                 and 0 <= attributes[a] < len(doc.json.get("accessors", []))]
+        found = [accessors[attributes[a]].get("name") for a in order
+                 if isinstance(attributes[a], int) and 0 <= attributes[a] < len(accessors)
+                 and isinstance(accessors[attributes[a]], dict)]
         names.append(next((n for n in found if n), None))
     return names
 
 
-def _target_names(doc: _Document, node_index: int, where: str) -> tuple[str, list[str]]:
+def _extras_names(owner: dict[str, Any]) -> Any:
+    extras = owner.get("extras")
+    return extras.get("targetNames") if isinstance(extras, dict) else None
+
+
+def _target_names(doc: _Document, node_index: Any, where: str) -> tuple[str, list[str]]:
     """The node's name and its morph targets' names, from where exporters put them:
     ``mesh.extras.targetNames``, the targets' accessor names, ``primitive.extras
     .targetNames``, in that order; ``target<i>`` when none names every target once."""
@@ -194,29 +306,35 @@ def _target_names(doc: _Document, node_index: int, where: str) -> tuple[str, lis
     if "mesh" not in node:
         raise doc.error(f"{where}: node {node_index} animates weights but has no mesh")
     mesh = doc.item("meshes", node["mesh"], f"node {node_index}")
-    primitive = (mesh.get("primitives") or [{}])[0]
-    targets = primitive.get("targets", [])
-    count = len(targets) if targets else len(mesh.get("weights", []))
-    candidates = ((mesh.get("extras") or {}).get("targetNames"),
-                  _accessor_names(doc, targets),
-                  (primitive.get("extras") or {}).get("targetNames"))
+    name = f"mesh {node['mesh']}"
+    primitives = doc.member(mesh, "primitives", list, name, [{}]) or [{}]
+    primitive = primitives[0]
+    if not isinstance(primitive, dict):
+        raise doc.error(f"{name}: primitive 0 is not an object")
+    targets = doc.member(primitive, "targets", list, f"{name} primitive 0", [])
+    count = len(targets) if targets else len(doc.member(mesh, "weights", list, name, []))
+    candidates = (_extras_names(mesh), _accessor_names(doc, targets),
+                  _extras_names(primitive))
     names = next((c for c in candidates if _usable(c, count)),
                  [f"target{i}" for i in range(count)])
-    return str(node.get("name", f"node{node_index}")), [str(n) for n in names]
+    node_name = node.get("name")
+    return (node_name if isinstance(node_name, str) else f"node{node_index}",
+            [str(n) for n in names])
 
 
-def _choose(doc: _Document, animations: list[dict[str, Any]],
-            animation: int | str | None) -> int:
+def _choose(doc: _Document, animations: list[Any], animation: int | str | None) -> int:
     """The index of the animation named or indexed (the first when None)."""
     if animation is None:
         return 0
-    named = [i for i, a in enumerate(animations) if a.get("name") == animation]
+    named = [i for i, a in enumerate(animations)
+             if isinstance(a, dict) and a.get("name") == animation]
     if named:
         return named[0]
     text = str(animation).strip()
     if text.lstrip("-").isdigit() and 0 <= int(text) < len(animations):
         return int(text)
-    listed = ", ".join(f"#{i} {a.get('name', '(unnamed)')!r}" for i, a in enumerate(animations))
+    listed = ", ".join(f"#{i} {a.get('name', '(unnamed)') if isinstance(a, dict) else '?'!r}"
+                       for i, a in enumerate(animations))
     raise doc.error(f"no animation named or numbered {animation!r}; it has {listed}")
 
 
@@ -253,39 +371,56 @@ def parse_gltf(data: bytes, *, source: str | os.PathLike = "<gltf>",
     Keyed by target name; a name animated on two nodes becomes ``node.target``.
     """
     doc = _Document(data, str(source), load_uri)
-    animations = doc.json.get("animations", [])
+    animations = doc.items("animations")
     if not animations:
         raise doc.error("holds no animations")
     chosen = _choose(doc, animations, animation)
     spec = doc.item("animations", chosen, "animation")
-    label = f"{doc.source}: animation {spec.get('name', chosen)!r}"
+    title = spec.get("name", chosen)
+    label = f"{doc.source}: animation {title!r}"
+    where = f"animation {chosen}"
+    channels = doc.member(spec, "channels", list, where, [])
+    samplers = doc.member(spec, "samplers", list, where, [])
     found: list[tuple[str, str, Curve]] = []
     nodes_seen: set[int] = set()
-    for c, channel in enumerate(spec.get("channels", [])):
-        target = channel.get("target", {})
+    keys = 0
+    for c, channel in enumerate(channels):
+        if not isinstance(channel, dict):
+            raise doc.error(f"{where}: channel {c} is not an object")
+        target = doc.member(channel, "target", dict, f"channel {c}")
         if target.get("path") != "weights":
             continue
         node_index = target.get("node")
+        node_name, names = _target_names(doc, node_index, f"channel {c}")
         if node_index in nodes_seen:
             raise doc.error(f"channel {c}: node {node_index}'s weights are animated twice")
         nodes_seen.add(node_index)
-        node_name, names = _target_names(doc, node_index, f"channel {c}")
-        samplers = spec.get("samplers", [])
         sampler_index = channel.get("sampler")
-        if not isinstance(sampler_index, int) or not 0 <= sampler_index < len(samplers):
-            raise doc.error(f"channel {c}: sampler {sampler_index!r} does not exist")
+        if (isinstance(sampler_index, bool) or not isinstance(sampler_index, int)
+                or not 0 <= sampler_index < len(samplers)
+                or not isinstance(samplers[sampler_index], dict)):
+            raise doc.error(f"channel {c}: sampler {_shown(sampler_index)} does not "
+                            "exist")
         sampler = samplers[sampler_index]
         mode = sampler.get("interpolation", "LINEAR")
         if mode not in INTERPOLATIONS:
-            raise doc.error(f"sampler {sampler_index}: unknown interpolation {mode!r}; "
-                            f"expected one of {', '.join(INTERPOLATIONS)}")
+            raise doc.error(f"sampler {sampler_index}: unknown interpolation "
+                            f"{_shown(mode)}; expected one of {', '.join(INTERPOLATIONS)}")
         times = doc.accessor(sampler.get("input"), f"sampler {sampler_index} input")
+        if times.shape[1] != 1 or times.shape[0] > MAX_KEYS:
+            raise doc.error(f"sampler {sampler_index} input: {times.shape[0]:,} times of "
+                            f"{times.shape[1]} values; expected one value per key and at "
+                            f"most {MAX_KEYS:,} keys")
+        keys += times.shape[0] * len(names)
+        if keys > MAX_FILE_KEYS:
+            raise doc.error(f"channel {c}: more than {MAX_FILE_KEYS:,} keys in all, past the "
+                            "limit a file may hold")
         output = doc.accessor(sampler.get("output"), f"sampler {sampler_index} output")
         curves = _curves_of(times[:, 0], output, mode, names,
                             f"{label} sampler {sampler_index}")
         found += [(node_name, name, curve) for name, curve in curves.items()]
     if not found:
-        raise doc.error(f"animation {spec.get('name', chosen)!r} animates no morph weights")
+        raise doc.error(f"animation {title!r} animates no morph weights")
     names = [name for _, name, _ in found]
     return {name if names.count(name) == 1 else f"{node}.{name}": curve
             for node, name, curve in found}

@@ -27,6 +27,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import sys
 from collections.abc import Mapping
 from typing import Any
 
@@ -71,7 +72,10 @@ class _Reader(TreeReader):
 
     def real(self, node: Node, path: str) -> float | None:
         if isinstance(node, ScalarNode) and node.tag in (INT, FLOAT):
-            value = float(self.value(node))
+            try:
+                value = float(self.value(node))
+            except (OverflowError, ValueError):  # an integer of hundreds of digits
+                value = math.inf
             if math.isfinite(value):
                 return value
         self.field(node, path, f"{describe(node)} is not a finite number")
@@ -156,6 +160,11 @@ def _check_json(text: str, source: str) -> None:
     except json.JSONDecodeError as exc:
         raise InputError(f"{located(source, exc.lineno, exc.colno)}: not valid JSON "
                          f"({exc.msg})") from None
+    except ValueError as exc:  # a number past Python's digit limit
+        raise InputError(f"{source}: not valid JSON ({exc})") from None
+    except RecursionError:
+        raise InputError(f"{source}: JSON nested deeper than the limit of about "
+                         f"{sys.getrecursionlimit()} levels the reader follows") from None
 
 
 def parse_keyframes(data: bytes | str, *, source: str | os.PathLike = "<keyframes>",
@@ -175,7 +184,9 @@ def parse_keyframes(data: bytes | str, *, source: str | os.PathLike = "<keyframe
     reader.raise_problems()
     if "fps" in top:
         try:
-            fps = parse_fps(reader.value(top["fps"]))
+            if not isinstance(top["fps"], ScalarNode):
+                raise InputError(f"{describe(top['fps'])} is not a frame rate")
+            fps = parse_fps(str(reader.value(top["fps"])))
         except InputError as exc:
             reader.field(top["fps"], "fps", str(exc))
     defaults: dict[str, Any] = {"weighted": False, "tangent": "auto"}

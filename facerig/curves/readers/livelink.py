@@ -37,12 +37,12 @@ from __future__ import annotations
 import csv
 import io
 import os
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from facerig.curves.curve import Curve
+from facerig.curves.curve import MAX_FILE_KEYS, MAX_KEYS, Curve, CurveError
 from facerig.curves.names import ARKIT_BLENDSHAPES, ROTATIONS, livelink_name
 from facerig.curves.timing import (
     format_timecode,
@@ -54,7 +54,7 @@ from facerig.curves.timing import (
 from facerig.errors import InputError, did_you_mean, located
 
 __all__ = ["BLENDSHAPE_COLUMNS", "ROTATION_COLUMNS", "COLUMNS", "COUNTS", "GAP_RULES",
-           "parse_livelink", "format_livelink"]
+           "MAX_LINE", "parse_livelink", "format_livelink"]
 
 #: The 52 blendshape columns, in ARKit's order.
 BLENDSHAPE_COLUMNS: tuple[str, ...] = tuple(livelink_name(n) for n in ARKIT_BLENDSHAPES)
@@ -71,6 +71,8 @@ GAP_RULES: tuple[str, ...] = ("hold", "linear")
 _OPTIONAL = {"BlendShapeCount", "TongueOut", *ROTATION_COLUMNS}
 _BY_KEY = {name.lower(): name for name in COLUMNS}
 _SECONDS_PER_DAY = 86400.0
+#: The longest line read, in characters; a take's rows are about 800.
+MAX_LINE = 65536
 
 Report = Callable[[str], None]
 
@@ -106,6 +108,35 @@ def _read_header(names: list[str], source: str, report: Report | None) -> _Heade
     curves = {name: index for name, index in sorted(found.items(), key=lambda item: item[1])
               if name not in ("Timecode", "BlendShapeCount")}
     return _Header(found["Timecode"], found.get("BlendShapeCount"), curves, len(names))
+
+
+def _lines(text: str, source: str) -> Iterator[str]:
+    """The lines of ``text`` for the CSV reader, each at most :data:`MAX_LINE` long."""
+    for number, line in enumerate(io.StringIO(text), start=1):
+        if len(line) > MAX_LINE:
+            raise InputError(f"{located(source, number)}: a line of {len(line):,} characters, "
+                             f"past the limit of {MAX_LINE:,}")
+        yield line
+
+
+def _records(text: str, source: str) -> list[tuple[int, list[str]]]:
+    """Non-blank CSV records with their first line: the header and at most
+    :data:`~facerig.curves.curve.MAX_KEYS` rows."""
+    reader = csv.reader(_lines(text, source))
+    records: list[tuple[int, list[str]]] = []
+    line = 1
+    try:
+        for row in reader:
+            fields = [f.strip() for f in row]
+            if any(fields):
+                if len(records) > MAX_KEYS:
+                    raise InputError(f"{located(source, line)}: more than {MAX_KEYS:,} rows, "
+                                     "past the limit a take may hold")
+                records.append((line, fields))
+            line = reader.line_num + 1
+    except csv.Error as exc:
+        raise InputError(f"{located(source, reader.line_num)}: not CSV ({exc})") from None
+    return records
 
 
 def _is_dropout(fields: list[str], header: _Header) -> bool:
@@ -247,8 +278,7 @@ def parse_livelink(data: bytes | str, *, source: str | os.PathLike = "<csv>",
     if gaps not in GAP_RULES:
         raise InputError(f"gaps {gaps!r}: expected one of {', '.join(GAP_RULES)}")
     text = data.decode("utf-8-sig", errors="replace") if isinstance(data, bytes) else data
-    records = [(n, [f.strip() for f in r]) for n, r in
-               enumerate(csv.reader(io.StringIO(text)), start=1) if any(f.strip() for f in r)]
+    records = _records(text, source)
     if not records:
         raise InputError(f"{source}: is empty; expected a Live Link Face CSV header")
     (_, names), rows = records[0], records[1:]
@@ -266,6 +296,9 @@ def parse_livelink(data: bytes | str, *, source: str | os.PathLike = "<csv>",
         if len(fields) <= header.timecode:
             raise InputError(f"{located(source, line)}: no Timecode field (column "
                              f"{header.timecode + 1})")
+    if len(rows) * len(header.curves) > MAX_FILE_KEYS:
+        raise InputError(f"{source}: {len(rows):,} rows of {len(header.curves)} curves are "
+                         f"past the limit of {MAX_FILE_KEYS:,} keys a file may hold")
     seconds = _seconds(rows, header.timecode, fps, source, report)
     samples = [row for row, keep in zip(rows, is_sample) if keep]
     if not samples:
@@ -285,9 +318,15 @@ def parse_livelink(data: bytes | str, *, source: str | os.PathLike = "<csv>",
     if gaps == "hold":
         out_types[:-1][np.diff(positions) > 1] = "step"  # hold until tracking returns
     times = seconds[positions]
-    return {name: Curve(times, table[:, k], in_types="linear", out_types=list(out_types),
-                        name=f"{source}: {name}")
-            for k, name in enumerate(header.curves)}
+    curves = {}
+    for k, (name, column) in enumerate(header.curves.items()):
+        try:
+            curves[name] = Curve(times, table[:, k], in_types="linear",
+                                 out_types=list(out_types), name=name)
+        except CurveError as exc:
+            line = samples[exc.index][0] if exc.index is not None else 1
+            raise InputError(f"{located(source, line, column + 1)}: {exc}") from None
+    return curves
 
 
 def format_livelink(seconds: Sequence[float] | np.ndarray, columns: Mapping[str, np.ndarray],
