@@ -21,7 +21,10 @@ from facerig.maps.blend import blend
 from facerig.maps.modes import apply_mode
 from facerig.engine.stack import LayerStack, StackLayer
 
-__all__ = ["composite", "Compositor", "active_layers"]
+__all__ = ["composite", "Compositor", "active_layers", "FUSED_METHODS"]
+
+#: The methods the fused kernel runs (kept here so importing the engine needs no numba).
+FUSED_METHODS = ("average", "udn", "compound", "whiteout", "derivative", "rnm", "surface")
 
 Active = list[tuple[StackLayer, float]]
 
@@ -44,7 +47,20 @@ def active_layers(stack: LayerStack, weights: Mapping[str, float]) -> Active:
     return active
 
 
-def _reference_normals(stack: LayerStack, active: Active) -> np.ndarray:
+def fused_normals(stack: LayerStack, active: Active) -> np.ndarray:
+    """The normals by the fused kernel (the stack's method must be in ``METHOD_CODES``)."""
+    from facerig.engine.kernels import METHOD_CODES, fused_normals as kernel
+
+    packed = stack.packed
+    out = np.array(stack.base["normal"], copy=True)
+    tiles, starts, order, weights = packed.schedule(active)
+    kernel(out, METHOD_CODES[stack.method], packed.grid[1], tiles, starts, order, packed.boxes,
+           weights, packed.planes, packed.offsets, packed.kinds, packed.mask_offsets,
+           packed.m8, packed.m16, packed.m32, packed.tables, packed.table_offsets)
+    return out
+
+
+def reference_normals(stack: LayerStack, active: Active) -> np.ndarray:
     """The fold on each layer's box alone: :func:`~facerig.maps.blend.blend` there."""
     out = np.array(stack.base["normal"], copy=True)
     for layer, weight in active:
@@ -83,8 +99,12 @@ def composite(stack: LayerStack, weights: Mapping[str, float], *,
     active = active_layers(stack, weights)
     out = {}
     for kind in kinds:
-        out[kind] = (_reference_normals(stack, active) if kind == "normal"
-                     else composite_colour(stack, kind, active))
+        if kind != "normal":
+            out[kind] = composite_colour(stack, kind, active)
+        elif stack.method in FUSED_METHODS:
+            out[kind] = fused_normals(stack, active)
+        else:
+            out[kind] = reference_normals(stack, active)
     return out
 
 

@@ -24,6 +24,7 @@ from facerig.maps.channels import channel_list
 from facerig.maps.blend import resolve
 from facerig.maps.colour import srgb_to_linear
 from facerig.maps.modes import DEFAULT_MODE
+from facerig.engine.packed import pack_layers
 from facerig.engine.regions import Region, region_of
 from facerig.rig import MAP_KINDS, Asset, Layer, Problem, Rig, RigError
 
@@ -154,8 +155,9 @@ class LayerStack:
         self.rig = rig
         self.method = resolve(method)
         self.base = base
-        self.layers = tuple(layers)
         self.shape: tuple[int, int] = base["normal"].shape[:2]
+        layers, self.packed = pack_layers(layers, self.shape)
+        self.layers = tuple(layers)
         self.channels: tuple[str, ...] = tuple(kind for kind in MAP_KINDS if kind in base)
         self._files = list(files)
 

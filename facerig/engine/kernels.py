@@ -1,0 +1,235 @@
+"""The fused normal-map kernel: every active layer of a frame over the base, one tile of
+the map at a time, tiles in parallel (numba, ``parallel=True``, ``cache=True``).
+
+Each tile of the output is copied from the base into a small planar scratch (x, y, z
+planes, so the texel loops vectorise), then each layer that occupies the tile is applied
+in stack order: its weight times its mask, the layer weighted (its slopes scaled), the
+method, the normalisation and the horizon floor of :func:`facerig.maps.blend.blend`. A
+texel whose weight is 0 keeps the composite beneath it. The tile is then written out.
+The maths follows :mod:`facerig.maps.blend` texel by texel; a test holds the two equal.
+
+This module imports numba: import it only inside the functions that composite.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from facerig.engine.regions import TILE
+from facerig.maps.normals import Z_FLOOR
+
+__all__ = ["METHOD_CODES", "fused_normals"]
+
+#: The methods the kernel runs, by the code it takes; the others run the numpy reference.
+METHOD_CODES = {"average": 0, "udn": 1, "compound": 2, "whiteout": 3, "derivative": 4,
+                "rnm": 5, "surface": 6}
+
+_ONE = np.float32(1.0)
+_ZERO = np.float32(0.0)
+_FLOOR = np.float32(Z_FLOOR)
+_ACROSS = np.float32(math.sqrt(1.0 - Z_FLOOR**2))
+#: No fast-math: the kernel does numpy's float32 operations in numpy's order (no fused
+#: multiply-adds, exact division and square root), so it matches the reference to rounding.
+_FAST = False
+
+
+_OPTIONS = dict(cache=True, fastmath=_FAST, error_model="numpy")
+_INLINE = dict(inline="always", **_OPTIONS)
+
+# Each method: the unnormalised result for base b and weighted layer a (blend.METHODS).
+
+
+@njit(**_INLINE)
+def _average(bx, by, bz, ax, ay, az):
+    return bx + ax, by + ay, bz + az
+
+
+@njit(**_INLINE)
+def _udn(bx, by, bz, ax, ay, az):
+    return bx + ax, by + ay, bz
+
+
+@njit(**_INLINE)
+def _compound(bx, by, bz, ax, ay, az):
+    return bx + ax, by + ay, bz + az - _ONE
+
+
+@njit(**_INLINE)
+def _whiteout(bx, by, bz, ax, ay, az):
+    return bx + ax, by + ay, bz * az
+
+
+@njit(**_INLINE)
+def _derivative(bx, by, bz, ax, ay, az):
+    return bx / bz + ax / az, by / bz + ay / az, _ONE
+
+
+@njit(**_INLINE)
+def _rnm(bx, by, bz, ax, ay, az):
+    tz = bz + _ONE
+    scale = (bx * -ax + by * -ay + tz * az) / tz
+    return bx * scale + ax, by * scale + ay, tz * scale - az
+
+
+@njit(**_INLINE)
+def _surface(bx, by, bz, ax, ay, az):
+    """(T_u + a_u b) x (T_v + a_v b) with T_u = (1, 0, h_u), T_v = (0, 1, h_v)."""
+    a_u = -ax / az
+    a_v = -ay / az
+    pu_x = _ONE + a_u * bx
+    pu_y = a_u * by
+    pu_z = -bx / bz + a_u * bz
+    pv_x = a_v * bx
+    pv_y = _ONE + a_v * by
+    pv_z = -by / bz + a_v * bz
+    return (pu_y * pv_z - pu_z * pv_y, pu_z * pv_x - pu_x * pv_z, pu_x * pv_y - pu_y * pv_x)
+
+
+# Selects rather than branches below, so that the texel loops vectorise.
+
+@njit(**_INLINE)
+def _unit(x, y, z):
+    """``normalize``: unit length, a zero vector becoming U."""
+    length = np.sqrt(x * x + y * y + z * z)
+    some = length > _ZERO
+    length = length if some else _ONE
+    return x / length if some else _ZERO, y / length if some else _ZERO, \
+        z / length if some else _ONE
+
+
+@njit(**_INLINE)
+def _hemisphere(sx, sy, sz, w):
+    """``to_hemisphere`` on a row piece: a texel the layer changed (weight not 0) whose z
+    fell below the floor is laid on the horizon (or becomes U); such texels are rare."""
+    for k in range(w.size):
+        if sz[k] < _FLOOR and w[k] != _ZERO:
+            across = np.sqrt(sx[k] * sx[k] + sy[k] * sy[k])
+            if across > _FLOOR:
+                sx[k] *= _ACROSS / across
+                sy[k] *= _ACROSS / across
+                sz[k] = _FLOOR
+            else:
+                sx[k], sy[k], sz[k] = _ZERO, _ZERO, _ONE
+
+
+@njit(**_INLINE)
+def _layer_weights(w, kind, start, count, weight, m8, m16, m32, tables, table):
+    """Fill ``w[:count]`` with the layer's weight times its mask from code ``start`` on
+    (codes looked up in ``tables`` from ``table`` on)."""
+    if kind == 0:
+        for j in range(count):
+            w[j] = weight
+    elif kind == 1:
+        for j in range(count):
+            w[j] = tables[table + m8[start + j]] * weight
+    elif kind == 2:
+        for j in range(count):
+            w[j] = tables[table + m16[start + j]] * weight
+    else:
+        for j in range(count):
+            w[j] = m32[start + j] * weight
+
+
+@njit(**_INLINE)
+def _texel(sx, sy, sz, ax, ay, az, w, j, raw):
+    """The composite beneath and the weighted layer at texel ``j`` of a row piece; ``raw``
+    (weight 1, no mask) takes the layer as it is, as ``weighted`` does."""
+    wt = w[j]
+    x, y, z = _unit(ax[j] * wt, ay[j] * wt, az[j])
+    return sx[j], sy[j], sz[j], ax[j] if raw else x, ay[j] if raw else y, az[j] if raw else z
+
+
+@njit(**_INLINE)
+def _store(sx, sy, sz, w, j, bx, by, bz, combined):
+    """Normalise the method's result and keep it where the weight is not 0."""
+    x, y, z = _unit(combined[0], combined[1], combined[2])
+    keep = w[j] == _ZERO
+    sx[j] = bx if keep else x
+    sy[j] = by if keep else y
+    sz[j] = bz if keep else z
+
+
+@njit(**_INLINE)
+def _method(code, bx, by, bz, ax, ay, az):
+    """The unnormalised result of method ``code`` (see :data:`METHOD_CODES`)."""
+    if code == 0:
+        return _average(bx, by, bz, ax, ay, az)
+    if code == 1:
+        return _udn(bx, by, bz, ax, ay, az)
+    if code == 2:
+        return _compound(bx, by, bz, ax, ay, az)
+    if code == 3:
+        return _whiteout(bx, by, bz, ax, ay, az)
+    if code == 4:
+        return _derivative(bx, by, bz, ax, ay, az)
+    if code == 5:
+        return _rnm(bx, by, bz, ax, ay, az)
+    return _surface(bx, by, bz, ax, ay, az)
+
+
+@njit(**_INLINE)
+def _blend_row(code, sx, sy, sz, ax, ay, az, w, raw):
+    """One row piece of a tile: the layer (rows of its planes ``ax, ay, az``) over the
+    composite (rows of the scratch planes ``sx, sy, sz``, updated) at weights ``w``."""
+    for j in range(w.size):
+        bx, by, bz, x, y, z = _texel(sx, sy, sz, ax, ay, az, w, j, raw)
+        _store(sx, sy, sz, w, j, bx, by, bz, _method(code, bx, by, bz, x, y, z))
+    _hemisphere(sx, sy, sz, w)
+
+
+@njit(parallel=True, **_OPTIONS)
+def fused_normals(out, code, grid_cols, tiles, starts, order, boxes, weights, planes, offsets,
+                  kinds, mask_offsets, m8, m16, m32, tables, table_offsets):
+    """Composite, in place, the listed tiles of ``out`` (HxWx3, holding the base).
+
+    Tile ``tiles[n]`` (numbered row-major on a grid ``grid_cols`` wide) has the active
+    layers ``order[starts[n]:starts[n+1]]``, in stack order. Per layer ``l``: ``boxes[l]`` =
+    (row, col, height, width) of its region; ``planes[offsets[l]:]`` its normals as x, y, z
+    planes of the box; ``kinds[l]`` its mask (0 none, 1 uint8 codes in ``m8``, 2 uint16 in
+    ``m16``, 3 float32 in ``m32``) from ``mask_offsets[l]``, codes looked up in
+    ``tables[table_offsets[l]:]``.
+    """
+    height, width = out.shape[0], out.shape[1]
+    flat = out.reshape(-1)
+    for n in prange(tiles.size):
+        r0 = (tiles[n] // grid_cols) * TILE
+        c0 = (tiles[n] % grid_cols) * TILE
+        th = min(TILE, height - r0)
+        tw = min(TILE, width - c0)
+        sx = np.empty((TILE, TILE), np.float32)  # the tile as x, y, z planes
+        sy = np.empty((TILE, TILE), np.float32)
+        sz = np.empty((TILE, TILE), np.float32)
+        w = np.empty(TILE, np.float32)
+        for i in range(th):
+            at = ((r0 + i) * width + c0) * 3
+            for j in range(tw):
+                sx[i, j] = flat[at + 3 * j]
+                sy[i, j] = flat[at + 3 * j + 1]
+                sz[i, j] = flat[at + 3 * j + 2]
+        for k in range(starts[n], starts[n + 1]):
+            layer = order[k]
+            box_r, box_c = boxes[layer, 0], boxes[layer, 1]
+            box_h, box_w = boxes[layer, 2], boxes[layer, 3]
+            i0, i1 = max(r0, box_r), min(r0 + th, box_r + box_h)
+            j0, j1 = max(c0, box_c), min(c0 + tw, box_c + box_w)
+            size = box_h * box_w
+            layer_planes = planes[offsets[layer]:offsets[layer] + 3 * size].reshape(3, box_h, box_w)
+            count = j1 - j0
+            raw = kinds[layer] == 0 and weights[layer] == _ONE
+            cj, sj = j0 - box_c, j0 - c0  # the piece's first column in the box, in the tile
+            for i in range(i0, i1):
+                at = (i - box_r) * box_w + cj  # the row's first texel in the box
+                _layer_weights(w, kinds[layer], mask_offsets[layer] + at, count,
+                               weights[layer], m8, m16, m32, tables, table_offsets[layer])
+                row = layer_planes[:, i - box_r, cj:cj + count]
+                _blend_row(code, sx[i - r0, sj:sj + count], sy[i - r0, sj:sj + count],
+                           sz[i - r0, sj:sj + count], row[0], row[1], row[2], w[:count], raw)
+        for i in range(th):
+            at = ((r0 + i) * width + c0) * 3
+            for j in range(tw):
+                flat[at + 3 * j] = sx[i, j]
+                flat[at + 3 * j + 1] = sy[i, j]
+                flat[at + 3 * j + 2] = sz[i, j]
