@@ -245,3 +245,23 @@ def test_many_times_at_once():
     assert y.shape == (100_000,) and np.all(np.isfinite(y))
     sample = rng.choice(100_000, 50, replace=False)
     np.testing.assert_allclose(y[sample], [curve.evaluate(t[i]) for i in sample], atol=1e-12)
+
+
+@pytest.mark.parametrize("build, message", [
+    (lambda: Curve([0, 1], [0, 1e6 + 1]), "key 1 has a value of 1e\\+06, past the limit of ±1e\\+06"),
+    (lambda: Curve([-1e7 - 1, 0], [0, 1]), "key 0 has a time of -1e\\+07, past the limit"),
+    (lambda: Curve([0, 5e-7], [0, 1]), "closer than the limit of 1e-06 s"),
+    (lambda: Curve([0, 1], [0, 1], in_types="fixed", in_weights=2e6, weighted=True),
+     "in weight of 2e\\+06, past the limit of ±1e\\+06"),
+    (lambda: Curve([0, 1], ["a", "b"]), "the values are not numbers"),
+])
+def test_keys_past_the_limits(build, message) -> None:
+    with pytest.raises(CurveError, match=message):
+        build()
+
+
+def test_keys_at_the_limits_are_kept() -> None:
+    times, values = np.array([-1e7, -1e7 + 1e-6, 1e7]), np.array([1e6, -1e6, 1e6])
+    curve = Curve(times, values, in_types="linear", out_types="linear")
+    probe = np.array([-1e7, -1e7 + 5e-7, 0.0, 5e6, 1e7, 2e7])
+    assert curve.evaluate(probe) == pytest.approx(np.interp(probe, times, values), abs=1e-3)

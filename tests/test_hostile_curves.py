@@ -334,6 +334,10 @@ CASES: list[tuple[str, str, bytes | str, str]] = [
      gltf(setter("accessors.1.sparse", {"count": 1, "indices": {"bufferView": 0,
                                                                 "componentType": 5121}})),
      "has no 'values'"),
+    ("gltf-targets-many", "g.gltf", gltf(setter("meshes.0.weights", [0] * 70_000)
+                                         ).replace(b'"targets": [{}]', b'"targets": []'),
+     "limit of 65,536"),
+    ("gltf-animation-digits", "g.gltf", gltf(setter("animations.0.name", "x")), "no animation"),
     ("gltf-cubic-short", "g.gltf", gltf(setter("animations.0.samplers.0.interpolation",
                                                "CUBICSPLINE")), "output values for 3 keys"),
     ("glb-truncated", "g.glb", gltf(glb=True)[:30], "but the file has 30"),
@@ -344,6 +348,9 @@ CASES: list[tuple[str, str, bytes | str, str]] = [
      "GLB says 1000000000 bytes"),
     ("gltf-not-utf8", "g.gltf", b"\xff\xfe{}", "not UTF-8"),
 ]
+
+
+EXTRA = {"gltf-animation-digits": ("--animation", "9" * 5000)}
 
 
 def weights(capsys: pytest.CaptureFixture, rig: Path, curves: Path, *extra: str
@@ -369,7 +376,7 @@ def test_hostile_file_is_refused(name: str, filename: str, made: bytes | str, ex
     path = tmp_path / filename
     path.write_bytes(content(made))
     before = {p.name for p in tmp_path.iterdir()}
-    code, _, err = weights(capsys, rig, path)
+    code, _, err = weights(capsys, rig, path, *EXTRA.get(name, ()))
     assert_refused(code, err, path, expected, before)
 
 
@@ -461,7 +468,8 @@ def test_take_with_more_keys_than_a_file_may_hold(rig: Path, tmp_path: Path, cap
     path.write_text(take([row(f"00:00:00:{i:02d}") for i in range(10)]))
     before = {p.name for p in tmp_path.iterdir()}
     code, _, err = weights(capsys, rig, path)
-    assert_refused(code, err, path, f"limit of {52 * 9} keys", before)
+    assert_refused(code, err, path, f"{52 * 9} keys a take may hold", before)
+    assert f"{path}:11:" in err and "more than 9 rows of 52 curves" in err
 
 
 def test_curve_key_count_limit() -> None:
@@ -521,3 +529,120 @@ def test_frame_bomb_in_a_real_process(rig: Path, tmp_path: Path) -> None:
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 2 and "limit of 1,000,000 frames" in done.stderr, done.stderr
     assert not (tmp_path / "w.csv").exists()
+
+
+# --- any change to a good file: a curve or an InputError, nothing else ---------------------
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from facerig.curves.readers import read_curves  # noqa: E402
+
+JSON_VALUES = st.recursive(
+    st.none() | st.booleans() | st.integers(-2**70, 2**70)
+    | st.floats(allow_nan=False, allow_infinity=False) | st.text(max_size=8),
+    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=4), inner,
+                                                                max_size=3),
+    max_leaves=6)
+
+
+def _members(value: object, path: tuple = ()) -> list[tuple]:
+    """The path of every member of a JSON document."""
+    found = [path] if path else []
+    items = value.items() if isinstance(value, dict) else (
+        enumerate(value) if isinstance(value, list) else ())
+    for key, child in items:
+        found += _members(child, path + (key,))
+    return found
+
+
+def _read_all(path: Path) -> None:
+    """Read a curve file as ``weights`` does; every curve must evaluate finite."""
+    try:
+        curves = read_curves(path, fps=24.0)
+    except InputError:
+        return
+    for curve in curves.values():
+        try:
+            values = curve.evaluate(np.linspace(-10, 10, 41))
+        except InputError:
+            continue
+        assert np.isfinite(values).all()
+
+
+@settings(max_examples=300)
+@given(data=st.data(), glb=st.booleans())
+def test_any_member_of_a_gltf_changed(data: st.DataObject, glb: bool, tmp_path_factory) -> None:
+    doc = json.loads(gltf())
+    if glb:
+        doc["buffers"][0].pop("uri")
+    for _ in range(data.draw(st.integers(1, 3))):
+        members = _members(doc)
+        where = data.draw(st.sampled_from(members))
+        owner = doc
+        for key in where[:-1]:
+            owner = owner[key]
+        if data.draw(st.booleans()):
+            owner[where[-1]] = data.draw(JSON_VALUES)
+        elif isinstance(owner, dict):
+            del owner[where[-1]]
+        else:
+            owner.pop(where[-1])
+    folder = tmp_path_factory.mktemp("gltf")
+    path = folder / ("g.glb" if glb else "g.gltf")
+    path.write_bytes(gltf(lambda d: (d.clear(), d.update(doc)), glb=glb))
+    _read_all(path)
+
+
+GOOD_TEXT = {
+    "a.anim": anim_file(KEY + "    10 1 fixed spline 1 0 0 30 2;\n    20 0.5 auto auto 1 0 0;\n",
+                        block="  weighted 1;\n  postInfinity cycleRelative;\n"),
+    "t.csv": take([row("23:59:59:58"), "23:59:59:59,0", row("00:00:00:01", "0.75")]),
+    "k.yaml": keyframes("      - {frame: 0, value: 0, in: fixed, in_angle: 30}\n"
+                        "      - {time: 2.5, value: 1, tangent: spline}\n"),
+    "k.json": json.dumps({"fps": 30, "channels": {"browInnerUp": {"keys": [
+        {"frame": 0, "value": 0}, {"frame": 9, "value": 1, "tangent": "flat"}]}}}),
+}
+TOKENS = ["", "0", "-1", "1e308", "1e400", "nan", "inf", "-inf", "1e-300", "99999999999999999999",
+          "{", "}", ";", ",", ":", "\"", "'", "\n", "\x00", "\xff", "[", "]", "&a", "*a",
+          "fixed", "step", "24:00:00:00", "9" * 400, "0.5", " ", "#", "//"]
+
+
+@settings(max_examples=400)
+@given(name=st.sampled_from(sorted(GOOD_TEXT)), data=st.data())
+def test_any_edit_of_a_text_curve_file(name: str, data: st.DataObject, tmp_path_factory) -> None:
+    text = GOOD_TEXT[name].encode()
+    for _ in range(data.draw(st.integers(1, 4))):
+        at = data.draw(st.integers(0, len(text)))
+        cut = data.draw(st.integers(0, 6))
+        token = data.draw(st.sampled_from(TOKENS)).encode("latin-1")
+        text = text[:at] + token + text[at + cut:]
+    path = tmp_path_factory.mktemp("text") / name
+    path.write_bytes(text)
+    _read_all(path)
+
+
+@settings(max_examples=300)
+@given(st.text(alphabet="0123456789-x,. :;", max_size=30))
+def test_any_frame_range_is_frames_or_refused(text: str) -> None:
+    from facerig.curves.timing import MAX_FRAME_NUMBER, MAX_FRAMES, parse_frame_range
+
+    try:
+        frames = parse_frame_range(text)
+    except InputError:
+        return
+    assert frames.dtype == np.int64 and 1 <= frames.size <= MAX_FRAMES
+    assert np.abs(frames).max() <= MAX_FRAME_NUMBER
+
+
+@settings(max_examples=300)
+@given(st.text(alphabet="0123456789:;.", max_size=30))
+def test_any_timecode_is_parts_or_refused(text: str) -> None:
+    from facerig.curves.timing import split_timecode
+
+    try:
+        parts = split_timecode(text)
+    except InputError:
+        return
+    assert parts.hours < 24 and parts.minutes < 60 and parts.seconds < 60
+    assert parts.frame < 1000 and 0 <= parts.fraction < 1

@@ -169,3 +169,31 @@ def test_drop_frame_labels_count_every_frame_once(count, fps):
     assert not (seconds == 0 and frame < drop and minutes_total % 10)  # never a skipped label
     assert timecode_seconds(hours, minutes, seconds, frame, 0.0, fps,
                             drop_frame=True) == pytest.approx(count / fps, abs=1e-6)
+
+
+def test_rate_limits_keep_maya_units() -> None:
+    from facerig.curves.timing import MAX_FPS, MIN_FPS
+
+    assert parse_fps("hour") == MIN_FPS == 1 / 3600 and parse_fps("millisec") == 1000.0
+    assert parse_fps(str(MAX_FPS)) == MAX_FPS
+    for text in ("0.0002", "1000001", "1e-300"):
+        with pytest.raises(InputError, match="outside the limits"):
+            parse_fps(text)
+
+
+def test_frame_range_limits_are_inclusive() -> None:
+    from facerig.curves.timing import MAX_FRAME_NUMBER, MAX_FRAMES
+
+    assert parse_frame_range(f"1-{MAX_FRAMES}").size == MAX_FRAMES
+    assert parse_frame_range(f"{MAX_FRAME_NUMBER}").tolist() == [MAX_FRAME_NUMBER]
+    assert parse_frame_range(f"1-{2 * MAX_FRAMES}x2").size == MAX_FRAMES
+    with pytest.raises(InputError, match="1,000,001 frames or more"):
+        parse_frame_range(f"0-{MAX_FRAMES}")
+    with pytest.raises(InputError, match="1,000,000,000"):
+        parse_frame_range(f"{MAX_FRAME_NUMBER + 1}")
+
+
+def test_timecode_hours_wrap_at_midnight() -> None:
+    assert format_timecode(86400.5, 60) == "00:00:00:30.000"
+    with pytest.raises(InputError, match="hours must be below 24"):
+        split_timecode("24:00:00:00")

@@ -45,6 +45,7 @@ _BLOCK = ("input", "output", "weighted", "preInfinity", "postInfinity", "inputUn
           "outputUnit", "timeUnit", "linearUnit", "angularUnit", "tangentAngleUnit")
 _OUTPUTS = ("unitless", "linear", "angular", "time", "bool", "int")
 _TOKEN = re.compile(r"[{};]|[^\s{};]+")
+_COMMENT = re.compile(r"//|#")
 #: The deepest nesting of blocks read; a .anim nests two (``animData { keys { } }``).
 MAX_NESTING = 8
 
@@ -76,7 +77,7 @@ class _Header:
 def _tokens(text: str) -> Iterator[tuple[str, int]]:
     """Each token of ``text`` with its line, comments left out, read as needed."""
     for number, raw in enumerate(text.splitlines(), start=1):
-        code = re.split(r"//|#", raw, maxsplit=1)[0]
+        code = _COMMENT.split(raw, maxsplit=1)[0] if "/" in raw or "#" in raw else raw
         for token in _TOKEN.findall(code):
             yield token, number
 

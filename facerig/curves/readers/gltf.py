@@ -34,7 +34,7 @@ import numpy as np
 from facerig.curves.curve import MAX_FILE_KEYS, MAX_KEYS, Curve, slope_angle
 from facerig.errors import InputError, located
 
-__all__ = ["parse_gltf", "COMPONENT_TYPES", "INTERPOLATIONS"]
+__all__ = ["parse_gltf", "COMPONENT_TYPES", "INTERPOLATIONS", "MAX_TARGETS"]
 
 #: glTF componentType -> (little-endian dtype, divisor for normalized integers).
 COMPONENT_TYPES: dict[int, tuple[str, float]] = {
@@ -44,6 +44,8 @@ COMPONENT_TYPES: dict[int, tuple[str, float]] = {
 _INDEX_TYPES = (5121, 5123, 5125)  # sparse indices are unsigned (spec 3.6.2.3)
 _WIDTHS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT2": 4, "MAT3": 9, "MAT4": 16}
 INTERPOLATIONS = ("LINEAR", "STEP", "CUBICSPLINE")
+#: The most morph targets a mesh may animate (ARKit has 52, a film face a thousand or so).
+MAX_TARGETS = 65_536
 _GLB_MAGIC, _JSON_CHUNK, _BIN_CHUNK = b"glTF", 0x4E4F534A, 0x004E4942
 
 
@@ -161,8 +163,8 @@ class _Document:
         return items[index]
 
     def buffer(self, index: int, where: str) -> bytes:
+        spec = self.item("buffers", index, where)
         if index not in self.buffers:
-            spec = self.item("buffers", index, where)
             where = f"buffer {index}"
             uri = self.member(spec, "uri", str, where, "")
             length = self.count(spec, "byteLength", where, minimum=1)
@@ -225,7 +227,8 @@ class _Document:
         where = f"accessor {index}"
         kind = spec.get("componentType")
         shape = spec.get("type")
-        if kind not in COMPONENT_TYPES or isinstance(kind, bool) or shape not in _WIDTHS:
+        if (type(kind) is not int or kind not in COMPONENT_TYPES
+                or not isinstance(shape, str) or shape not in _WIDTHS):
             raise self.error(f"{where}: componentType {_shown(kind)} / type "
                              f"{_shown(shape)} is not one glTF defines")
         code, divisor = COMPONENT_TYPES[kind]
@@ -260,7 +263,7 @@ class _Document:
                              f"{values.shape[0]} items")
         indices = self.member(sparse, "indices", dict, where)
         kind = indices.get("componentType")
-        if kind not in _INDEX_TYPES or isinstance(kind, bool):
+        if type(kind) is not int or kind not in _INDEX_TYPES:
             raise self.error(f"{where} indices: componentType {_shown(kind)}; "
                              f"expected one of {', '.join(map(str, _INDEX_TYPES))}")
         at = self._view(indices.get("bufferView"), self.count(indices, "byteOffset", where, 0),
@@ -275,8 +278,8 @@ class _Document:
 
 
 def _usable(names: object, count: int) -> bool:
-    return (isinstance(names, list) and len(names) == count and len(set(names)) == count
-            and all(isinstance(n, str) and n for n in names))
+    return (isinstance(names, list) and len(names) == count
+            and all(isinstance(n, str) and n for n in names) and len(set(names)) == count)
 
 
 def _accessor_names(doc: _Document, targets: list[Any]) -> list[Any]:
@@ -313,6 +316,8 @@ def _target_names(doc: _Document, node_index: Any, where: str) -> tuple[str, lis
         raise doc.error(f"{name}: primitive 0 is not an object")
     targets = doc.member(primitive, "targets", list, f"{name} primitive 0", [])
     count = len(targets) if targets else len(doc.member(mesh, "weights", list, name, []))
+    if count > MAX_TARGETS:
+        raise doc.error(f"{name}: {count:,} morph targets, past the limit of {MAX_TARGETS:,}")
     candidates = (_extras_names(mesh), _accessor_names(doc, targets),
                   _extras_names(primitive))
     names = next((c for c in candidates if _usable(c, count)),
@@ -331,7 +336,7 @@ def _choose(doc: _Document, animations: list[Any], animation: int | str | None) 
     if named:
         return named[0]
     text = str(animation).strip()
-    if text.lstrip("-").isdigit() and 0 <= int(text) < len(animations):
+    if text.isdecimal() and len(text) < 10 and int(text) < len(animations):
         return int(text)
     listed = ", ".join(f"#{i} {a.get('name', '(unnamed)') if isinstance(a, dict) else '?'!r}"
                        for i, a in enumerate(animations))

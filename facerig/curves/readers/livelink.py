@@ -119,24 +119,34 @@ def _lines(text: str, source: str) -> Iterator[str]:
         yield line
 
 
-def _records(text: str, source: str) -> list[tuple[int, list[str]]]:
-    """Non-blank CSV records with their first line: the header and at most
-    :data:`~facerig.curves.curve.MAX_KEYS` rows."""
+def _records(text: str, source: str) -> Iterator[tuple[int, list[str]]]:
+    """Non-blank CSV records, stripped, each with the line it starts on."""
     reader = csv.reader(_lines(text, source))
-    records: list[tuple[int, list[str]]] = []
     line = 1
     try:
         for row in reader:
             fields = [f.strip() for f in row]
             if any(fields):
-                if len(records) > MAX_KEYS:
-                    raise InputError(f"{located(source, line)}: more than {MAX_KEYS:,} rows, "
-                                     "past the limit a take may hold")
-                records.append((line, fields))
+                yield line, fields
             line = reader.line_num + 1
     except csv.Error as exc:
         raise InputError(f"{located(source, reader.line_num)}: not CSV ({exc})") from None
-    return records
+
+
+def _rows(records: Iterator[tuple[int, list[str]]], header: _Header,
+          source: str) -> list[tuple[int, list[str]]]:
+    """The rows after the header: at most :data:`~facerig.curves.curve.MAX_KEYS`, and at
+    most :data:`~facerig.curves.curve.MAX_FILE_KEYS` keys of all curves together, refused
+    at the first row past them (before it is kept)."""
+    most = min(MAX_KEYS, MAX_FILE_KEYS // max(1, len(header.curves)))
+    rows: list[tuple[int, list[str]]] = []
+    for line, fields in records:
+        if len(rows) == most:
+            raise InputError(f"{located(source, line)}: more than {most:,} rows of "
+                             f"{len(header.curves)} curves, past the limits of {MAX_KEYS:,} "
+                             f"rows and {MAX_FILE_KEYS:,} keys a take may hold")
+        rows.append((line, fields))
+    return rows
 
 
 def _is_dropout(fields: list[str], header: _Header) -> bool:
@@ -279,10 +289,11 @@ def parse_livelink(data: bytes | str, *, source: str | os.PathLike = "<csv>",
         raise InputError(f"gaps {gaps!r}: expected one of {', '.join(GAP_RULES)}")
     text = data.decode("utf-8-sig", errors="replace") if isinstance(data, bytes) else data
     records = _records(text, source)
-    if not records:
+    first = next(records, None)
+    if first is None:
         raise InputError(f"{source}: is empty; expected a Live Link Face CSV header")
-    (_, names), rows = records[0], records[1:]
-    header = _read_header(names, source, report)
+    header = _read_header(first[1], source, report)
+    rows = _rows(records, header, source)
     if not rows:
         raise InputError(f"{source}: has a header but no samples")
     is_sample = np.ones(len(rows), dtype=bool)
@@ -296,9 +307,6 @@ def parse_livelink(data: bytes | str, *, source: str | os.PathLike = "<csv>",
         if len(fields) <= header.timecode:
             raise InputError(f"{located(source, line)}: no Timecode field (column "
                              f"{header.timecode + 1})")
-    if len(rows) * len(header.curves) > MAX_FILE_KEYS:
-        raise InputError(f"{source}: {len(rows):,} rows of {len(header.curves)} curves are "
-                         f"past the limit of {MAX_FILE_KEYS:,} keys a file may hold")
     seconds = _seconds(rows, header.timecode, fps, source, report)
     samples = [row for row, keep in zip(rows, is_sample) if keep]
     if not samples:
