@@ -216,7 +216,6 @@ def fused_normals(out, code, grid_cols, tiles, starts, order, boxes, weights, pl
             i0, i1 = max(r0, box_r), min(r0 + th, box_r + box_h)
             j0, j1 = max(c0, box_c), min(c0 + tw, box_c + box_w)
             size = box_h * box_w
-            layer_planes = planes[offsets[layer]:offsets[layer] + 3 * size].reshape(3, box_h, box_w)
             count = j1 - j0
             raw = kinds[layer] == 0 and weights[layer] == _ONE
             cj, sj = j0 - box_c, j0 - c0  # the piece's first column in the box, in the tile
@@ -224,9 +223,12 @@ def fused_normals(out, code, grid_cols, tiles, starts, order, boxes, weights, pl
                 at = (i - box_r) * box_w + cj  # the row's first texel in the box
                 _layer_weights(w, kinds[layer], mask_offsets[layer] + at, count,
                                weights[layer], m8, m16, m32, tables, table_offsets[layer])
-                row = layer_planes[:, i - box_r, cj:cj + count]
-                _blend_row(code, sx[i - r0, sj:sj + count], sy[i - r0, sj:sj + count],
-                           sz[i - r0, sj:sj + count], row[0], row[1], row[2], w[:count], raw)
+                # 1-D contiguous views (row first, then columns), so the loops vectorise
+                src = offsets[layer] + at
+                _blend_row(code, sx[i - r0][sj:sj + count], sy[i - r0][sj:sj + count],
+                           sz[i - r0][sj:sj + count], planes[src:src + count],
+                           planes[src + size:src + size + count],
+                           planes[src + 2 * size:src + 2 * size + count], w[:count], raw)
         for i in range(th):
             at = ((r0 + i) * width + c0) * 3
             for j in range(tw):

@@ -126,22 +126,32 @@ def decode(
     texels with z below :data:`Z_FLOOR` are laid on the horizon (:func:`to_hemisphere`).
     """
     _check_choice("encoding", encoding, ENCODINGS)
+    _check_choice("convention", convention, CONVENTIONS)
     pixels = np.asarray(pixels, dtype=np.float32)
     if pixels.ndim != 3 or pixels.shape[2] < 2:
         raise InputError(
             f"{source}: expected 2 or 3 channels (X, Y[, Z]), got shape {pixels.shape}"
         )
-    v = pixels[..., :3]  # X, Y or X, Y, Z
+    # One float32 copy, worked on in place: a 4K map is 200 MB, and every temporary a page
+    # fault storm. The results are those of the readable sequence, operation for operation.
+    v = np.array(pixels[..., :3], dtype=np.float32, copy=True)  # X, Y or X, Y, Z
     if encoding == "encoded":
-        v = v * 2.0 - 1.0
+        v *= 2.0
+        v -= 1.0
     if v.shape[2] == 2:
         v = reconstruct_z(v)
-    v = to_convention(v, convention)
+    if convention == "dx":
+        v[..., 1] *= -1.0
+    squared = np.einsum("...i,...i->...", v, v)
+    # a NaN or infinite component makes its squared length non-finite: one scan finds both
+    if np.isfinite(squared).all() and (v[..., 2] > 0).all():
+        length = np.sqrt(squared, out=squared)
+        v /= length[..., None]
+        return to_hemisphere(v, copy=False) if repair else v
     bad = invalid_texels(v)
     if np.any(bad):
         if not repair:
             raise InputError(f"{source}: {_describe_invalid(bad)}; pass --repair to fix them")
-        v = np.array(v, copy=True)
         nan = ~np.all(np.isfinite(v), axis=-1)
         v[nan] = FLAT
     v = normalize(v)
