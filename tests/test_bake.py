@@ -175,9 +175,10 @@ def test_frame_equals_the_pose_and_the_albedo_by_hand(rig, tmp_path: Path, capsy
     held = tmp_path / "held.yaml"
     held.write_text("channels:\n  browInnerUp: {keys: [{frame: 1, value: 1.0}]}\n"
                     "  eyeSquint_L: {keys: [{frame: 1, value: 0.4}]}\n")
-    code, _, err = run(capsys, "bake", rig_path, held, "-o", tmp_path / "f_{channel}.#.png",
-                       "--frames", "3", "--channels", "normal,albedo", "-q")
-    assert code == 0, err
+    code, printed, err = run(capsys, "bake", rig_path, held, "-o",
+                             tmp_path / "f_{channel}.#.png", "--frames", "3", "--channels",
+                             "normal,albedo", "-q")
+    assert (code, printed, err) == (0, "", "")  # --quiet: no progress, no summary
     code, _, err = run(capsys, "pose", rig_path, "raised", "-o", tmp_path / "pose.png")
     assert code == 0, err
     assert (tmp_path / "f_normal.3.png").read_bytes() == (tmp_path / "pose.png").read_bytes()

@@ -97,6 +97,27 @@ def test_sigkill_then_resume_gives_the_same_bytes(scene, tmp_path: Path, kill_af
     assert sorted(frames) == list(range(1, COUNT + 1)) and all(len(r.files) == 2 for r in frames.values())
 
 
+def test_a_map_that_does_not_decode_is_named_by_the_workers(scene, tmp_path: Path) -> None:
+    """The parent checks that files exist; a worker finds one that does not decode, and its
+    error (placed in the rig) reaches the user before any frame is written."""
+    import shutil
+
+    from facerig.errors import InputError
+
+    rig, keys, _ = scene
+    folder = tmp_path / "rig"
+    shutil.copytree(rig.parent, folder, ignore=shutil.ignore_patterns("reference"))
+    (folder / "squint.png").write_bytes(b"not a png")
+    out = tmp_path / "out"
+    out.mkdir()
+    with pytest.raises(InputError, match=r"rig.yaml:9:20: .*squint.png: exists but cannot be "
+                                         r"read as an image"):
+        bake(folder / "rig.yaml", keys, out / "f.####.exr", frames=FRAMES, workers=2,
+             progress=False)
+    assert [p.name for p in out.iterdir()] == ["f.manifest.json"]
+    assert all(not r.files for r in read_manifest(out / "f.manifest.json").frames.values())
+
+
 def test_dask_worker_killed_mid_bake(scene, tmp_path: Path) -> None:
     from distributed import Client, LocalCluster
 
