@@ -162,6 +162,9 @@ CASES: list[tuple[str, str, bytes | str, str]] = [
     ("anim-weight-huge", "a.anim",
      anim_file(KEY + "    10 1 fixed linear 1 0 0 45 1e300;\n", block="  weighted 1;\n"),
      "limit of ±1e+06"),
+    ("anim-weight-tiny", "a.anim",
+     anim_file(KEY + "    10 1 fixed linear 1 0 0 89.99999999 5e-324;\n",
+               block="  weighted 1;\n  preInfinity linear;\n"), "limit of 1e-06"),
     ("anim-angle-90", "a.anim", anim_file(KEY + "    10 1 fixed linear 1 0 0 90 1;\n"),
      "between -90 and 90"),
     ("anim-deep-nesting", "a.anim", "animVersion 1.1;\n" + "animData {\n" * 100000,
@@ -602,16 +605,19 @@ GOOD_TEXT = {
                         "      - {time: 2.5, value: 1, tangent: spline}\n"),
     "k.json": json.dumps({"fps": 30, "channels": {"browInnerUp": {"keys": [
         {"frame": 0, "value": 0}, {"frame": 9, "value": 1, "tangent": "flat"}]}}}),
+    "g.gltf": gltf().decode(),
 }
-TOKENS = ["", "0", "-1", "1e308", "1e400", "nan", "inf", "-inf", "1e-300", "99999999999999999999",
+GOOD_BYTES = {name: text.encode() for name, text in GOOD_TEXT.items()} | {
+    "g.glb": gltf(glb=True)}
+TOKENS = ["", "0", "-1", "\x00\x00\x00\x00", "\xff\xff\xff\x7f", "glTF", "null", "[]", "{}", "1e308", "1e400", "nan", "inf", "-inf", "1e-300", "99999999999999999999",
           "{", "}", ";", ",", ":", "\"", "'", "\n", "\x00", "\xff", "[", "]", "&a", "*a",
           "fixed", "step", "24:00:00:00", "9" * 400, "0.5", " ", "#", "//"]
 
 
 @settings(max_examples=400)
-@given(name=st.sampled_from(sorted(GOOD_TEXT)), data=st.data())
-def test_any_edit_of_a_text_curve_file(name: str, data: st.DataObject, tmp_path_factory) -> None:
-    text = GOOD_TEXT[name].encode()
+@given(name=st.sampled_from(sorted(GOOD_BYTES)), data=st.data())
+def test_any_edit_of_a_curve_file(name: str, data: st.DataObject, tmp_path_factory) -> None:
+    text = GOOD_BYTES[name]
     for _ in range(data.draw(st.integers(1, 4))):
         at = data.draw(st.integers(0, len(text)))
         cut = data.draw(st.integers(0, 6))

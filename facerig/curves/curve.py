@@ -44,7 +44,7 @@ Infinity before the first and after the last key follows AnimX ``evaluateInfinit
 cycle, ``oscillate`` repeats back and forth.
 
 Limits no real curve comes near (:data:`MAX_KEYS`, :data:`MAX_FILE_KEYS`, :data:`MAX_VALUE`, :data:`MAX_TIME`,
-:data:`MIN_SPACING`, :data:`MAX_WEIGHT`) bound every number a curve holds, so that no
+:data:`MIN_SPACING`, :data:`MAX_WEIGHT`, :data:`MIN_WEIGHT`) bound every number a curve holds, so that no
 tangent, span or polynomial overflows: a curve built within them evaluates to finite
 values at any time a frame range can name, and :meth:`Curve.evaluate` refuses the rest.
 """
@@ -68,6 +68,7 @@ __all__ = [
     "MAX_TIME",
     "MIN_SPACING",
     "MAX_WEIGHT",
+    "MIN_WEIGHT",
     "CurveError",
     "Key",
     "Curve",
@@ -91,8 +92,9 @@ MAX_VALUE = 1e6
 MAX_TIME = 1e7
 #: The least time between two keys, in seconds.
 MIN_SPACING = 1e-6
-#: The longest tangent (a ``fixed`` tangent's weight).
+#: The longest tangent (a ``fixed`` tangent's weight) and the shortest.
 MAX_WEIGHT = 1e6
+MIN_WEIGHT = 1e-6
 
 _THIRD = 1.0 / 3.0
 
@@ -245,11 +247,11 @@ class Curve:
                 raise CurveError(f"{name}: key {bad[0]} has a fixed {what} angle of "
                                  f"{angles[bad[0]]:g} degrees; expected between -90 and 90",
                                  int(bad[0]))
-            bad = np.flatnonzero(fixed & (weights <= 0))
+            bad = np.flatnonzero(fixed & (weights < MIN_WEIGHT))
             if bad.size:
                 raise CurveError(f"{name}: key {bad[0]} has a fixed {what} weight of "
-                                 f"{weights[bad[0]]:g}; expected a positive weight",
-                                 int(bad[0]))
+                                 f"{weights[bad[0]]:g}; expected a positive weight of at "
+                                 f"least the limit of {MIN_WEIGHT:g}", int(bad[0]))
         self.tan_locked = np.broadcast_to(np.asarray(tan_locked, bool), (count,)).copy()
         self.weight_locked = np.broadcast_to(np.asarray(weight_locked, bool), (count,)).copy()
         self.breakdown = np.broadcast_to(np.asarray(breakdown, bool), (count,)).copy()

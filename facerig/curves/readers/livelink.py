@@ -330,10 +330,11 @@ def parse_livelink(data: bytes | str, *, source: str | os.PathLike = "<csv>",
     for k, (name, column) in enumerate(header.curves.items()):
         try:
             curves[name] = Curve(times, table[:, k], in_types="linear",
-                                 out_types=list(out_types), name=name)
+                                 out_types=list(out_types), name=f"{source}: {name}")
         except CurveError as exc:
             line = samples[exc.index][0] if exc.index is not None else 1
-            raise InputError(f"{located(source, line, column + 1)}: {exc}") from None
+            raise InputError(f"{located(source, line, column + 1)}: "
+                             f"{str(exc).removeprefix(f'{source}: ')}") from None
     return curves
 
 
