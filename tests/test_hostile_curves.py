@@ -16,10 +16,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from facerig.cli import main
 from facerig.curves.curve import MAX_KEYS, Curve
-from facerig.curves.readers import anim, livelink
+from facerig.curves.readers import anim, livelink, read_curves
 from facerig.curves.readers.livelink import BLENDSHAPE_COLUMNS
 from facerig.errors import InputError
 from facerig.io.mapfiles import write_normals
@@ -102,27 +104,24 @@ def gltf(change: Callable[[dict], None] | None = None, *, times=(0.0, 0.5, 1.0),
     return struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body
 
 
-def setter(path: str, value: object) -> Callable[[dict], None]:
-    """A change that sets ``doc[a][b]...`` (``a.0.b``) to ``value``."""
+def _changer(path: str, act: Callable[[dict | list, object], None]) -> Callable[[dict], None]:
+    """A change that acts on the member ``doc[a][b]...`` named ``a.0.b``."""
     *parents, last = [int(p) if p.isdigit() else p for p in path.split(".")]
 
     def change(doc: dict) -> None:
         owner = doc
         for part in parents:
             owner = owner[part]
-        owner[last] = value
+        act(owner, last)
     return change
+
+
+def setter(path: str, value: object) -> Callable[[dict], None]:
+    return _changer(path, lambda owner, key: owner.__setitem__(key, value))
 
 
 def deleter(path: str) -> Callable[[dict], None]:
-    *parents, last = [int(p) if p.isdigit() else p for p in path.split(".")]
-
-    def change(doc: dict) -> None:
-        owner = doc
-        for part in parents:
-            owner = owner[part]
-        del owner[last]
-    return change
+    return _changer(path, lambda owner, key: owner.__delitem__(key))
 
 
 def raw_json(text: str) -> Callable[[dict], None]:
@@ -172,7 +171,11 @@ CASES: list[tuple[str, str, bytes | str, str]] = [
     ("anim-unclosed", "a.anim", anim_file(KEY).rstrip("}\n"), "never closed"),
     ("anim-not-utf8", "a.anim", b"animVersion 1.1;\n\xff\xfe;\n", "not UTF-8"),
     ("anim-garbage", "a.anim", b"\x00" * 1000, "lacks its ';'"),
-    ("anim-fps-tiny", "a.anim", anim_file(KEY, header="timeUnit 1e-9fps;"), "unknown time unit"),
+    ("anim-fps-tiny", "a.anim", anim_file(KEY, header="timeUnit 1e-9fps;"),
+     "outside the limits of 0.000277778"),
+    ("anim-fps-huge", "a.anim", anim_file(KEY, header="timeUnit 5000000fps;"),
+     "to 1e+06 frames per second"),
+    ("anim-fps-name", "a.anim", anim_file(KEY, header="timeUnit films;"), "unknown time unit"),
     # --- Live Link Face takes
     ("take-huge-cell", "t.csv", take([row("00:00:00:00", "1" * 200_000)]), "limit of 65,536"),
     ("take-value-1e308", "t.csv", take([row("00:00:00:00"), row("00:00:00:01", "1e308")]),
@@ -536,11 +539,6 @@ def test_frame_bomb_in_a_real_process(rig: Path, tmp_path: Path) -> None:
 
 # --- any change to a good file: a curve or an InputError, nothing else ---------------------
 
-from hypothesis import given, settings  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
-
-from facerig.curves.readers import read_curves  # noqa: E402
-
 JSON_VALUES = st.recursive(
     st.none() | st.booleans() | st.integers(-2**70, 2**70)
     | st.floats(allow_nan=False, allow_infinity=False) | st.text(max_size=8),
@@ -628,14 +626,21 @@ def test_any_edit_of_a_curve_file(name: str, data: st.DataObject, tmp_path_facto
     _read_all(path)
 
 
+def _or_refused(parse: Callable[[str], object], text: str) -> object:
+    """What ``parse`` makes of ``text``, or None where it refuses it (an InputError)."""
+    try:
+        return parse(text)
+    except InputError:
+        return None
+
+
 @settings(max_examples=300)
 @given(st.text(alphabet="0123456789-x,. :;", max_size=30))
 def test_any_frame_range_is_frames_or_refused(text: str) -> None:
     from facerig.curves.timing import MAX_FRAME_NUMBER, MAX_FRAMES, parse_frame_range
 
-    try:
-        frames = parse_frame_range(text)
-    except InputError:
+    frames = _or_refused(parse_frame_range, text)
+    if frames is None:
         return
     assert frames.dtype == np.int64 and 1 <= frames.size <= MAX_FRAMES
     assert np.abs(frames).max() <= MAX_FRAME_NUMBER
@@ -646,9 +651,8 @@ def test_any_frame_range_is_frames_or_refused(text: str) -> None:
 def test_any_timecode_is_parts_or_refused(text: str) -> None:
     from facerig.curves.timing import split_timecode
 
-    try:
-        parts = split_timecode(text)
-    except InputError:
+    parts = _or_refused(split_timecode, text)
+    if parts is None:
         return
     assert parts.hours < 24 and parts.minutes < 60 and parts.seconds < 60
     assert parts.frame < 1000 and 0 <= parts.fraction < 1

@@ -162,7 +162,9 @@ def _one_value(parser: _Parser, statement: _Statement) -> str:
 def _time_unit(parser: _Parser, text: str, line: int) -> float:
     try:
         return parse_fps(text)
-    except InputError:
+    except InputError as exc:
+        if any(c.isdigit() for c in text):  # a rate: why it is not one (a limit, say)
+            raise parser.error(line, f"time unit {text!r}: {exc}") from None
         names = "|".join(FRAME_RATES)
         raise parser.error(line, f"unknown time unit {text!r}; expected {names} "
                                  "or a rate such as 23.976fps") from None
