@@ -180,6 +180,52 @@ def _blend_row(code, sx, sy, sz, ax, ay, az, w, raw):
     _hemisphere(sx, sy, sz, w)
 
 
+@njit(**_OPTIONS)
+def _tile(n, flat, height, width, code, grid_cols, tiles, starts, order, boxes, weights, planes,
+          offsets, kinds, mask_offsets, m8, m16, m32, tables, table_offsets):
+    """Composite tile ``tiles[n]`` of ``flat`` (the output, HxWx3 flattened) in place."""
+    r0 = (tiles[n] // grid_cols) * TILE
+    c0 = (tiles[n] % grid_cols) * TILE
+    th = min(TILE, height - r0)
+    tw = min(TILE, width - c0)
+    sx = np.empty((TILE, TILE), np.float32)  # the tile as x, y, z planes
+    sy = np.empty((TILE, TILE), np.float32)
+    sz = np.empty((TILE, TILE), np.float32)
+    w = np.empty(TILE, np.float32)
+    for i in range(th):
+        at = ((r0 + i) * width + c0) * 3
+        for j in range(tw):
+            sx[i, j] = flat[at + 3 * j]
+            sy[i, j] = flat[at + 3 * j + 1]
+            sz[i, j] = flat[at + 3 * j + 2]
+    for k in range(starts[n], starts[n + 1]):
+        layer = order[k]
+        box_r, box_c = boxes[layer, 0], boxes[layer, 1]
+        box_h, box_w = boxes[layer, 2], boxes[layer, 3]
+        i0, i1 = max(r0, box_r), min(r0 + th, box_r + box_h)
+        j0, j1 = max(c0, box_c), min(c0 + tw, box_c + box_w)
+        size = box_h * box_w
+        count = j1 - j0
+        raw = kinds[layer] == 0 and weights[layer] == _ONE
+        cj, sj = j0 - box_c, j0 - c0  # the piece's first column in the box, in the tile
+        for i in range(i0, i1):
+            at = (i - box_r) * box_w + cj  # the row's first texel in the box
+            _layer_weights(w, kinds[layer], mask_offsets[layer] + at, count,
+                           weights[layer], m8, m16, m32, tables, table_offsets[layer])
+            # 1-D contiguous views (row first, then columns), so the loops vectorise
+            src = offsets[layer] + at
+            _blend_row(code, sx[i - r0][sj:sj + count], sy[i - r0][sj:sj + count],
+                       sz[i - r0][sj:sj + count], planes[src:src + count],
+                       planes[src + size:src + size + count],
+                       planes[src + 2 * size:src + 2 * size + count], w[:count], raw)
+    for i in range(th):
+        at = ((r0 + i) * width + c0) * 3
+        for j in range(tw):
+            flat[at + 3 * j] = sx[i, j]
+            flat[at + 3 * j + 1] = sy[i, j]
+            flat[at + 3 * j + 2] = sz[i, j]
+
+
 @njit(parallel=True, **_OPTIONS)
 def fused_normals(out, code, grid_cols, tiles, starts, order, boxes, weights, planes, offsets,
                   kinds, mask_offsets, m8, m16, m32, tables, table_offsets):
@@ -195,43 +241,5 @@ def fused_normals(out, code, grid_cols, tiles, starts, order, boxes, weights, pl
     height, width = out.shape[0], out.shape[1]
     flat = out.reshape(-1)
     for n in prange(tiles.size):
-        r0 = (tiles[n] // grid_cols) * TILE
-        c0 = (tiles[n] % grid_cols) * TILE
-        th = min(TILE, height - r0)
-        tw = min(TILE, width - c0)
-        sx = np.empty((TILE, TILE), np.float32)  # the tile as x, y, z planes
-        sy = np.empty((TILE, TILE), np.float32)
-        sz = np.empty((TILE, TILE), np.float32)
-        w = np.empty(TILE, np.float32)
-        for i in range(th):
-            at = ((r0 + i) * width + c0) * 3
-            for j in range(tw):
-                sx[i, j] = flat[at + 3 * j]
-                sy[i, j] = flat[at + 3 * j + 1]
-                sz[i, j] = flat[at + 3 * j + 2]
-        for k in range(starts[n], starts[n + 1]):
-            layer = order[k]
-            box_r, box_c = boxes[layer, 0], boxes[layer, 1]
-            box_h, box_w = boxes[layer, 2], boxes[layer, 3]
-            i0, i1 = max(r0, box_r), min(r0 + th, box_r + box_h)
-            j0, j1 = max(c0, box_c), min(c0 + tw, box_c + box_w)
-            size = box_h * box_w
-            count = j1 - j0
-            raw = kinds[layer] == 0 and weights[layer] == _ONE
-            cj, sj = j0 - box_c, j0 - c0  # the piece's first column in the box, in the tile
-            for i in range(i0, i1):
-                at = (i - box_r) * box_w + cj  # the row's first texel in the box
-                _layer_weights(w, kinds[layer], mask_offsets[layer] + at, count,
-                               weights[layer], m8, m16, m32, tables, table_offsets[layer])
-                # 1-D contiguous views (row first, then columns), so the loops vectorise
-                src = offsets[layer] + at
-                _blend_row(code, sx[i - r0][sj:sj + count], sy[i - r0][sj:sj + count],
-                           sz[i - r0][sj:sj + count], planes[src:src + count],
-                           planes[src + size:src + size + count],
-                           planes[src + 2 * size:src + 2 * size + count], w[:count], raw)
-        for i in range(th):
-            at = ((r0 + i) * width + c0) * 3
-            for j in range(tw):
-                flat[at + 3 * j] = sx[i, j]
-                flat[at + 3 * j + 1] = sy[i, j]
-                flat[at + 3 * j + 2] = sz[i, j]
+        _tile(n, flat, height, width, code, grid_cols, tiles, starts, order, boxes, weights,
+              planes, offsets, kinds, mask_offsets, m8, m16, m32, tables, table_offsets)
