@@ -656,3 +656,15 @@ def test_any_timecode_is_parts_or_refused(text: str) -> None:
         return
     assert parts.hours < 24 and parts.minutes < 60 and parts.seconds < 60
     assert parts.frame < 1000 and 0 <= parts.fraction < 1
+
+
+def test_a_take_of_thousands_of_unknown_columns_reports_ten(tmp_path: Path) -> None:
+    columns = (*BLENDSHAPE_COLUMNS, *(f"Extra{i}" for i in range(5000)))
+    path = tmp_path / "t.csv"
+    path.write_text(take([row(f"00:00:00:0{i}") + ",7" * 5000 for i in range(2)],
+                         columns=columns))
+    lines: list[str] = []
+    curves = read_curves(path, report=lines.append)
+    ignored = next(line for line in lines if "ignoring column" in line)
+    assert "'Extra9' (column 64" in ignored and "'Extra10'" not in ignored
+    assert ignored.endswith(" and 4990 more") and len(curves) == 52

@@ -71,6 +71,7 @@ GAP_RULES: tuple[str, ...] = ("hold", "linear")
 _OPTIONAL = {"BlendShapeCount", "TongueOut", *ROTATION_COLUMNS}
 _BY_KEY = {name.lower(): name for name in COLUMNS}
 _SECONDS_PER_DAY = 86400.0
+_SHOWN = 10  # unknown columns named in the report; the rest are counted
 #: The longest line read, in characters; a take's rows are about 800.
 MAX_LINE = 65536
 
@@ -87,11 +88,11 @@ class _Header:
 
 def _read_header(names: list[str], source: str, report: Report | None) -> _Header:
     found: dict[str, int] = {}
-    unknown: list[str] = []
+    unknown: list[tuple[str, int]] = []
     for index, name in enumerate(names):
         known = _BY_KEY.get(name.lower())
         if known is None:
-            unknown.append(f"{name!r} (column {index + 1}{did_you_mean(name, COLUMNS)})")
+            unknown.append((name, index))
         elif known in found:
             raise InputError(f"{located(source, 1, index + 1)}: {name!r} appears twice "
                              f"(first in column {found[known] + 1})")
@@ -103,8 +104,11 @@ def _read_header(names: list[str], source: str, report: Report | None) -> _Heade
                          "Live Link Face take has Timecode, BlendShapeCount, the 52 ARKit "
                          "blendshapes and, optionally, the 9 head and eye rotations")
     if unknown and report is not None:
+        shown = [f"{name!r} (column {index + 1}{did_you_mean(name, COLUMNS)})"
+                 for name, index in unknown[:_SHOWN]]
+        more = f" and {len(unknown) - _SHOWN} more" if len(unknown) > _SHOWN else ""
         report(f"{located(source, 1)}: ignoring column(s) that are not Live Link Face's: "
-               f"{', '.join(unknown)}")
+               f"{', '.join(shown)}{more}")
     curves = {name: index for name, index in sorted(found.items(), key=lambda item: item[1])
               if name not in ("Timecode", "BlendShapeCount")}
     return _Header(found["Timecode"], found.get("BlendShapeCount"), curves, len(names))
