@@ -25,9 +25,8 @@ def read_normals(
     repair: bool = False,
 ) -> np.ndarray:
     """Read a normal map file into unit OpenGL normals (float32 HxWx3)."""
-    return decode(
-        read_image(path), convention=convention, encoding=encoding, repair=repair, source=str(path)
-    )
+    return decode(read_image(path), convention=convention, encoding=encoding, repair=repair,
+                  source=str(path), copy=False)  # the pixels just read are decode's own
 
 
 def write_normals(

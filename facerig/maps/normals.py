@@ -118,12 +118,15 @@ def decode(
     encoding: Encoding = "encoded",
     repair: bool = False,
     source: str = "normal map",
+    copy: bool = True,
 ) -> np.ndarray:
     """Turn stored pixel values (HxWx2 or HxWx3+, any float range) into unit OpenGL normals.
 
     Texels that are NaN or point into the surface (z <= 0) are refused with their count and
     first location, unless ``repair`` is set: NaN texels then become U and, once renormalised,
     texels with z below :data:`Z_FLOOR` are laid on the horizon (:func:`to_hemisphere`).
+    ``copy=False`` lets decode work in ``pixels`` itself when it is a float32 HxWx3 array
+    (a reader's own, freshly read), sparing a copy of the map.
     """
     _check_choice("encoding", encoding, ENCODINGS)
     _check_choice("convention", convention, CONVENTIONS)
@@ -134,10 +137,14 @@ def decode(
         )
     # One float32 copy, worked on in place: a 4K map is 200 MB, and every temporary a page
     # fault storm. The results are those of the readable sequence, operation for operation.
-    v = np.array(pixels[..., :3], dtype=np.float32, copy=True)  # X, Y or X, Y, Z
+    in_place = not copy and pixels.shape[2] == 3 and pixels.flags.c_contiguous
+    v = pixels if in_place else np.empty(pixels.shape[:2] + (min(pixels.shape[2], 3),),
+                                         dtype=np.float32)  # X, Y or X, Y, Z
     if encoding == "encoded":
-        v *= 2.0
+        np.multiply(pixels[..., :3], 2.0, out=v)
         v -= 1.0
+    elif not in_place:
+        np.copyto(v, pixels[..., :3])
     if v.shape[2] == 2:
         v = reconstruct_z(v)
     if convention == "dx":
