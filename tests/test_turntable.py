@@ -137,3 +137,17 @@ def test_meshes_keep_their_uvs_through_each_format(tmp_path, suffix):
     # every vertex comes back with the UV its position was given (v up, whatever the format)
     expected = np.column_stack([mesh.positions[:, 0] * 0.4 + 0.5, mesh.positions[:, 1] * 0.3 + 0.5])
     np.testing.assert_allclose(mesh.uv, expected, atol=1e-5)
+
+
+def test_a_swing_sways_to_each_side_and_back(tmp_path):
+    mesh, texture = coloured_box()
+    flat = np.broadcast_to(np.array([0, 0, 1], np.float32), (4, 4, 3)).copy()
+    result = render_turntable(tmp_path / "s.####.png", mesh=mesh, normal=flat,
+                              albedo=srgb_to_linear(texture), count=4, swing=30, size=32)
+    np.testing.assert_allclose(result.yaws, [0, 30, 0, -30], atol=1e-9)
+    frames = [read_image(path) for path in result.frames]
+    np.testing.assert_array_equal(frames[0], frames[2])  # the same yaw, the same picture
+    # swayed either way, the box shows the side it turns towards: -x (green) at +30, +x (red)
+    # at -30, beside the front (blue)
+    left, right = frames[1][16, 4:28, :3], frames[3][16, 4:28, :3]
+    assert left[:, 1].max() > 0.4 and right[:, 0].max() > 0.4

@@ -28,6 +28,7 @@ def _turntable(args: argparse.Namespace) -> None:
     result = run_turntable(
         args.output, mesh=args.mesh, rig=args.rig, curves=args.curves, frames=args.frames,
         maps=args.maps or (), convention=args.convention, count=args.count, turn=args.yaw,
+        swing=args.swing,
         size=args.size, frame=args.frame, methods=_methods(args.compare), split=args.split,
         view=view, fps=parse_fps(args.fps), progress=_progress(args))
     if not args.quiet:
@@ -43,7 +44,7 @@ def _review(args: argparse.Namespace) -> None:
     review = run_review(
         args.output, rig=args.rig, curves=args.curves, mesh=args.mesh, frames=args.frames,
         count=args.count, size=args.size, frame=args.frame, bake_frame=args.bake_frame,
-        fps=parse_fps(args.fps), progress=_progress(args), **kwargs)
+        fps=parse_fps(args.fps), swing=args.swing, progress=_progress(args), **kwargs)
     if not args.quiet:
         print(review.index)
 
@@ -85,6 +86,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="PNG sequence, e.g. out/turntable.####.png (####, %%04d, $F4, @@@@)")
     p.add_argument("--yaw", type=float, default=360.0, metavar="DEG",
                    help="degrees turned over the sequence (default 360; 0 holds still)")
+    p.add_argument("--swing", type=float, metavar="DEG",
+                   help="instead of turning, sway DEG degrees to each side and back, the face "
+                        "always in view")
     p.add_argument("--compare", metavar="M1,M2",
                    help="the same frames through several blend methods, side by side")
     p.add_argument("--split", action="store_true", help="neutral beside the expression")
@@ -107,6 +111,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="the page's folder (default out/review)")
     p.add_argument("--compare", metavar="M1,M2",
                    help="methods in the comparison strip (default compound,average,udn,whiteout)")
+    p.add_argument("--swing", type=float, metavar="DEG",
+                   help="sway the head DEG degrees to each side instead of turning it")
     p.add_argument("--bake-frame", type=int, metavar="F",
                    help="the frame whose maps and method strip are shown (default: where the "
                         "weights peak)")

@@ -112,6 +112,7 @@ def run_review(
     methods: Sequence[str] = COMPARED_METHODS,
     bake_frame: int | None = None,
     fps: float = 24.0,
+    swing: float | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> Review:
     """The review page of a take (every frame of ``frames``, or the curves' span) in
@@ -121,5 +122,5 @@ def run_review(
     stack, table = _stack_and_table(rig, curves, frames, None, fps)
     return write_review(folder, rig=stack.rig, table=table, take=str(curves), stack=stack,
                           mesh=surface, count=count, size=size, frame=frame, methods=methods,
-                          bake_frame=bake_frame, fps=fps, progress=progress)
+                          bake_frame=bake_frame, fps=fps, swing=swing, progress=progress)
 

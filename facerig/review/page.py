@@ -114,7 +114,7 @@ def _page(title: str, links: dict[str, str], turntable: Turntable, bake: int, ru
 <source src="{links["mp4"]}" type="video/mp4" onerror="{_FALLBACK}">
 <img src="{gif}" alt="turntable"></video>
 <p><a href="{links["mp4"]}">MP4</a> · <a href="{gif}">GIF</a> ·
-{len(turntable.frames)} frames turning {turntable.turn:.0f} degrees</p>
+{len(turntable.frames)} frames, {f"turning {turntable.turn:.0f} degrees" if turntable.turn else "swaying side to side"}</p>
 <h2>Weights</h2>
 {_figure(links["plot"], "every input (top) and layer weight (bottom) over the take", "weights")}
 <h2>Contact sheet</h2>
@@ -150,6 +150,7 @@ def write_review(
     methods: Sequence[str] = COMPARED_METHODS,
     bake_frame: int | None = None,
     fps: float = 24.0,
+    swing: float | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> Review:
     """Write the review of ``table`` (a ``WeightTable`` of ``rig`` over a take, every frame)
@@ -157,7 +158,8 @@ def write_review(
 
     ``turntable`` reuses one already rendered inside ``folder``; otherwise
     ``count`` frames spread over the take are rendered at ``size``. ``bake_frame`` (default:
-    the frame where the weights peak) is the frame the method strip and baked maps show.
+    the frame where the weights peak) is the frame the method strip and baked maps show;
+    ``swing`` sways the head instead of turning it (see :func:`render_turntable`).
     """
     from facerig.engine import LayerStack, composite
     from facerig.review.plots import plot_weights
@@ -177,7 +179,7 @@ def write_review(
         rows = table_rows(table, pick_frames(np.arange(len(frames)), count))
         turntable = render_turntable(folder / "turntable" / "turntable.####.png", mesh=mesh,
                                      stack=stack, table=rows, size=size, frame=frame, fps=fps,
-                                     progress=progress)
+                                     swing=swing, progress=progress)
     _check_inside(folder, turntable)
     plot = plot_weights(folder / "weights.png", table, title=title)
 

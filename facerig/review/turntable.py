@@ -52,7 +52,7 @@ class Turntable:
     weights: tuple[dict[str, float], ...]
     panels: tuple[str, ...]
     size: int
-    turn: float  # degrees over the sequence
+    turn: float  # degrees over the sequence (0 where it swings)
     seconds: dict[str, float] = field(default_factory=dict)  # per frame: compose, render
 
 
@@ -146,6 +146,7 @@ def render_turntable(
     albedo: np.ndarray | None = None,
     count: int = 48,
     turn: float = 360.0,
+    swing: float | None = None,
     size: int = 512,
     frame: str = "head",
     methods: Sequence[str] = (),
@@ -161,7 +162,9 @@ def render_turntable(
     row per turntable frame: ``count`` is then its length), or a fixed ``normal`` map (unit
     OpenGL normals) and optional ``albedo`` (linear) shown for ``count`` frames. The mesh
     (default: the bundled head) turns ``turn`` degrees over the sequence (0 holds it still),
-    right-handed about +Y (the face turns towards the viewer's right first).
+    right-handed about +Y (the face turns towards the viewer's right first); or, with
+    ``swing``, sways ``swing`` degrees to each side and back once, the face always in view
+    (a take's expressions need not peak while the back of the head is shown).
     """
     sequence = check_output(output)
     if view not in VIEWS:
@@ -182,7 +185,8 @@ def render_turntable(
     mesh = load_mesh() if mesh is None else mesh
     maps = _Maps(stack, normal, albedo, methods, split)
     framing = frame_mesh(mesh.positions, frame)
-    yaws = [turn * i / count for i in range(count)]
+    yaws = [turn * i / count if swing is None else swing * float(np.sin(2 * np.pi * i / count))
+            for i in range(count)]
     every = max(1, -(-count // _SHEET_CARDS))  # every k-th frame on the contact sheet
     written, cards = [], []
     compose = render = 0.0
@@ -213,5 +217,6 @@ def render_turntable(
     return Turntable(
         frames=tuple(written), mp4=mp4, gif=gif, sheet=sheet, pattern=sequence.pattern(),
         yaws=tuple(yaws), numbers=tuple(numbers), weights=tuple(rows), panels=maps.labels,
-        size=size, turn=turn, seconds={"compose": compose / count, "render": render / count},
+        size=size, turn=turn if swing is None else 0.0,
+        seconds={"compose": compose / count, "render": render / count},
     )
