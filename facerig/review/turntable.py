@@ -148,7 +148,7 @@ def render_turntable(
     turn: float = 360.0,
     swing: float | None = None,
     size: int = 512,
-    frame: str = "head",
+    frame: str = "face",
     methods: Sequence[str] = (),
     split: bool = False,
     view: str = "shaded",
