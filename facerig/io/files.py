@@ -15,8 +15,10 @@ import contextvars
 import errno
 import hashlib
 import os
+import signal
 import socket
 import tempfile
+import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -100,8 +102,15 @@ def staged() -> Iterator[None]:
         raise
     finally:
         _STAGE.reset(token)
-    for path, tmp in stage.pending.items():
-        _replace(tmp, path)
+    pending = list(stage.pending.items())
+    try:
+        while pending:
+            path, tmp = pending[0]
+            _replace(tmp, path)
+            pending.pop(0)
+    finally:  # an interrupt between two moves: what has not landed is removed
+        for _, tmp in pending:
+            tmp.unlink(missing_ok=True)
 
 
 def _umask() -> int:
@@ -185,29 +194,44 @@ def atomic_target(path: str | os.PathLike,
     _remove_stale_temps(folder)
     tmp: Path | None = None
     try:
-        handle, name = tempfile.mkstemp(prefix=f"{_TEMP}{_HOST}.{os.getpid()}.",
-                                        suffix=path.suffix, dir=folder)
-        tmp = Path(name)
+        with _signals_held():  # an interrupt waits until the name is known, so it is cleaned
+            handle, name = tempfile.mkstemp(prefix=f"{_TEMP}{_HOST}.{os.getpid()}.",
+                                            suffix=path.suffix, dir=folder)
+            tmp = Path(name)
         os.close(handle)
         os.chmod(tmp, 0o666 & ~_umask())
         yield tmp
         _sync(tmp)
         if verify is not None and _low_on_space(folder):
             verify(tmp)
+        stage = _STAGE.get()
+        if stage is None:
+            os.replace(tmp, path)
+        else:
+            earlier = stage.pending.pop(path, None)
+            stage.pending[path] = tmp  # the stage cleans it from here on
+            if earlier is not None:
+                earlier.unlink(missing_ok=True)
     except BaseException as exc:
         if tmp is not None:
             tmp.unlink(missing_ok=True)
         if isinstance(exc, OSError):
             raise write_error(path, exc.strerror or str(exc), exc.errno) from exc
         raise
-    stage = _STAGE.get()
-    if stage is None:
-        _replace(tmp, path)
+
+
+@contextmanager
+def _signals_held() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM back for a few instructions (main thread only)."""
+    held = {signal.SIGINT, signal.SIGTERM}
+    if threading.current_thread() is not threading.main_thread():
+        yield
         return
-    earlier = stage.pending.pop(path, None)
-    if earlier is not None:
-        earlier.unlink(missing_ok=True)
-    stage.pending[path] = tmp
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def check_readable(path: str | os.PathLike, what: str | None = None) -> Path:
