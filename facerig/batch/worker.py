@@ -11,10 +11,14 @@ import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from facerig.batch.manifest import FileRecord, record_file
 from facerig.batch.outputs import Encoding, write_frame
 from facerig.errors import FacerigError, InputError
+
+if TYPE_CHECKING:
+    from facerig.engine import Compositor
 
 __all__ = ["StackSpec", "FrameTask", "FrameResult", "run_frame"]
 
@@ -52,7 +56,8 @@ class FrameResult:
     seconds: float
 
 
-_stacks: dict[tuple, object] = {}
+# per process: the compositor of the stack last built, and a lock for its callers
+_stacks: dict[tuple, tuple[Compositor, threading.Lock]] = {}
 _lock = threading.Lock()
 
 
@@ -66,7 +71,7 @@ def _limit_threads(threads: int) -> None:
     oiio.attribute("exr_threads", threads)
 
 
-def _stack(spec: StackSpec):
+def _stack(spec: StackSpec) -> tuple[Compositor, threading.Lock]:
     from facerig.engine import Compositor, LayerStack
     from facerig.rig.parse import load_rig
 
