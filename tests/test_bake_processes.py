@@ -126,7 +126,7 @@ def test_dask_worker_killed_mid_bake(scene, tmp_path: Path) -> None:
     out.mkdir()
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None) as cluster, Client(cluster) as client:
-        pids = set(client.run(os.getpid).values())
+        pids = client.run(os.getpid)  # worker address -> process id
         outcome: dict = {}
 
         def run() -> None:
@@ -140,7 +140,8 @@ def test_dask_worker_killed_mid_bake(scene, tmp_path: Path) -> None:
         thread = threading.Thread(target=run)
         thread.start()
         _wait_for(lambda: _frames_on_disk(out) >= 1 or not thread.is_alive())
-        victim = next(iter(pids))
+        busy = [address for address, keys in client.processing().items() if keys]
+        victim = pids[busy[0] if busy else next(iter(pids))]  # one with frames in hand
         os.kill(victim, signal.SIGKILL)
         killed_at = _frames_on_disk(out)
         thread.join(timeout=180)
