@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import csv
+import json
 
+import imageio_ffmpeg
 import numpy as np
+from PIL import Image
 
 from facerig.cli import main
 from facerig.io.bundled import BUNDLED_RIG
@@ -14,11 +17,12 @@ from facerig.io.mapfiles import read_normals
 from facerig.rig import load_rig
 
 
-def test_demo_writes_every_output(tmp_path):
-    assert main(["demo", "-o", str(tmp_path), "--size", "48", "--quiet"]) == 0
+def test_demo_quick_writes_every_promised_output(tmp_path):
+    assert main(["demo", "-o", str(tmp_path), "--quick", "--quiet"]) == 0
     for name in ("base", "cross", "truth", "undesired"):
-        assert read_image(tmp_path / "testmaps" / f"{name}.png").shape == (48, 48, 3)
-    assert (tmp_path / "compare" / "comparison.json").is_file()
+        assert read_image(tmp_path / "testmaps" / f"{name}.png").shape == (64, 64, 3)
+    record = json.loads((tmp_path / "compare" / "comparison.json").read_text())
+    assert record and (tmp_path / "compare" / "comparison.png").is_file()
 
     rig = load_rig(BUNDLED_RIG)
     with open(tmp_path / "rig" / "weights.csv", newline="") as stream:
@@ -27,6 +31,7 @@ def test_demo_writes_every_output(tmp_path):
     assert len(rows) == 241  # the take's 10 s at 24 fps, both ends included
     peaks = {layer.name: max(float(row[layer.name]) for row in rows) for layer in rig.layers}
     assert peaks["forehead_raise"] > 0.5 and peaks["nasolabial_L"] > 0.5
+    assert read_image(tmp_path / "rig" / "weights.png").shape[2] >= 3
 
     neutral = read_normals(tmp_path / "rig" / "poses" / "neutral.png")
     for pose in rig.poses:
@@ -36,9 +41,34 @@ def test_demo_writes_every_output(tmp_path):
     sheet = read_image(tmp_path / "rig" / "poses.png")
     assert sheet.shape[2] == 3 and np.ptp(sheet) > 0.5
 
+    # the baked sequence: two frames of normals (unit vectors) and albedo, and its manifest
+    for frame in (100, 101):
+        normal = read_normals(tmp_path / "bake" / f"face_normal.{frame:04d}.exr")
+        albedo = read_image(tmp_path / "bake" / f"face_albedo.{frame:04d}.exr")
+        assert normal.shape == albedo.shape == (1024, 1024, 3)
+        assert 0.0 <= albedo.min() and albedo.max() <= 1.0
+    manifest = json.loads((tmp_path / "bake" / "face.manifest.json").read_text())
+    assert [f["frame"] for f in manifest["frames"]] == [100, 101]
+
+    # the review page, its turntable as frames, MP4, GIF and contact sheet
+    review = tmp_path / "review"
+    page = (review / "index.html").read_text()
+    turntable = review / "turntable"
+    frames = sorted(turntable.glob("turntable.[0-9]*.png"))
+    assert [p.name for p in frames] == [f"turntable.{i:04d}.png" for i in (1, 2, 3, 4)]
+    assert len({read_image(p).tobytes() for p in frames}) == 4
+    with Image.open(turntable / "turntable.gif") as gif:
+        assert gif.n_frames == 4
+    reader = imageio_ffmpeg.read_frames(str(turntable / "turntable.mp4"))
+    meta = next(reader)
+    assert meta["size"][0] >= 128 and sum(1 for _ in reader) == 4
+    assert read_image(turntable / "turntable.sheet.png").shape[2] >= 3
+    for link in ("turntable/turntable.mp4", "turntable/turntable.gif", "weights.png"):
+        assert link in page and (review / link).is_file()
+
 
 def test_demo_names_a_missing_rig(tmp_path, capsys):
     missing = tmp_path / "nowhere.yaml"
-    assert main(["demo", "-o", str(tmp_path / "out"), "--size", "32", "--rig", str(missing)]) == 2
+    assert main(["demo", "-o", str(tmp_path / "out"), "--quick", "--rig", str(missing)]) == 2
     assert f"{missing}" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()

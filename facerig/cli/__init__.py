@@ -65,7 +65,8 @@ def _run(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     # a verb's outputs land together or not at all, unless it writes as it goes (a bake)
-    outputs = staged() if getattr(args, "staged", True) else contextlib.nullcontext()
+    is_staged = getattr(args, "staged", True)
+    outputs = staged() if is_staged else contextlib.nullcontext()
     previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         with outputs:
@@ -79,7 +80,8 @@ def _run(argv: Sequence[str] | None) -> int:
         return 2
     except KeyboardInterrupt as exc:
         what = "terminated" if isinstance(exc, _Terminated) else "interrupted"
-        print(f"facerig ERROR: {args.verb}: {what}; nothing was written", file=sys.stderr)
+        kept = "nothing was written" if is_staged else "the files it finished are kept"
+        print(f"facerig ERROR: {args.verb}: {what}; {kept}", file=sys.stderr)
         return 128 + (signal.SIGTERM if isinstance(exc, _Terminated) else signal.SIGINT)
     finally:
         signal.signal(signal.SIGTERM, previous)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -9,9 +11,10 @@ import numpy as np
 from facerig.io.bundled import BUNDLED_HEAD, BUNDLED_RIG, BUNDLED_TAKE
 from facerig.demo.layout import face_crop
 from facerig.engine.rigfiles import poses_normals
-from facerig.io.files import ensure_folder
+from facerig.io.files import ensure_folder, unstaged
 from facerig.io.images import read_image, write_image
 from facerig.io.mapfiles import write_normals
+from facerig.io.sequences import parse_sequence
 from facerig.paper.run import run_compare, write_test_maps
 from facerig.paper.testmaps import make_test_maps
 from facerig.review.contactsheet import Card, contact_sheet
@@ -21,7 +24,8 @@ from facerig.review.plots import plot_weights
 from facerig.rig.tables import write_weights_csv
 from facerig.rig.weights import WeightTable, load_curves, rig_weights
 
-__all__ = ["DEMO_FPS", "pose_sheet", "run_rig_demo", "run_demo"]
+__all__ = ["DEMO_FPS", "DemoSettings", "QUICK", "DemoRun", "pose_sheet", "run_rig_demo",
+           "run_demo"]
 
 DEMO_FPS = 24.0
 
@@ -56,7 +60,8 @@ def pose_sheet(rig: Rig, poses: dict[str, np.ndarray], *, tile: int = 256) -> np
     return contact_sheet(cards, columns=4, tile=tile)
 
 
-def run_rig_demo(folder: Path, rig: Rig, table: WeightTable, title: str) -> list[Path]:
+def run_rig_demo(folder: Path, rig: Rig, table: WeightTable, title: str, *,
+                 tile: int = 256) -> list[Path]:
     """Write the take's weights (CSV and plot) and every pose's normal map into ``folder``."""
     ensure_folder(folder / "poses")
     written = [write_weights_csv(folder / "weights.csv", table),
@@ -64,21 +69,70 @@ def run_rig_demo(folder: Path, rig: Rig, table: WeightTable, title: str) -> list
     poses = poses_normals(rig, list(rig.poses))
     written += [write_normals(folder / "poses" / f"{name}.png", normals, convention=rig.convention)
                 for name, normals in poses.items()]
-    sheet = pose_sheet(rig, poses)
+    sheet = pose_sheet(rig, poses, tile=tile)
     written.append(write_image(folder / "poses.png", sheet, bits=8, colorspace="sRGB"))
     return written
 
 
-def run_demo(out: Path, *, size: int = 512, rig_path: Path = BUNDLED_RIG,
-             take_path: Path = BUNDLED_TAKE) -> tuple[list[Path], list]:
-    """Write the test maps, the comparison and the rig demo under ``out``; the files
-    written and the comparison's results. Every input is read before anything is written."""
+@dataclass(frozen=True)
+class DemoSettings:
+    """How big the demo's outputs are: the full run, or ``QUICK`` for tests and a first look."""
+
+    paper_size: int = 512
+    bake_frames: str = "96-119"  # one second of the take, as the film pipeline bakes it
+    review_frames: int = 48
+    review_size: int = 512
+    pose_tile: int = 256
+
+
+QUICK = DemoSettings(paper_size=64, bake_frames="100-101", review_frames=4, review_size=128,
+                     pose_tile=96)
+
+
+@dataclass(frozen=True)
+class DemoRun:
+    """What the demo wrote, with the figures it prints."""
+
+    written: list[Path]
+    results: list
+    bake: object
+    review: object
+
+
+def run_demo(out: Path, *, settings: DemoSettings = DemoSettings(),
+             rig_path: Path = BUNDLED_RIG, take_path: Path = BUNDLED_TAKE,
+             progress: Callable[[str], None] | None = None) -> DemoRun:
+    """The whole toolkit on the bundled face: the paper's test and comparison, the take
+    through the rig (weights, plot, every pose), a baked sequence (normal and albedo EXR),
+    and the review page with its turntable. Every input is read before anything is written."""
+    from facerig.batch import bake
+    from facerig.review.page import write_review
+
+    say = progress or (lambda text: None)
     rig = load_rig(rig_path)
     take = Path(take_path)
     table = rig_weights(rig, load_curves(take, DEMO_FPS), DEMO_FPS, source=str(take))
-    maps = make_test_maps(size)
+    say(f"paper: test maps and the comparison at {settings.paper_size}²")
+    maps = make_test_maps(settings.paper_size)
     written = write_test_maps(out / "testmaps", maps)
     paths, results = run_compare(out / "compare", maps)
     written += paths
-    written += run_rig_demo(out / "rig", rig, table, f"{take.name} through {rig.name}")
-    return written, results
+    say(f"rig: {take.name} through {rig.name}: weights, plot, {len(rig.poses)} poses")
+    written += run_rig_demo(out / "rig", rig, table, f"{take.name} through {rig.name}",
+                            tile=settings.pose_tile)
+    say(f"bake: frames {settings.bake_frames}, normal and albedo")
+    template = parse_sequence(out / "bake" / "face_{channel}.####.exr")
+    with unstaged():  # a bake lands frame by frame, as `facerig bake` does
+        baked = bake(rig_path, take, template.template, fps=DEMO_FPS,
+                     frames=settings.bake_frames, channels=("normal", "albedo"), mkdir=True,
+                     workers=1, progress=False, command=["facerig", "demo", "-o", str(out)])
+    written += [template.path(frame, channel) for channel in baked.channels
+                for frame in baked.frames] + [baked.manifest]
+    say(f"review: a {settings.review_frames}-frame turntable at {settings.review_size}² "
+        f"and the page")
+    review = write_review(out / "review", rig=rig, table=table, take=take.name,
+                          count=settings.review_frames, size=settings.review_size,
+                          swing=35.0, fps=DEMO_FPS)
+    written += list(review.files)
+    return DemoRun(written, results, baked, review)
+

@@ -34,6 +34,7 @@ __all__ = [
     "read_bytes",
     "remove_stale_temps",
     "staged",
+    "unstaged",
     "write_error",
     "write_text",
 ]
@@ -111,6 +112,17 @@ def staged() -> Iterator[None]:
     finally:  # an interrupt between two moves: what has not landed is removed
         for _, tmp in pending:
             tmp.unlink(missing_ok=True)
+
+
+@contextmanager
+def unstaged() -> Iterator[None]:
+    """Let the writes made inside land at once, even within :func:`staged`: for work that
+    lands as it goes by design (a bake's frames, which ``--resume`` trusts one by one)."""
+    token = _STAGE.set(None)
+    try:
+        yield
+    finally:
+        _STAGE.reset(token)
 
 
 def _umask() -> int:
