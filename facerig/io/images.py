@@ -7,12 +7,12 @@ place with ``os.replace``, so a file on disk is whole or absent.
 
 from __future__ import annotations
 
+import functools
 import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import OpenImageIO as oiio
 
 from facerig.errors import InputError
 from facerig.io.files import atomic_target, check_readable, write_error
@@ -54,9 +54,21 @@ FORMATS: dict[str, Format] = {
     ".tga": Format("Targa", ("8",), "8"),
 }
 
-# Channels are data, never premultiplied: packed masks keep their RGB where alpha is low.
-_READ_CONFIG = oiio.ImageSpec()
-_READ_CONFIG.attribute("oiio:UnassociatedAlpha", 1)
+
+@functools.cache
+def _oiio():
+    """OpenImageIO, imported where an image is first read or written (not on ``--help``)."""
+    import OpenImageIO
+
+    return OpenImageIO
+
+
+@functools.cache
+def _read_config():
+    # Channels are data, never premultiplied: packed masks keep their RGB where alpha is low.
+    config = _oiio().ImageSpec()
+    config.attribute("oiio:UnassociatedAlpha", 1)
+    return config
 
 _BITS_ALIASES = {"16f": "half", "float": "32", "32f": "32"}
 
@@ -95,7 +107,7 @@ def resolve_bits(path: str | os.PathLike, bits: str | int | None = None) -> BitD
 MAX_VALUES = 16384 * 16384 * 4
 
 
-def _check_size(path: Path, spec: oiio.ImageSpec) -> None:
+def _check_size(path: Path, spec) -> None:
     values = spec.width * spec.height * max(spec.depth, 1) * spec.nchannels
     if values > MAX_VALUES:
         raise InputError(f"{path}: {spec.width}x{spec.height}x{spec.nchannels} is past the "
@@ -105,7 +117,8 @@ def _check_size(path: Path, spec: oiio.ImageSpec) -> None:
 def read_image(path: str | os.PathLike) -> np.ndarray:
     """Read the first subimage of ``path`` as float32 HxWxC (integer data scaled to 0..1)."""
     path = check_readable(path)
-    image = oiio.ImageInput.open(str(path), _READ_CONFIG)
+    oiio = _oiio()
+    image = oiio.ImageInput.open(str(path), _read_config())
     if image is None:
         raise InputError(f"{path}: exists but cannot be read as an image ({oiio.geterror()})")
     try:
@@ -143,6 +156,7 @@ def write_image(
     if pixels.ndim != 3:
         raise InputError(f"{path}: expected HxW or HxWxC pixels, got shape {pixels.shape}")
     height, width, channels = pixels.shape
+    oiio = _oiio()
     spec = oiio.ImageSpec(width, height, channels, depth.oiio_type)
     spec.attribute("oiio:ColorSpace", colorspace)
     spec.attribute("oiio:UnassociatedAlpha", 1)
