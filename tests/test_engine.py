@@ -91,6 +91,13 @@ def test_fused_kernel_equals_the_numpy_path(method, seed):
                                atol=1e-5, rtol=0)
 
 
+def test_the_kernel_runs_the_methods_the_engine_sends_it():
+    from facerig.engine.kernels import METHOD_CODES
+
+    assert set(METHOD_CODES) == set(FUSED_METHODS)
+    assert set(FUSED_METHODS) | {"overlay", "photoshop"} == set(method_names())
+
+
 def test_steep_tilts_are_laid_on_the_horizon_by_both_paths():
     # two tilts of 80 degrees the same way: compound's z goes below 0 and is floored
     tilt = np.array([np.sin(1.4), 0.0, np.cos(1.4)], dtype=np.float32)
