@@ -418,8 +418,8 @@ def test_full_disk_leaves_whole_frames_only(rig, tmp_path: Path, mounted, capsys
     code, _, err = run(capsys, "bake", rig_path, keys, "-o", out / "n.####.tif",
                        "--frames", "1-12", "--compression", "none", "--workers", 1,
                        "--manifest", tmp_path / "full.manifest.json")
-    # OpenImageIO's message does not say why (no errno): write_image calls it bad input
-    assert code in (1, 2) and f"{out}/n.00" in err and "cannot write" in err, err
+    # a writer that opened and then failed is the machine's failure (exit 1), not bad input
+    assert code == 1 and f"{out}/n.00" in err and "cannot write" in err, err
     written = sorted(p.name for p in out.iterdir())
     frames = [name for name in written if name.startswith("n.0")]
     assert 0 < len(frames) < 12 and not [n for n in written if n.startswith(".")]
