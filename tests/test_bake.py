@@ -30,7 +30,7 @@ from facerig.io.images import read_image, write_image
 from facerig.io.mapfiles import read_normals, write_normals
 from facerig.maps.blend import blend_stack
 from facerig.maps.colour import linear_to_srgb, srgb_to_linear
-from facerig.rig.parse import load_rig
+from facerig.rig import load_rig
 from facerig.rig.weights import load_curves, rig_weights
 
 SIZE = 64

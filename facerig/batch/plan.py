@@ -10,7 +10,6 @@ import hashlib
 import json
 import math
 import os
-import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,9 +22,9 @@ from facerig.batch.outputs import Encoding, check_encoding
 from facerig.batch.worker import FrameTask, StackSpec
 from facerig.curves.timing import parse_frame_range
 from facerig.errors import InputError
-from facerig.io.files import check_readable, ensure_folder, write_error
+from facerig.io.files import check_readable, check_writable, ensure_folder
 from facerig.io.sequences import SequencePath, parse_sequence
-from facerig.rig.parse import Problem, Rig, RigError, load_rig
+from facerig.rig import Problem, Rig, RigError, load_rig
 from facerig.rig.weights import curve_frames, load_curves, rig_weights
 
 __all__ = ["Chunk", "BakePlan", "plan_bake", "chunk_frames", "frame_ranges"]
@@ -122,12 +121,7 @@ def _check_outputs(paths: Sequence[Path], mkdir: bool) -> None:
                 raise InputError(f"{folder}: output folder does not exist; create it or pass "
                                  f"--mkdir")
             ensure_folder(folder)
-        try:
-            handle, name = tempfile.mkstemp(prefix=".facerig-probe.", dir=folder)
-        except OSError as exc:
-            raise write_error(folder, f"output folder: {exc.strerror}", exc.errno) from None
-        os.close(handle)
-        os.unlink(name)
+        check_writable(folder)
     for path in paths:
         if path.is_dir():
             raise InputError(f"{path}: cannot write a frame there, it is a folder")

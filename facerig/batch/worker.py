@@ -73,7 +73,7 @@ def _limit_threads(threads: int) -> None:
 
 def _stack(spec: StackSpec) -> tuple[Compositor, threading.Lock]:
     from facerig.engine import Compositor, LayerStack
-    from facerig.rig.parse import load_rig
+    from facerig.rig import load_rig
 
     key = (spec.rig, spec.channels, spec.repair, spec.digest)
     with _lock:

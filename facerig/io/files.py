@@ -30,6 +30,7 @@ __all__ = [
     "TEXT_LIMIT",
     "atomic_target",
     "check_readable",
+    "check_writable",
     "ensure_folder",
     "read_bytes",
     "remove_stale_temps",
@@ -244,6 +245,22 @@ def _signals_held() -> Iterator[None]:
         yield
     finally:
         signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+def check_writable(folder: str | os.PathLike, what: str = "output folder") -> None:
+    """Refuse a folder no file can be written into (read-only, no permission), by making
+    and removing a temporary there, named as every temporary is so a kill leaves none."""
+    folder = Path(folder)
+    name = None
+    try:
+        with _signals_held():
+            handle, name = tempfile.mkstemp(prefix=f"{_TEMP}{_HOST}.{os.getpid()}.", dir=folder)
+        os.close(handle)
+    except OSError as exc:
+        raise write_error(folder, f"{what}: {exc.strerror}", exc.errno) from None
+    finally:
+        if name is not None:
+            os.unlink(name)
 
 
 def check_readable(path: str | os.PathLike, what: str | None = None) -> Path:
