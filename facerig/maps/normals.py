@@ -135,15 +135,14 @@ def decode(
         raise InputError(
             f"{source}: expected 2 or 3 channels (X, Y[, Z]), got shape {pixels.shape}"
         )
-    # One float32 copy, worked on in place: a 4K map is 200 MB, and every temporary a page
-    # fault storm. The results are those of the readable sequence, operation for operation.
-    in_place = not copy and pixels.shape[2] == 3 and pixels.flags.c_contiguous
-    v = pixels if in_place else np.empty(pixels.shape[:2] + (min(pixels.shape[2], 3),),
-                                         dtype=np.float32)  # X, Y or X, Y, Z
+    if pixels.shape[2] >= 3 and pixels.flags.c_contiguous:
+        return _decode_3(pixels, convention, encoding, repair, source, copy)
+    # Two channels, or strided pixels: one float32 copy, worked on in place.
+    v = np.empty(pixels.shape[:2] + (min(pixels.shape[2], 3),), dtype=np.float32)
     if encoding == "encoded":
         np.multiply(pixels[..., :3], 2.0, out=v)
         v -= 1.0
-    elif not in_place:
+    else:
         np.copyto(v, pixels[..., :3])
     if v.shape[2] == 2:
         v = reconstruct_z(v)
@@ -155,13 +154,40 @@ def decode(
         length = np.sqrt(squared, out=squared)
         v /= length[..., None]
         return to_hemisphere(v, copy=False) if repair else v
+    return _refuse_or_repair(v, np.ones(v.shape[:2], dtype=bool), repair, source)
+
+
+def _refuse_or_repair(v: np.ndarray, left: np.ndarray, repair: bool, source: str) -> np.ndarray:
+    """Decode's end for a map the one scan found fault with: ``v`` decoded, its texels
+    ``left`` (HxW) still unnormalised and the rest unit length. Invalid texels are refused
+    or, with ``repair``, NaN ones become U before ``left`` is normalised."""
     bad = invalid_texels(v)
     if np.any(bad):
         if not repair:
             raise InputError(f"{source}: {_describe_invalid(bad)}; pass --repair to fix them")
         nan = ~np.all(np.isfinite(v), axis=-1)
         v[nan] = FLAT
-    v = normalize(v)
+    v[left] = normalize(v[left])
+    return to_hemisphere(v, copy=False) if repair else v
+
+
+def _decode_3(pixels: np.ndarray, convention: Convention, encoding: Encoding, repair: bool,
+              source: str, copy: bool) -> np.ndarray:
+    """Decode of C-contiguous float32 pixels with X, Y, Z: one compiled pass over the map
+    (:mod:`facerig.maps.decode_kernel`), the numpy sequence's results bit for bit, instead
+    of seven; only the texels it leaves unnormalised are worked on again."""
+    from facerig.maps.decode_kernel import decode_pass
+
+    in_place = not copy and pixels.shape[2] == 3
+    v = pixels if in_place else np.empty(pixels.shape[:2] + (3,), dtype=np.float32)
+    invalid, left = decode_pass(pixels, v, encoding == "encoded", convention == "dx")
+    if left:
+        squared = np.einsum("...i,...i->...", v, v)
+        unnormalised = ~(np.isfinite(squared) & (v[..., 2] > 0) & (squared != 0))
+        if not invalid:  # only zero lengths: divided by, as the numpy sequence does
+            v[unnormalised] /= np.sqrt(squared[unnormalised])[..., None]
+        else:
+            return _refuse_or_repair(v, unnormalised, repair, source)
     return to_hemisphere(v, copy=False) if repair else v
 
 
