@@ -52,11 +52,13 @@ def fused_normals(stack: LayerStack, active: Active) -> np.ndarray:
     from facerig.engine.kernels import METHOD_CODES, fused_normals as kernel
 
     packed = stack.packed
-    out = np.array(stack.base["normal"], copy=True)
-    tiles, starts, order, weights = packed.schedule(active)
-    kernel(out, METHOD_CODES[stack.method], packed.grid[1], tiles, starts, order, packed.boxes,
-           weights, packed.planes, packed.offsets, packed.kinds, packed.mask_offsets,
-           packed.m8, packed.m16, packed.m32, packed.tables, packed.table_offsets)
+    base = np.ascontiguousarray(stack.base["normal"])
+    out = np.empty_like(base)  # the kernel writes every texel: the base's, or the composite
+    tiles, idle, starts, order, weights = packed.schedule(active)
+    kernel(out, base, METHOD_CODES[stack.method], packed.grid[1], tiles, idle, starts, order,
+           packed.boxes, weights, packed.planes, packed.offsets, packed.kinds,
+           packed.mask_offsets, packed.m8, packed.m16, packed.m32, packed.tables,
+           packed.table_offsets)
     return out
 
 

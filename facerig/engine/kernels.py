@@ -1,11 +1,13 @@
 """The fused normal-map kernel: every active layer of a frame over the base, one tile of
 the map at a time, tiles in parallel (numba, ``parallel=True``, ``cache=True``).
 
-Each tile of the output is copied from the base into a small planar scratch (x, y, z
-planes, so the texel loops vectorise), then each layer that occupies the tile is applied
+Each tile an active layer occupies is copied from the base into a small planar scratch
+(x, y, z planes, so the texel loops vectorise), then each layer that occupies it is applied
 in stack order: its weight times its mask, the layer weighted (its slopes scaled), the
 method, the normalisation and the horizon floor of :func:`facerig.maps.blend.blend`. A
 texel whose weight is 0 keeps the composite beneath it. The tile is then written out.
+Every other tile is copied from the base as it is, in the same parallel kernel: the frame
+is written once, never copied first and then overwritten.
 The maths follows :mod:`facerig.maps.blend` texel by texel; a test holds the two equal.
 
 This module imports numba: import it only inside the functions that composite.
@@ -180,14 +182,28 @@ def _blend_row(code, sx, sy, sz, ax, ay, az, w, raw):
     _hemisphere(sx, sy, sz, w)
 
 
+@njit(**_INLINE)
+def _tile_box(tile, height, width, grid_cols):
+    """First row and column, height and width of tile number ``tile``."""
+    r0 = (tile // grid_cols) * TILE
+    c0 = (tile % grid_cols) * TILE
+    return r0, c0, min(TILE, height - r0), min(TILE, width - c0)
+
+
 @njit(**_OPTIONS)
-def _tile(n, flat, height, width, code, grid_cols, tiles, starts, order, boxes, weights, planes,
-          offsets, kinds, mask_offsets, m8, m16, m32, tables, table_offsets):
-    """Composite tile ``tiles[n]`` of ``flat`` (the output, HxWx3 flattened) in place."""
-    r0 = (tiles[n] // grid_cols) * TILE
-    c0 = (tiles[n] % grid_cols) * TILE
-    th = min(TILE, height - r0)
-    tw = min(TILE, width - c0)
+def _copy_tile(tile, flat, base, height, width, grid_cols):
+    """Tile number ``tile`` of ``base`` into ``flat`` (both HxWx3 flattened), row by row."""
+    r0, c0, th, tw = _tile_box(tile, height, width, grid_cols)
+    for i in range(th):
+        at = ((r0 + i) * width + c0) * 3
+        flat[at:at + 3 * tw] = base[at:at + 3 * tw]
+
+
+@njit(**_OPTIONS)
+def _tile(n, flat, base, height, width, code, grid_cols, tiles, starts, order, boxes, weights,
+          planes, offsets, kinds, mask_offsets, m8, m16, m32, tables, table_offsets):
+    """Tile ``tiles[n]`` of ``base`` composited into ``flat`` (both HxWx3 flattened)."""
+    r0, c0, th, tw = _tile_box(tiles[n], height, width, grid_cols)
     sx = np.empty((TILE, TILE), np.float32)  # the tile as x, y, z planes
     sy = np.empty((TILE, TILE), np.float32)
     sz = np.empty((TILE, TILE), np.float32)
@@ -195,9 +211,9 @@ def _tile(n, flat, height, width, code, grid_cols, tiles, starts, order, boxes, 
     for i in range(th):
         at = ((r0 + i) * width + c0) * 3
         for j in range(tw):
-            sx[i, j] = flat[at + 3 * j]
-            sy[i, j] = flat[at + 3 * j + 1]
-            sz[i, j] = flat[at + 3 * j + 2]
+            sx[i, j] = base[at + 3 * j]
+            sy[i, j] = base[at + 3 * j + 1]
+            sz[i, j] = base[at + 3 * j + 2]
     for k in range(starts[n], starts[n + 1]):
         layer = order[k]
         box_r, box_c = boxes[layer, 0], boxes[layer, 1]
@@ -227,9 +243,10 @@ def _tile(n, flat, height, width, code, grid_cols, tiles, starts, order, boxes, 
 
 
 @njit(parallel=True, **_OPTIONS)
-def fused_normals(out, code, grid_cols, tiles, starts, order, boxes, weights, planes, offsets,
-                  kinds, mask_offsets, m8, m16, m32, tables, table_offsets):
-    """Composite, in place, the listed tiles of ``out`` (HxWx3, holding the base).
+def fused_normals(out, base, code, grid_cols, tiles, idle, starts, order, boxes, weights, planes,
+                  offsets, kinds, mask_offsets, m8, m16, m32, tables, table_offsets):
+    """The frame into ``out`` (HxWx3): ``base`` (HxWx3) with the listed tiles composited,
+    the tiles ``idle`` copied as they are (together, every tile of the map).
 
     Tile ``tiles[n]`` (numbered row-major on a grid ``grid_cols`` wide) has the active
     layers ``order[starts[n]:starts[n+1]]``, in stack order. Per layer ``l``: ``boxes[l]`` =
@@ -239,7 +256,9 @@ def fused_normals(out, code, grid_cols, tiles, starts, order, boxes, weights, pl
     ``tables[table_offsets[l]:]``.
     """
     height, width = out.shape[0], out.shape[1]
-    flat = out.reshape(-1)
+    flat, source = out.reshape(-1), base.reshape(-1)
     for n in prange(tiles.size):
-        _tile(n, flat, height, width, code, grid_cols, tiles, starts, order, boxes, weights,
-              planes, offsets, kinds, mask_offsets, m8, m16, m32, tables, table_offsets)
+        _tile(n, flat, source, height, width, code, grid_cols, tiles, starts, order, boxes,
+              weights, planes, offsets, kinds, mask_offsets, m8, m16, m32, tables, table_offsets)
+    for n in prange(idle.size):
+        _copy_tile(idle[n], flat, source, height, width, grid_cols)

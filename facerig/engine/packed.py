@@ -45,9 +45,10 @@ class PackedLayers:
         self.mask_offsets, self.tables, self.table_offsets = mask_offsets, tables, table_offsets
 
     def schedule(self, active: Sequence[tuple[StackLayer, float]]
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """``(tiles, starts, order, weights)``: the tiles some active layer occupies, and
-        for the ``n``-th of them the layers ``order[starts[n]:starts[n+1]]``, in order."""
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(tiles, idle, starts, order, weights)``: the tiles some active layer occupies,
+        the others, and for the ``n``-th of ``tiles`` the layers ``order[starts[n]:starts[n+1]]``,
+        in order."""
         weights = np.zeros(len(self.index), dtype=np.float32)
         chosen = np.array([self.index[layer.name] for layer, _ in active], dtype=np.int64)
         for layer, weight in active:
@@ -56,7 +57,9 @@ class PackedLayers:
         tiles, counts = np.unique(tile, return_counts=True)
         starts = np.zeros(tiles.size + 1, dtype=np.int64)
         np.cumsum(counts, out=starts[1:])
-        return tiles.astype(np.int64), starts, chosen[which], weights
+        idle = np.ones(self.tiles.shape[1], dtype=bool)
+        idle[tiles] = False
+        return tiles.astype(np.int64), np.flatnonzero(idle), starts, chosen[which], weights
 
 
 def pack_layers(layers: Sequence[StackLayer], shape: tuple[int, int]
