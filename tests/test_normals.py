@@ -163,6 +163,8 @@ def _decoded_or_refused(pixels: np.ndarray, **options) -> bytes | str:
 def test_compiled_pass_equals_the_numpy_sequence_bit_for_bit(options, seed, bad):
     """Contiguous X, Y, Z pixels decode in one compiled pass, strided ones by the numpy
     sequence: the same texels give the same bytes, or the same refusal."""
+    import numba  # noqa: F401 (loaded: every contiguous map takes the compiled pass)
+
     rng = np.random.default_rng(seed)
     px = rng.uniform(-0.2, 1.2, (9, 7, 3)).astype(np.float32)
     values = [np.nan, np.inf, -np.inf, 0.0, 0.5, 1e30, 5e-46]

@@ -8,6 +8,7 @@ A normal ``(x, y, z)`` is the surface ``h(u, v)`` with slopes ``h_u = -x/z``, ``
 
 from __future__ import annotations
 
+import sys
 from typing import Literal
 
 import numpy as np
@@ -135,7 +136,7 @@ def decode(
         raise InputError(
             f"{source}: expected 2 or 3 channels (X, Y[, Z]), got shape {pixels.shape}"
         )
-    if pixels.shape[2] >= 3 and pixels.flags.c_contiguous:
+    if pixels.shape[2] >= 3 and pixels.flags.c_contiguous and _compiled_pays(pixels):
         return _decode_3(pixels, convention, encoding, repair, source, copy)
     # Two channels, or strided pixels: one float32 copy, worked on in place.
     v = np.empty(pixels.shape[:2] + (min(pixels.shape[2], 3),), dtype=np.float32)
@@ -155,6 +156,17 @@ def decode(
         v /= length[..., None]
         return to_hemisphere(v, copy=False) if repair else v
     return _refuse_or_repair(v, np.ones(v.shape[:2], dtype=bool), repair, source)
+
+
+#: Texels from which decoding in the compiled pass pays for loading numba (~0.6 s, once per
+#: process) by itself: the numpy sequence costs ~20 ns per texel more, so a 4K map.
+COMPILED_FROM = 4096 * 4096
+
+
+def _compiled_pays(pixels: np.ndarray) -> bool:
+    """True where the compiled pass is the faster: numba is loaded already (a frame was
+    composited, a map decoded), or the map is large enough to pay for loading it."""
+    return "numba" in sys.modules or pixels.shape[0] * pixels.shape[1] >= COMPILED_FROM
 
 
 def _refuse_or_repair(v: np.ndarray, left: np.ndarray, repair: bool, source: str) -> np.ndarray:
