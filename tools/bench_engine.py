@@ -21,10 +21,10 @@ import sys
 import tempfile
 import time
 import tracemalloc
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+from bench_blend import best_of
 
 from facerig.engine import LayerStack, composite
 from facerig.engine.detail import contrast_kept, detail_kept
@@ -36,16 +36,6 @@ __all__ = ["main"]
 
 KERNEL_METHODS = ("compound", "rnm", "surface")
 LAYER_COUNTS = (1, 4, 8, 16)
-
-
-def best_of(repeats: int, run: Callable[[], object]) -> float:
-    """The shortest wall time of ``repeats`` calls, in seconds."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def skin(size: int, seed: int) -> np.ndarray:
