@@ -138,15 +138,17 @@ def _alive(pid: int) -> bool:
     except ProcessLookupError:
         return False
     except PermissionError:
-        return True
+        pass  # alive, another user's
     return True
 
 
-def _remove_stale_temps(folder: Path) -> None:
-    """Remove the temporaries that processes of this host, now dead, left in ``folder``."""
-    if folder in _CLEANED:
-        return
-    _CLEANED.add(folder)
+def remove_stale_temps(folder: str | os.PathLike) -> None:
+    """Remove the temporaries that processes of this host, now dead, left in ``folder``.
+
+    Every write does so once per folder and process; a bake does again when done, as a
+    worker killed mid-write leaves one.
+    """
+    folder = Path(folder)
     mine = f"{_TEMP}{_HOST}."
     try:
         entries = [entry.name for entry in os.scandir(folder) if entry.name.startswith(mine)]
@@ -158,13 +160,10 @@ def _remove_stale_temps(folder: Path) -> None:
             (folder / name).unlink(missing_ok=True)
 
 
-def remove_stale_temps(folder: str | os.PathLike) -> None:
-    """Remove now (not only on the first write there) the temporaries that dead processes
-    of this host left in ``folder``: a bake does when done, as a worker killed mid-write
-    leaves one."""
-    folder = Path(folder)
-    _CLEANED.discard(folder)
-    _remove_stale_temps(folder)
+def _remove_stale_temps_once(folder: Path) -> None:
+    if folder not in _CLEANED:
+        _CLEANED.add(folder)
+        remove_stale_temps(folder)
 
 
 def _sync(path: Path) -> None:
@@ -204,7 +203,7 @@ def atomic_target(path: str | os.PathLike,
         raise InputError(f"{path}: cannot write, folder {folder} does not exist")
     if path.is_dir():
         raise InputError(f"{path}: cannot write, it is a folder")
-    _remove_stale_temps(folder)
+    _remove_stale_temps_once(folder)
     tmp: Path | None = None
     try:
         with _signals_held():  # an interrupt waits until the name is known, so it is cleaned
