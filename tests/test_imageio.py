@@ -159,9 +159,9 @@ def test_parse_mask_spec(spec, expected):
 
 
 def test_check_same_size_names_both_files_width_first():
-    check_same_size("m.png", np.zeros((3, 5)), "base.png", (3, 5, 3))
+    check_same_size("m.png", (3, 5), "base.png", (3, 5, 3))
     with pytest.raises(InputError, match=r"^m.png is 4x3 but base.png is 5x3$"):
-        check_same_size("m.png", np.zeros((3, 4, 3)), "base.png", (3, 5, 3))
+        check_same_size("m.png", (3, 4, 3), "base.png", (3, 5, 3))
 
 
 def _png_chunks(path: Path) -> list[str]:

@@ -2,11 +2,9 @@
 
 Normals are encoded (``n * 0.5 + 0.5``, the rig's convention) and, like roughness and
 cavity, tagged as data; albedo is linear inside the engine and sRGB-encoded on write,
-tagged sRGB. EXR is half by default with :data:`DEFAULT_EXR_COMPRESSION`, PIZ, chosen
-by ``tools/bench_bake.py`` on a 4K frame: of the lossless codecs every OpenEXR reader
-knows, the fastest to write that compresses (``none`` and ``rle`` write faster but keep
-84-100 % of the bytes; ``zstd`` writes faster still, but readers before OpenEXR 3.4
-cannot open it) and the smallest. PNG and TIFF are 16-bit. Lossy codecs (DWAA, DWAB, B44, JPEG) are refused for data
+tagged sRGB. EXR is half by default with
+:data:`~facerig.io.images.DEFAULT_EXR_COMPRESSION`, PIZ (why: see there); PNG and TIFF
+are 16-bit. Lossy codecs (DWAA, DWAB, B44, JPEG) are refused for data
 channels: they bend normals.
 """
 
@@ -19,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from facerig.errors import InputError
-from facerig.io.images import FORMATS, resolve_bits, write_image
+from facerig.io.images import DEFAULT_EXR_COMPRESSION, check_compression, resolve_bits, write_image
 from facerig.maps.colour import linear_to_srgb
 from facerig.maps.normals import encode
 
@@ -27,7 +25,6 @@ __all__ = [
     "CHANNELS",
     "DATA_CHANNELS",
     "DEFAULT_EXR_COMPRESSION",
-    "COMPRESSIONS",
     "Encoding",
     "parse_channels",
     "check_encoding",
@@ -39,15 +36,6 @@ __all__ = [
 CHANNELS = ("normal", "albedo", "roughness", "cavity")
 #: Channels that are data, not colour: tagged ``Raw``, never lossily compressed.
 DATA_CHANNELS = ("normal", "roughness", "cavity")
-#: The EXR codec a bake uses unless told: see the module docstring and the README's table.
-DEFAULT_EXR_COMPRESSION = "piz"
-
-#: Per format: the lossless codecs and the lossy ones (OpenImageIO's names).
-COMPRESSIONS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
-    "OpenEXR": (("none", "rle", "zips", "zip", "piz", "pxr24", "zstd"),
-                ("b44", "b44a", "dwaa", "dwab")),
-    "TIFF": (("none", "lzw", "zip", "packbits"), ("jpeg",)),
-}
 
 
 @dataclass(frozen=True)
@@ -76,23 +64,8 @@ def check_encoding(path: Path, channels: Sequence[str], *, bits: str | None,
     """The encoding of a sequence whose frames are like ``path``: a depth its format holds
     and a codec it knows, lossless wherever a data channel is written."""
     depth = resolve_bits(path, bits)
-    fmt = FORMATS[path.suffix.lower()]
-    if fmt.name == "OpenEXR" and compression is None:
-        compression = DEFAULT_EXR_COMPRESSION
-    if compression is not None:
-        if fmt.name not in COMPRESSIONS:
-            raise InputError(f"--compression {compression}: {fmt.name} files take no codec; "
-                             f"EXR and TIFF do")
-        lossless, lossy = COMPRESSIONS[fmt.name]
-        name = compression.split(":", 1)[0].lower()
-        if name not in lossless + lossy:
-            raise InputError(f"--compression {compression}: not a {fmt.name} codec; lossless: "
-                             f"{', '.join(lossless)}; lossy: {', '.join(lossy)}")
-        data = [channel for channel in channels if channel in DATA_CHANNELS]
-        if data and (name in lossy or (name == "pxr24" and depth.name == "32")):
-            raise InputError(f"--compression {compression} is lossy (for {depth.name}-bit "
-                             f"data) and {', '.join(data)} are data; use one of "
-                             f"{', '.join(c for c in lossless if c != 'pxr24')}")
+    data = [channel for channel in channels if channel in DATA_CHANNELS]
+    compression = check_compression(path, compression, depth.name, data)
     return Encoding(path.suffix.lower(), depth.name, compression, convention)
 
 

@@ -11,7 +11,8 @@ from facerig.maps.blend import ALIASES, describe, method_names, resolve
 from facerig.maps.channels import parse_mask_spec
 from facerig.maps.normals import CONVENTIONS, ENCODINGS
 
-__all__ = ["register", "add_map_options", "add_repair_option", "add_bits_option"]
+__all__ = ["register", "add_map_options", "add_repair_option", "add_bits_option",
+           "add_compression_option"]
 
 
 def add_map_options(parser: argparse.ArgumentParser) -> None:
@@ -33,6 +34,16 @@ def add_bits_option(parser: argparse.ArgumentParser) -> None:
     """``--bits``: the output's depth, where its format offers a choice."""
     parser.add_argument("--bits", choices=("8", "16", "32"),
                         help="bit depth (default: PNG/TIFF 16, EXR half, TGA 8)")
+
+
+def add_compression_option(parser: argparse.ArgumentParser) -> None:
+    """``--compression``: the codec of EXR and TIFF outputs."""
+    from facerig.io.images import COMPRESSIONS, DEFAULT_EXR_COMPRESSION
+
+    exr, tiff = COMPRESSIONS["OpenEXR"][0], COMPRESSIONS["TIFF"][0]
+    parser.add_argument("--compression", metavar="CODEC",
+                        help=f"EXR: {', '.join(exr)} (default {DEFAULT_EXR_COMPRESSION}); "
+                             f"TIFF: {', '.join(tiff)}")
 
 
 def _split_list(text: str | None, count: int, what: str) -> list[str] | None:
@@ -61,33 +72,15 @@ def _parse_weights(text: str | None, count: int) -> list[float]:
 
 
 def _blend(args: argparse.Namespace) -> None:
-    from facerig.engine import LayerStack, composite
-    from facerig.io.images import resolve_bits
-    from facerig.io.mapfiles import check_same_size, read_mask, read_normals, write_normals
+    from facerig.engine.streamed import MaskFile, fold_files
 
-    method = resolve(args.method)
-    bits = "32" if args.float else args.bits
-    resolve_bits(args.output, bits)  # refuse an impossible depth before reading anything
-    options = dict(convention=args.convention, encoding=args.encoding, repair=args.repair)
-    base = read_normals(args.base, **options)
-    layers = []
-    for path in args.layers:
-        layers.append(read_normals(path, **options))
-        check_same_size(path, layers[-1], args.base, base.shape)
-    weights = _parse_weights(args.weights, len(layers))
     masks = []
-    for spec in _split_list(args.masks, len(layers), "masks") or [""] * len(layers):
-        if spec.lower() in ("", "none", "-"):
-            masks.append(None)
-            continue
-        path, channel = parse_mask_spec(spec)
-        masks.append(read_mask(path, channel))
-        check_same_size(path, masks[-1], args.base, base.shape)
-    stack = LayerStack.from_maps(base, layers, method=method, masks=masks)
-    frame = composite(stack, {layer.name: w for layer, w in zip(stack.layers, weights)})
-    result = frame["normal"]
-    write_normals(args.output, result, convention=args.convention, encoding=args.encoding,
-                  bits=bits)
+    for spec in _split_list(args.masks, len(args.layers), "masks") or [""] * len(args.layers):
+        masks.append(None if spec.lower() in ("", "none", "-") else MaskFile(*parse_mask_spec(spec)))
+    fold_files(args.base, args.layers, args.output, method=resolve(args.method),
+               weights=_parse_weights(args.weights, len(args.layers)), masks=masks,
+               convention=args.convention, encoding=args.encoding, repair=args.repair,
+               bits="32" if args.float else args.bits, compression=args.compression)
 
 
 def _methods(args: argparse.Namespace) -> None:
@@ -112,6 +105,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", required=True, metavar="OUT")
     p.add_argument("--float", action="store_true", help="write full float (EXR, TIFF)")
     add_bits_option(p)
+    add_compression_option(p)
     p.set_defaults(func=_blend)
 
     p = subparsers.add_parser("methods", help="list the blend methods and their sources")

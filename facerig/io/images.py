@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import functools
 import os
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,7 +19,11 @@ import numpy as np
 from facerig.errors import InputError
 from facerig.io.files import atomic_target, check_readable, write_error
 
-__all__ = ["BitDepth", "BIT_DEPTHS", "FORMATS", "read_image", "write_image", "resolve_bits"]
+__all__ = [
+    "BitDepth", "BIT_DEPTHS", "FORMATS", "DEFAULT_EXR_COMPRESSION", "COMPRESSIONS",
+    "ImageReader", "ImageWriter", "read_image", "image_writer", "write_image", "resolve_bits",
+    "check_compression",
+]
 
 
 @dataclass(frozen=True)
@@ -114,25 +120,164 @@ def _check_size(path: Path, spec) -> None:
                          f"limit of {MAX_VALUES} values (a 16384x16384 RGBA map) per image")
 
 
+class ImageReader:
+    """An image file open for reading, its header checked: ``shape`` (rows, columns,
+    channels) is known before any pixel is read, and rows can be read a strip at a time."""
+
+    def __init__(self, path: str | os.PathLike):
+        self.path = check_readable(path)
+        oiio = _oiio()
+        image = oiio.ImageInput.open(str(self.path), _read_config())
+        if image is None:
+            raise InputError(f"{self.path}: exists but cannot be read as an image "
+                             f"({oiio.geterror()})")
+        self._image = image
+        spec = image.spec()
+        try:
+            _check_size(self.path, spec)
+        except InputError:
+            image.close()
+            raise
+        self.shape = (spec.height, spec.width, spec.nchannels)
+
+    def _pixels(self, pixels, error: str) -> np.ndarray:
+        if pixels is None:
+            raise InputError(f"{self.path}: exists but its pixels cannot be read ({error})")
+        pixels = np.asarray(pixels, dtype=np.float32)
+        return pixels[..., None] if pixels.ndim == 2 else pixels
+
+    def read(self) -> np.ndarray:
+        """The whole first subimage as float32 HxWxC (integer data scaled to 0..1)."""
+        return self._pixels(self._image.read_image(format="float"), self._image.geterror())
+
+    def read_rows(self, start: int, stop: int) -> np.ndarray:
+        """Rows ``start`` to ``stop`` (exclusive) as float32 (stop - start)xWxC."""
+        spec = self._image.spec()
+        pixels = self._image.read_scanlines(0, 0, spec.y + start, spec.y + stop, 0, 0,
+                                            spec.nchannels, "float")
+        return self._pixels(pixels, self._image.geterror())
+
+    def close(self) -> None:
+        self._image.close()
+
+    def __enter__(self) -> "ImageReader":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
 def read_image(path: str | os.PathLike) -> np.ndarray:
     """Read the first subimage of ``path`` as float32 HxWxC (integer data scaled to 0..1)."""
-    path = check_readable(path)
+    with ImageReader(path) as image:
+        return image.read()
+
+
+#: The EXR codec written unless one is asked for: PIZ, chosen by ``tools/bench_bake.py`` on
+#: a 4K frame: of the lossless codecs every OpenEXR reader knows, the fastest to write that
+#: compresses (``none`` and ``rle`` write faster but keep 84-100 % of the bytes; ``zstd``
+#: writes faster still, but readers before OpenEXR 3.4 cannot open it) and the smallest.
+DEFAULT_EXR_COMPRESSION = "piz"
+
+#: Per format: the lossless codecs and the lossy ones (OpenImageIO's names).
+COMPRESSIONS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    "OpenEXR": (("none", "rle", "zips", "zip", "piz", "pxr24", "zstd"),
+                ("b44", "b44a", "dwaa", "dwab")),
+    "TIFF": (("none", "lzw", "zip", "packbits"), ("jpeg",)),
+}
+
+
+def check_compression(path: str | os.PathLike, compression: str | None, bits: str,
+                      data: Sequence[str] = ()) -> str | None:
+    """The codec to write ``path`` with at depth ``bits``: ``compression`` if its format
+    knows it (EXR: :data:`DEFAULT_EXR_COMPRESSION` when None), refused when lossy and
+    ``data`` (the data channels it would hold, named in the message) is not empty."""
+    fmt = _format_of(Path(path))
+    if fmt.name == "OpenEXR" and compression is None:
+        return DEFAULT_EXR_COMPRESSION
+    if compression is None:
+        return None
+    if fmt.name not in COMPRESSIONS:
+        raise InputError(f"--compression {compression}: {fmt.name} files take no codec; "
+                         f"EXR and TIFF do")
+    lossless, lossy = COMPRESSIONS[fmt.name]
+    name = compression.split(":", 1)[0].lower()
+    if name not in lossless + lossy:
+        raise InputError(f"--compression {compression}: not a {fmt.name} codec; lossless: "
+                         f"{', '.join(lossless)}; lossy: {', '.join(lossy)}")
+    if data and (name in lossy or (name == "pxr24" and bits == "32")):
+        raise InputError(f"--compression {compression} is lossy (for {bits}-bit data) and "
+                         f"{', '.join(data)} are data; use one of "
+                         f"{', '.join(c for c in lossless if c != 'pxr24')}")
+    return compression
+
+
+class ImageWriter:
+    """An image being written to its temporary file, all at once or a strip of rows at a
+    time in order (see :func:`image_writer`)."""
+
+    def __init__(self, path: Path, out, shape: tuple[int, int, int]):
+        self.path = path
+        self.shape = shape
+        self._out = out
+
+    def _check(self, ok: bool) -> None:
+        if not ok:  # opened, so the data fits: the machine failed
+            raise write_error(self.path, self._out.geterror() or _oiio().geterror())
+
+    def write(self, pixels: np.ndarray) -> None:
+        """Write every pixel (HxWxC float32, the writer's shape)."""
+        self._check(self._out.write_image(pixels))
+
+    def write_rows(self, start: int, pixels: np.ndarray) -> None:
+        """Write rows ``start`` on (float32 hxWxC); strips must come in order."""
+        self._check(self._out.write_scanlines(start, start + pixels.shape[0], 0, pixels))
+
+
+@contextmanager
+def image_writer(
+    path: str | os.PathLike,
+    shape: tuple[int, ...],
+    *,
+    bits: str | int | None = None,
+    colorspace: str = "Raw",
+    compression: str | None = None,
+) -> Iterator[ImageWriter]:
+    """Write an image of ``shape`` (HxW or HxWxC) atomically at the depth
+    :func:`resolve_bits` picks: the file appears, whole, when the block ends without error.
+
+    Data maps (normals, masks) are tagged ``Raw``; colour maps pass ``colorspace="sRGB"``.
+    ``compression`` is OpenImageIO's name (``zip``, ``piz``, ``zip:4``); EXR defaults to
+    :data:`DEFAULT_EXR_COMPRESSION`, and a lossy codec is refused for data.
+    """
+    path = Path(path)
+    depth = resolve_bits(path, bits)
+    if len(shape) not in (2, 3):
+        raise InputError(f"{path}: expected HxW or HxWxC pixels, got shape {tuple(shape)}")
+    height, width, channels = (*shape, 1)[:3]
+    compression = check_compression(path, compression, depth.name,
+                                    ["its pixels"] if colorspace == "Raw" else [])
     oiio = _oiio()
-    image = oiio.ImageInput.open(str(path), _read_config())
-    if image is None:
-        raise InputError(f"{path}: exists but cannot be read as an image ({oiio.geterror()})")
-    try:
-        _check_size(path, image.spec())
-        pixels = image.read_image(format="float")
-        error = image.geterror()
-    finally:
-        image.close()
-    if pixels is None:
-        raise InputError(f"{path}: exists but its pixels cannot be read ({error})")
-    pixels = np.asarray(pixels, dtype=np.float32)
-    if pixels.ndim == 2:
-        pixels = pixels[..., None]
-    return pixels
+    spec = oiio.ImageSpec(width, height, channels, depth.oiio_type)
+    spec.attribute("oiio:ColorSpace", colorspace)
+    spec.attribute("oiio:UnassociatedAlpha", 1)
+    spec.attribute("DateTime", "")  # no write time in EXR/TIFF headers: same pixels, same bytes
+    if compression is not None:
+        spec.attribute("compression", compression)
+    whole = (height, width, channels)
+    with atomic_target(path, verify=lambda tmp: _check_whole(path, tmp, whole)) as tmp:
+        out = oiio.ImageOutput.create(str(tmp))
+        if out is None:
+            raise InputError(f"{path}: cannot create a {depth.name} writer ({oiio.geterror()})")
+        if not out.open(str(tmp), spec):  # the format cannot hold these pixels
+            raise InputError(f"{path}: cannot write ({out.geterror() or oiio.geterror()})")
+        writer = ImageWriter(path, out, whole)
+        try:
+            yield writer
+        except BaseException:
+            out.close()
+            raise
+        writer._check(out.close())
 
 
 def write_image(
@@ -143,37 +288,14 @@ def write_image(
     colorspace: str = "Raw",
     compression: str | None = None,
 ) -> Path:
-    """Write float ``pixels`` (HxW or HxWxC) atomically at the depth :func:`resolve_bits` picks.
-
-    Data maps (normals, masks) are tagged ``Raw``; colour maps pass ``colorspace="sRGB"``.
-    ``compression`` is OpenImageIO's name (``zip``, ``piz``, ``zip:4``); EXR defaults to zip.
-    """
-    path = Path(path)
-    depth = resolve_bits(path, bits)
+    """Write float ``pixels`` (HxW or HxWxC) atomically (see :func:`image_writer`)."""
     pixels = np.asarray(pixels, dtype=np.float32)
     if pixels.ndim == 2:
         pixels = pixels[..., None]
-    if pixels.ndim != 3:
-        raise InputError(f"{path}: expected HxW or HxWxC pixels, got shape {pixels.shape}")
-    height, width, channels = pixels.shape
-    oiio = _oiio()
-    spec = oiio.ImageSpec(width, height, channels, depth.oiio_type)
-    spec.attribute("oiio:ColorSpace", colorspace)
-    spec.attribute("oiio:UnassociatedAlpha", 1)
-    spec.attribute("DateTime", "")  # no write time in EXR/TIFF headers: same pixels, same bytes
-    if compression is not None or path.suffix.lower() == ".exr":
-        spec.attribute("compression", compression or "zip")
-    with atomic_target(path, verify=lambda tmp: _check_whole(path, tmp, pixels.shape)) as tmp:
-        out = oiio.ImageOutput.create(str(tmp))
-        if out is None:
-            raise InputError(f"{path}: cannot create a {depth.name} writer ({oiio.geterror()})")
-        if not out.open(str(tmp), spec):  # the format cannot hold these pixels
-            raise InputError(f"{path}: cannot write ({out.geterror() or oiio.geterror()})")
-        ok = out.write_image(pixels)
-        ok = out.close() and ok
-        if not ok:  # opened, so the data fits: the machine failed
-            raise write_error(path, out.geterror() or oiio.geterror())
-    return path
+    with image_writer(path, pixels.shape, bits=bits, colorspace=colorspace,
+                      compression=compression) as writer:
+        writer.write(pixels)
+    return Path(path)
 
 
 def _check_whole(path: Path, tmp: Path, shape: tuple[int, ...]) -> None:

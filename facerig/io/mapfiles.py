@@ -57,12 +57,10 @@ def mask_channel(
 
 
 def check_same_size(
-    path: str | os.PathLike, pixels: np.ndarray, reference: str, shape: tuple[int, ...]
+    path: str | os.PathLike, shape: tuple[int, ...], reference: str, reference_shape: tuple[int, ...]
 ) -> None:
-    """Refuse a map or mask read from ``path`` whose width and height are not ``shape``'s.
-
-    ``reference`` names what it must match (``"base.png"``) and is quoted as given.
-    """
-    if pixels.shape[:2] != shape[:2]:
-        raise InputError(f"{path} is {pixels.shape[1]}x{pixels.shape[0]} but {reference} is "
-                         f"{shape[1]}x{shape[0]}")
+    """Refuse a map or mask ``path`` of ``shape`` whose width and height are not those of
+    ``reference_shape``; ``reference`` names what it must match (``"base.png"``), as given."""
+    if tuple(shape[:2]) != tuple(reference_shape[:2]):
+        raise InputError(f"{path} is {shape[1]}x{shape[0]} but {reference} is "
+                         f"{reference_shape[1]}x{reference_shape[0]}")

@@ -20,6 +20,7 @@ __all__ = [
     "CONVENTIONS",
     "ENCODINGS",
     "normalize",
+    "check_channels",
     "decode",
     "encode",
     "to_convention",
@@ -112,6 +113,13 @@ def _describe_invalid(bad: np.ndarray) -> str:
     return f"{rows.size} texel(s) with z <= 0 or NaN, the first at row {rows[0]}, column {cols[0]}"
 
 
+def check_channels(shape: tuple[int, ...], source: str = "normal map") -> None:
+    """Refuse pixels of ``shape`` that cannot hold normals: HxWxC with C of at least 2."""
+    if len(shape) != 3 or shape[2] < 2:
+        raise InputError(f"{source}: expected 2 or 3 channels (X, Y[, Z]), got shape "
+                         f"{tuple(shape)}")
+
+
 def decode(
     pixels: np.ndarray,
     *,
@@ -132,10 +140,7 @@ def decode(
     _check_choice("encoding", encoding, ENCODINGS)
     _check_choice("convention", convention, CONVENTIONS)
     pixels = np.asarray(pixels, dtype=np.float32)
-    if pixels.ndim != 3 or pixels.shape[2] < 2:
-        raise InputError(
-            f"{source}: expected 2 or 3 channels (X, Y[, Z]), got shape {pixels.shape}"
-        )
+    check_channels(pixels.shape, source)
     if pixels.shape[2] >= 3 and pixels.flags.c_contiguous and _compiled_pays(pixels):
         return _decode_3(pixels, convention, encoding, repair, source, copy)
     # Two channels, or strided pixels: one float32 copy, worked on in place.

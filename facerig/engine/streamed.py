@@ -1,0 +1,160 @@
+"""Normal-map files folded a strip of rows at a time: the engine of ``facerig blend``.
+
+Folding whole maps holds every input decoded at once (200 MB of float32 per 4K map) and
+reads, folds and writes one after another. Here each input is opened and checked from its
+header (size, channels, mask channel) before any pixel is read; then strips of
+:data:`ROWS` rows are read, folded and written in a pipeline: one thread reads the next
+strips and one writes the last while the calling thread folds this one. OpenImageIO
+decodes and encodes in C++ outside the GIL, and numpy's loops run outside it too, so the
+three overlap; memory stays at a few strips whatever the map size or the layer count.
+
+Each strip is folded by the reference maths, :func:`facerig.maps.blend.blend_stack`,
+which works texel by texel, so the file holds exactly the whole-map fold. The compiled
+kernel is not used: for the one frame a command makes, loading numba (about 0.6 s on two
+cores, and more while the reader competes for them) costs more than it saves
+(``tools/bench_engine.py`` prints the figures).
+"""
+
+from __future__ import annotations
+
+import os
+from collections import deque
+from collections.abc import Callable, Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
+from contextlib import ExitStack
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from facerig.errors import InputError
+from facerig.io.images import ImageReader, image_writer
+from facerig.io.mapfiles import check_same_size, mask_channel, read_normals
+from facerig.maps.blend import blend_stack, resolve
+from facerig.maps.channels import channel_index
+from facerig.maps.normals import Convention, Encoding, check_channels, decode, encode
+
+__all__ = ["ROWS", "MaskFile", "fold_files"]
+
+#: Rows per strip: a multiple of the EXR codecs' blocks (16 rows for zip, 32 for PIZ), and
+#: small enough that a strip's arrays stay near the caches (3 MB per 4K float32 input).
+ROWS = 64
+#: Strips read ahead of the fold, and written behind it, at most.
+AHEAD = 2
+
+
+@dataclass(frozen=True)
+class MaskFile:
+    """A layer's mask: one channel of an image file (the first unless named)."""
+
+    path: Path
+    channel: str | int | None = None
+
+
+@dataclass(frozen=True)
+class _Decoding:
+    convention: Convention
+    encoding: Encoding
+    repair: bool
+
+    def normals(self, pixels: np.ndarray, path: Path) -> np.ndarray:
+        """A strip of ``path``'s pixels as unit normals. A strip that does not decode is
+        reported for the whole file (how many texels, and the first), as a whole read is."""
+        try:
+            return decode(pixels, convention=self.convention, encoding=self.encoding,
+                          repair=self.repair, source=str(path), copy=False)
+        except InputError:
+            read_normals(path, convention=self.convention, encoding=self.encoding,
+                         repair=self.repair)
+            raise
+
+
+def fold_files(
+    base: str | os.PathLike,
+    layers: Sequence[str | os.PathLike],
+    output: str | os.PathLike,
+    *,
+    method: str = "compound",
+    weights: Sequence[float] | None = None,
+    masks: Sequence[MaskFile | None] | None = None,
+    convention: Convention = "gl",
+    encoding: Encoding = "encoded",
+    repair: bool = False,
+    bits: str | None = None,
+    compression: str | None = None,
+    rows: int = ROWS,
+) -> Path:
+    """Fold the normal maps ``layers`` over ``base`` with ``method`` (each at its weight
+    times its mask) and write the result to ``output``, atomically.
+
+    Every input is checked from its header before a pixel is read; a texel that does not
+    decode, or a failed write, leaves ``output`` as it was.
+    """
+    method = resolve(method)
+    count = len(layers)
+    weights = [1.0] * count if weights is None else [float(w) for w in weights]
+    masks = [None] * count if masks is None else list(masks)
+    if len(weights) != count or len(masks) != count:
+        raise InputError(f"{count} layer(s) but {len(weights)} weight(s) and {len(masks)} mask(s)")
+    decoding = _Decoding(convention, encoding, repair)
+    with ExitStack() as files:
+        base_in = files.enter_context(ImageReader(base))
+        check_channels(base_in.shape, str(base))
+        layer_in, mask_in = [], []
+        for path in layers:
+            layer_in.append(files.enter_context(ImageReader(path)))
+            check_channels(layer_in[-1].shape, str(path))
+            check_same_size(path, layer_in[-1].shape, str(base), base_in.shape)
+        for mask in masks:
+            if mask is None:
+                mask_in.append(None)
+                continue
+            mask_in.append(files.enter_context(ImageReader(mask.path)))
+            channel_index(mask.channel, mask_in[-1].shape[2], str(mask.path))
+            check_same_size(mask.path, mask_in[-1].shape, str(base), base_in.shape)
+        sources = [base_in, *layer_in, *(m for m in mask_in if m is not None)]
+        height, width = base_in.shape[:2]
+
+        def read(start: int) -> list[np.ndarray]:
+            return [source.read_rows(start, min(start + rows, height)) for source in sources]
+
+        def fold(strip: list[np.ndarray]) -> np.ndarray:
+            normals = [decoding.normals(pixels, source.path)
+                       for pixels, source in zip(strip, sources[:count + 1])]
+            planes = iter(strip[count + 1:])
+            weight_maps = [None if mask is None else mask_channel(next(planes), mask.channel,
+                                                                  mask.path)
+                           for mask in masks]
+            out = blend_stack(normals[0], normals[1:], method, weights=weights,
+                              masks=weight_maps)
+            return encode(out, convention=convention, encoding=encoding)
+
+        with image_writer(output, (height, width, 3), bits=bits,
+                          compression=compression) as writer:
+            _pipeline(range(0, height, rows), read, fold, writer.write_rows)
+    return Path(output)
+
+
+def _pipeline(starts: Sequence[int], read: Callable[[int], list[np.ndarray]],
+              fold: Callable[[list[np.ndarray]], np.ndarray],
+              write: Callable[[int, np.ndarray], None]) -> None:
+    """Read, fold and write each strip in order: reads run ahead and writes behind the
+    fold, each on a thread of its own. The first failure (or interrupt) is raised once
+    the strip each thread is on is done; the strips not begun are dropped."""
+    reads = ThreadPoolExecutor(1, thread_name_prefix="facerig-read")
+    writes = ThreadPoolExecutor(1, thread_name_prefix="facerig-write")
+    try:
+        ahead: deque[Future] = deque(reads.submit(read, start) for start in starts[:AHEAD])
+        behind: deque[Future] = deque()
+        for index, start in enumerate(starts):
+            strip = ahead.popleft().result()
+            if index + AHEAD < len(starts):
+                ahead.append(reads.submit(read, starts[index + AHEAD]))
+            behind.append(writes.submit(write, start, fold(strip)))
+            while len(behind) > AHEAD:
+                behind.popleft().result()
+        for done in behind:
+            done.result()
+    finally:
+        reads.shutdown(cancel_futures=True)
+        writes.shutdown(cancel_futures=True)
