@@ -7,6 +7,18 @@ frame only where the version, the rig's and maps' hashes, the encoding and the f
 weights match the bake about to run, and its files are whole (the curves' hash is kept
 for the record: a frame whose weights did not change is the same frame). The manifest is
 rewritten atomically as frames finish, so it is whole or the previous one.
+
+The hashes are those of the bytes the frames are made from. A frame is its weights (kept
+as numbers) composited over a stack of maps, and each worker process reads the rig and
+its maps for its stack after the plan hashed them, maybe much later (a worker that starts
+late, a Dask worker started again). So each worker, once its stack is read, hashes the
+rig and every map again (:func:`check_unchanged`): equal hashes before and after the read
+mean the read saw the recorded bytes (short of a file changed and changed back in
+between), and a file that differs stops the bake, named, before any frame is made from
+it; the frames other workers made from checked stacks stay recorded, and a ``--resume``
+trusts them only while every file hashes as recorded. A stack once read and checked is
+what every later frame of its process is made of: a file changed after that changes no
+frame, so the bake does not hash again at its end.
 """
 
 from __future__ import annotations
@@ -28,6 +40,7 @@ __all__ = [
     "FrameRecord",
     "Manifest",
     "sha256_file",
+    "check_unchanged",
     "record_file",
     "read_manifest",
     "write_manifest",
@@ -50,6 +63,21 @@ def sha256_file(path: str | os.PathLike) -> str:
     except OSError as exc:
         raise InputError(f"{path}: cannot be read to hash it ({exc.strerror})") from None
     return digest.hexdigest()
+
+
+def check_unchanged(hashes: Mapping[str, str]) -> None:
+    """Refuse the files (path: sha256 when the bake was planned) whose bytes differ now:
+    read in between, they may not be what the manifest records. One error names each."""
+    changed = []
+    for path, planned in hashes.items():
+        now = sha256_file(path)
+        if now != planned:
+            changed.append(f"{path}: changed since the bake was planned (sha256 "
+                           f"{planned[:12]} then, {now[:12]} now)")
+    if changed:
+        it, they = ("it", "it is") if len(changed) == 1 else ("them", "they are")
+        raise InputError(f"{'; '.join(changed)}; no frame was made from {it}: bake again "
+                         f"once {they} final")
 
 
 @dataclass(frozen=True)

@@ -1,16 +1,18 @@
 """Everything a bake checks and decides before its first frame: the sequence and its
 encoding, the rig and every file it needs (all missing ones named at once), the frames
 and their weights (a farm chunk of them), the output folders (writable), the hashes the
-manifest records.
+manifest records and each worker checks once it has read its stack
+(:mod:`facerig.batch.manifest` says why).
+
+The frames are the range given, or else the curves' span; only the span is held to the
+limit on a take's length, so a range within a take of days is baked.
 """
 
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -20,6 +22,7 @@ from facerig import __version__
 from facerig.batch.manifest import FrameRecord, Manifest, sha256_file
 from facerig.batch.outputs import Encoding, check_encoding
 from facerig.batch.worker import FrameTask, StackSpec
+from facerig.curves.curve import Curve
 from facerig.curves.timing import parse_frame_range
 from facerig.errors import InputError
 from facerig.io.files import check_readable, check_writable, ensure_folder
@@ -29,8 +32,8 @@ from facerig.rig.weights import curve_frames, load_curves, rig_weights
 
 __all__ = ["Chunk", "BakePlan", "plan_bake", "chunk_frames", "frame_ranges"]
 
-#: Frames one bake may hold; a range past it is a typo (1001-12400000), not a take.
-MAX_FRAMES = 1_000_000
+#: How near (in frames) to a curve's end a frame counts as on it, as ``curve_frames`` counts.
+_FRAME_SLACK = 1e-6
 
 
 @dataclass(frozen=True)
@@ -132,29 +135,35 @@ def _weights(rig: Rig, curves_path: Path, fps: float, frames: str | None, chunk:
     """The frames to bake (the range, or the curves' span, or a chunk of either) and each
     layer's weight there; a note where they reach past the curves (the curves' infinity
     rules give the weights there: held, by default)."""
+    source = str(curves_path)
     curves = load_curves(curves_path, fps)
-    span = curve_frames(curves, fps)
-    numbers = span if frames is None else parse_frame_range(frames)
-    if len(numbers) > MAX_FRAMES:
-        raise InputError(f"--frames {frames}: {len(numbers)} frames; a bake holds at most "
-                         f"{MAX_FRAMES}")
-    unique, counts = np.unique(numbers, return_counts=True)
-    if (counts > 1).any():
-        raise InputError(f"--frames {frames}: frame {unique[counts > 1][0]} is in the range "
-                         f"twice")
+    if frames is None:
+        numbers = curve_frames(curves, fps, source=source)
+    else:
+        numbers = parse_frame_range(frames)
+        unique, counts = np.unique(numbers, return_counts=True)
+        if (counts > 1).any():
+            raise InputError(f"--frames {frames}: frame {unique[counts > 1][0]} is in the "
+                             f"range twice")
     numbers = chunk_frames(numbers, chunk)
-    table = rig_weights(rig, curves, fps, frames=numbers, source=str(curves_path))
-    for side, outside in (("before the curves start", numbers < span[0]),
-                          ("after the curves end", numbers > span[-1])):
-        if outside.any():
-            notes.append(f"frames {frame_ranges(numbers[outside].tolist())} lie {side} "
-                         f"(frames {span[0]}-{span[-1]} at {fps:g} fps): the curves' "
-                         f"infinity gives their weights")
+    table = rig_weights(rig, curves, fps, frames=numbers, source=source)
+    notes += _outside_curves(curves, fps, numbers)
     return numbers, table.weights
 
 
-def _digest(*parts: object) -> str:
-    return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()
+def _outside_curves(curves: Mapping[str, Curve], fps: float, frames: np.ndarray) -> list[str]:
+    """A note for the frames before the curves start and one for those after they end,
+    from the curves' ends alone (a range given is not held to the limit of a span)."""
+    start = min(curve.start for curve in curves.values()) * fps
+    end = max(curve.end for curve in curves.values()) * fps
+    notes = []
+    for side, outside in (("before the curves start", frames < start - _FRAME_SLACK),
+                          ("after the curves end", frames > end + _FRAME_SLACK)):
+        if outside.any():
+            notes.append(f"frames {frame_ranges(frames[outside].tolist())} lie {side} "
+                         f"(frames {start:.10g}-{end:.10g} at {fps:g} fps): the curves' "
+                         f"infinity gives their weights")
+    return notes
 
 
 def plan_bake(
@@ -196,7 +205,8 @@ def plan_bake(
                    + [manifest_path.absolute()], mkdir)
 
     rig_sha = sha256_file(rig.path)
-    hashes = {os.path.relpath(path, rig.path.parent): sha256_file(path) for path in inputs}
+    maps = {path: sha256_file(path) for path in inputs}
+    hashes = {os.path.relpath(path, rig.path.parent): sha for path, sha in maps.items()}
     settings = {"format": encoding.suffix, "bits": encoding.bits,
                 "compression": encoding.compression, "convention": encoding.convention,
                 "repair": repair}
@@ -208,6 +218,8 @@ def plan_bake(
             "range": frame_ranges(numbers.tolist())}
     records = [FrameRecord(int(f), {layer: float(w[i]) for layer, w in weights.items()})
                for i, f in enumerate(numbers)]
-    spec = StackSpec(str(rig.path.absolute()), channels, repair, _digest(rig_sha, hashes))
+    planned = {rig.path: rig_sha, **maps}  # what each worker checks once it has read them
+    spec = StackSpec(str(rig.path.absolute()), channels, repair,
+                     tuple((str(path.absolute()), sha) for path, sha in planned.items()))
     return BakePlan(rig, sequence, channels, encoding, records, outputs,
                     Manifest(manifest_path, source, info, {}), spec, notes)

@@ -1,7 +1,8 @@
 """One frame of a bake, as any worker runs it: in this process, a local worker process
 or a Dask worker. Every argument is plain data (it travels by pickle); each process
-builds its :class:`~facerig.engine.LayerStack` once, on its first frame, and keeps it
-for every later frame of the same rig and inputs.
+builds its :class:`~facerig.engine.LayerStack` once, on its first frame, checks that the
+rig and maps it read still hash as the plan recorded (see :mod:`facerig.batch.manifest`),
+and keeps it for every later frame of the same rig and inputs.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from facerig.batch.manifest import FileRecord, record_file
+from facerig.batch.manifest import FileRecord, check_unchanged, record_file
 from facerig.batch.outputs import Encoding, write_frame
 from facerig.errors import FacerigError, InputError
 
@@ -26,13 +27,14 @@ __all__ = ["StackSpec", "FrameTask", "FrameResult", "run_frame"]
 @dataclass(frozen=True)
 class StackSpec:
     """What a worker needs to build its stack: the rig file, the channels, ``repair``;
-    ``digest`` (of the rig and its maps) keys the stacks a long-lived worker keeps, and
-    ``threads`` (None: leave as is) caps the threads each worker process uses."""
+    ``hashes`` (absolute path and sha256 of the rig and each map, as planned) are checked
+    once the stack is read and key the stacks a long-lived worker keeps, and ``threads``
+    (None: leave as is) caps the threads each worker process uses."""
 
     rig: str
     channels: tuple[str, ...]
     repair: bool
-    digest: str
+    hashes: tuple[tuple[str, str], ...]
     threads: int | None = None
 
 
@@ -75,7 +77,7 @@ def _stack(spec: StackSpec) -> tuple[Compositor, threading.Lock]:
     from facerig.engine import Compositor, LayerStack
     from facerig.rig import load_rig
 
-    key = (spec.rig, spec.channels, spec.repair, spec.digest)
+    key = (spec.rig, spec.channels, spec.repair, spec.hashes)
     with _lock:
         if key not in _stacks:
             if spec.threads is not None:
@@ -83,6 +85,7 @@ def _stack(spec: StackSpec) -> tuple[Compositor, threading.Lock]:
             _stacks.clear()  # one rig at a time: a long-lived worker does not pile up stacks
             stack = LayerStack.from_rig(load_rig(spec.rig), channels=spec.channels,
                                         repair=spec.repair)
+            check_unchanged(dict(spec.hashes))  # what was read is what the manifest records
             _stacks[key] = (Compositor(stack, channels=spec.channels), threading.Lock())
         return _stacks[key]
 

@@ -34,10 +34,11 @@ def _stack_and_table(rig_path: Path_, curves_path: Path_, frames: str | None,
     from facerig.rig import load_rig
     from facerig.rig.weights import curve_frames, load_curves, rig_weights
 
+    source = str(curves_path)
     rig = load_rig(rig_path)
     curves = load_curves(curves_path, fps)
-    span = parse_frame_range(frames) if frames else curve_frames(curves, fps)
-    table = rig_weights(rig, curves, fps, frames=pick_frames(span, count), source=str(curves_path))
+    span = parse_frame_range(frames) if frames else curve_frames(curves, fps, source=source)
+    table = rig_weights(rig, curves, fps, frames=pick_frames(span, count), source=source)
     channels = ("normal", "albedo") if "albedo" in rig.base else ("normal",)
     return LayerStack.from_rig(rig, channels=channels), table
 
