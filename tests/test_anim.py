@@ -166,6 +166,85 @@ def test_malformed_files_name_the_line(text, line, message):
     assert info.value.exit_code == 2
 
 
+def big_keys(count: int = 3000) -> list[str]:
+    """Key lines in every layout: plain, one side fixed (2 or 4 numbers), both fixed."""
+    layouts = ["{f} {v} auto spline 1 0 0;", "{f} {v} fixed linear 1 0 1 {a} 1.5;",
+               "{f} {v} flat fixed 0 1 0 {a} 0.5;", "{f} {v} clamped fixed 1 0 0 0 1 {a} 2;",
+               "{f} {v} fixed fixed 1 1 0 {a} 1.25 {b} 0.75;"]
+    return [layouts[i % 5].format(f=2 * i, v=(i * 37 % 101) / 100, a=(i % 50) - 25,
+                                  b=25 - (i % 40)) for i in range(count)]
+
+
+def big_file(keys: list[str]) -> str:
+    return HEADER + "anim a a n 0 0 0;\nanimData {\n  weighted 1;\n  keys {\n" + \
+        "".join(f"    {k}\n" for k in keys) + "  }\n}\n"
+
+
+def test_a_large_keys_block_reads_every_layout_as_written():
+    keys = big_keys()
+    keys[100] += "  // a comment after a key"
+    keys[200] = keys[200][:-1] + " ;   "  # spaces around the ';'
+    keys[300] = keys[300] + " " + keys.pop(301)  # two keys on one line
+    keys[400] = keys[400].replace(" auto ", " auto\n    ")  # one key on two lines
+    keys.insert(500, "# a comment line")
+    keys.insert(600, ";")  # an empty statement
+    curve = parse_anim(big_file(keys), source="big.anim")["a"]
+    rows = [k.replace("\n", " ").split("//")[0].replace(";", " ; ").split()
+            for k in keys if not k.startswith("#") and k != ";"]
+    fields = [f for f in (w for r in rows for w in r)]
+    expected, key = [], []
+    for word in fields:
+        if word == ";":
+            expected.append(key)
+            key = []
+        else:
+            key.append(word)
+    assert len(curve) == len(expected) == 3000
+    for got, words in zip(curve.keys, expected):
+        numbers = [float(w) for w in words[7:]]
+        in_fixed, out_fixed = words[2] == "fixed", words[3] == "fixed"
+        if len(numbers) == 4 and in_fixed != out_fixed:
+            numbers = numbers[:2] if in_fixed else numbers[2:]
+        assert got.time == pytest.approx(float(words[0]) / 24, abs=1e-12)
+        assert (got.value, got.in_type, got.out_type) == (float(words[1]), words[2], words[3])
+        assert (got.tan_locked, got.weight_locked, got.breakdown) == \
+            (words[4] == "1", words[5] == "1", words[6] == "1")
+        assert (got.in_angle, got.in_weight) == (tuple(numbers[:2]) if in_fixed else (0, 1))
+        assert (got.out_angle, got.out_weight) == (tuple(numbers[-2:]) if out_fixed else (0, 1))
+
+
+@pytest.mark.parametrize("index, change, message", [
+    (1000, lambda k: k.replace("auto spline 1 0 0", "auto spline 1 0"), "a key needs 7 fields"),
+    (1001, lambda k: k.replace(" 1.5;", ";"), "tangents fixed/linear takes 9 fields, got 8"),
+    (1002, lambda k: k.replace(" 0.5;", " half;"), "tangent angle/weight 'half' is not a number"),
+    (1003, lambda k: k.replace(" 2;", " inf;"), "tangent angle/weight 'inf' is not a finite"),
+    (1004, lambda k: k.replace(" 0.75;", " 0.75x;"), "tangent angle/weight '0.75x' is not"),
+    (1005, lambda k: "x" + k, "key time 'x2010' is not a number"),
+    (1006, lambda k: k.replace(" 0.54 ", " nan "), "key value 'nan' is not a finite number"),
+    (1007, lambda k: k.replace(" 0 1 0 ", " 2 1 0 "), "tanLocked '2' must be 0 or 1"),
+    (1008, lambda k: k.replace(" 1 0 0 ", " 1 yes 0 "), "weightLocked 'yes' must be 0 or 1"),
+    (1009, lambda k: k.replace(" 1 1 0 ", " 1 1 -1 "), "breakdown '-1' must be 0 or 1"),
+    (1010, lambda k: k.replace(" auto ", " bouncy "), "unknown in tangent type 'bouncy'"),
+    (1011, lambda k: "1 0 auto auto 1 0 0;", "does not come after key"),
+])
+def test_a_fault_in_a_large_keys_block_names_its_line_and_value(index, change, message):
+    keys = big_keys()
+    keys[index] = change(keys[index])
+    with pytest.raises(InputError, match=message) as info:
+        parse_anim(big_file(keys), source="big.anim")
+    assert str(info.value).startswith(f"big.anim:{index + 12}: "), str(info.value)
+
+
+@pytest.mark.parametrize("first, second", [(1002, 2500), (2502, 1000)])
+def test_the_first_fault_in_the_file_is_the_one_named(first, second):
+    keys = big_keys()
+    keys[first] = keys[first].replace(" 0.5;", " half;")  # flat/fixed keys (width 9)
+    keys[second] = keys[second].replace(" 1 0 0;", " 1 0 9;")  # auto/spline keys (width 7)
+    with pytest.raises(InputError) as info:
+        parse_anim(big_file(keys), source="big.anim")
+    assert str(info.value).startswith(f"big.anim:{min(first, second) + 12}: ")
+
+
 def test_not_utf8_and_empty():
     with pytest.raises(InputError, match="not UTF-8"):
         parse_anim(b"animVersion 1.1;\n\xff\xfe", source="x.anim")

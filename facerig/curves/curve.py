@@ -78,6 +78,7 @@ __all__ = [
 TANGENT_TYPES: tuple[str, ...] = (
     "step", "stepnext", "linear", "flat", "spline", "clamped", "plateau", "auto", "fixed",
 )
+_TANGENT_SET = frozenset(TANGENT_TYPES)
 INFINITY_TYPES: tuple[str, ...] = ("constant", "linear", "cycle", "cycleRelative", "oscillate")
 #: Two key values closer than this count as equal for ``clamped`` tangents.
 CLAMP_TOLERANCE = 1e-6
@@ -136,7 +137,11 @@ def _types(name: str, what: str, given: str | Sequence[str], count: int) -> np.n
     types = np.array([given] * count if isinstance(given, str) else list(given), dtype=object)
     if types.shape != (count,):
         raise CurveError(f"{name}: {len(types)} {what} tangent types for {count} keys")
-    for index, kind in enumerate(types):
+    try:
+        known = set(types.tolist()) <= _TANGENT_SET  # at C speed, for a million keys
+    except TypeError:  # an unhashable type
+        known = False
+    for index, kind in enumerate(() if known else types):
         if kind not in TANGENT_TYPES:
             raise CurveError(
                 f"{name}: key {index} has unknown {what} tangent type {kind!r}; "
@@ -358,7 +363,7 @@ class Curve:
     def _resolve_tangents(self) -> tuple[np.ndarray, np.ndarray]:
         """Tangent vectors ``(x, y)`` per key, shape (n, 2): x in seconds, y in value units."""
         _, _, d_in, d_out = self._slopes()
-        kinds = (set(self.in_types) | set(self.out_types)) - {"fixed"}
+        kinds = (set(self.in_types.tolist()) | set(self.out_types.tolist())) - {"fixed"}
         rules = {kind: self.rule_slopes(kind) for kind in kinds}  # each gives in and out
         result = []
         for types, angles, weights, span, side in (
@@ -366,7 +371,7 @@ class Curve:
             (self.out_types, self.out_angles, self.out_weights, d_out, 1),
         ):
             slope = np.zeros(types.size)
-            for kind in set(types) - {"fixed"}:
+            for kind in set(types.tolist()) - {"fixed"}:
                 mask = types == kind
                 slope[mask] = rules[kind][side][mask]
             x = span.copy()

@@ -29,7 +29,9 @@ from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from facerig.curves.curve import INFINITY_TYPES, MAX_KEYS, Curve, CurveError, Key
+import numpy as np
+
+from facerig.curves.curve import INFINITY_TYPES, MAX_KEYS, Curve, CurveError
 from facerig.errors import InputError, located
 from facerig.io.files import write_text
 from facerig.curves.timing import FRAME_RATES, parse_fps, rate_name
@@ -46,6 +48,9 @@ _BLOCK = ("input", "output", "weighted", "preInfinity", "postInfinity", "inputUn
 _OUTPUTS = ("unitless", "linear", "angular", "time", "bool", "int")
 _TOKEN = re.compile(r"[{};]|[^\s{};]+")
 _COMMENT = re.compile(r"//|#")
+#: What a line taken whole as one key statement (:meth:`_Parser.key_lines`) may not hold:
+#: braces, comment starts, and the one ASCII space that is no line break nor tab.
+_NOT_IN_KEY = ("{", "}", "/", "#", "\x1f")
 #: The deepest nesting of blocks read; a .anim nests two (``animData { keys { } }``).
 MAX_NESTING = 8
 
@@ -55,6 +60,8 @@ class _Statement:
     words: list[str]
     line: int
     body: list[_Statement] | None = None  # a block's statements
+    keys: list[str] | None = None  # a keys block's key statements, each with its ';'
+    key_lines: list[int] | None = None  # and the line of each
 
 
 @dataclass
@@ -74,48 +81,109 @@ class _Header:
     seen: set[str] = field(default_factory=set)
 
 
-def _tokens(text: str) -> Iterator[tuple[str, int]]:
-    """Each token of ``text`` with its line, comments left out, read as needed."""
-    for number, raw in enumerate(text.splitlines(), start=1):
-        code = _COMMENT.split(raw, maxsplit=1)[0] if "/" in raw or "#" in raw else raw
-        for token in _TOKEN.findall(code):
-            yield token, number
+def _keys_only(lines: list[str]) -> bool:
+    """Whether each of ``lines`` is one key statement and nothing else: ASCII, ended by
+    its only ';', without what :data:`_NOT_IN_KEY` names (so its only whitespace is
+    spaces and tabs)."""
+    text = "\n".join(lines) + "\n"
+    return (text.isascii() and text.count(";") == text.count(";\n") == len(lines)
+            and not any(c in text for c in _NOT_IN_KEY))
 
 
 class _Parser:
     """Statements and blocks of a .anim text, at most :data:`MAX_NESTING` deep and with
-    at most :data:`~facerig.curves.curve.MAX_KEYS` statements inside blocks (the keys)."""
+    at most :data:`~facerig.curves.curve.MAX_KEYS` statements inside blocks (the keys).
+
+    Tokens are read a line at a time, comments left out; inside a keys block the lines
+    that each hold one key and nothing else (the bulk of a file) are taken whole, untokenised.
+    """
 
     def __init__(self, text: str, source: str) -> None:
         self.source = source
-        self.tokens = _tokens(text)
+        self.lines = text.splitlines()
+        self.row = 0  # lines read so far: the line of the last token read
+        self.queue: list[str] = []  # that line's tokens still to read, the next one last
         self.inner = 0  # statements inside blocks so far
 
     def error(self, line: int, message: str) -> InputError:
         return InputError(f"{located(self.source, line)}: {message}")
 
+    def token(self) -> str | None:
+        """The next token (on line :attr:`row`), or None at the end of the text."""
+        while not self.queue:
+            if self.row == len(self.lines):
+                return None
+            raw = self.lines[self.row]
+            self.row += 1
+            code = _COMMENT.split(raw, maxsplit=1)[0] if "/" in raw or "#" in raw else raw
+            self.queue = _TOKEN.findall(code)[::-1]
+        return self.queue.pop()
+
+    def count(self, line: int, statements: int = 1) -> None:
+        """Count statements inside blocks, refusing the one past the limit (at ``line``
+        for the first of them)."""
+        if self.inner + statements > MAX_KEYS:
+            raise self.error(line + MAX_KEYS - self.inner,
+                             f"more than {MAX_KEYS:,} keys and settings in blocks, past "
+                             "the limit")
+        self.inner += statements
+
+    def key_lines(self, block: _Statement) -> None:
+        """Take the lines ahead that each hold one key statement and nothing else
+        (:func:`_keys_only`), tested many at a time: the bulk of a file, untokenised."""
+        assert block.keys is not None and block.key_lines is not None
+        start = end = self.row
+        size = 4096
+        while size and end < len(self.lines):
+            chunk = self.lines[end:end + size]
+            if _keys_only(chunk):
+                end += len(chunk)
+            else:  # the first line that is not lies in this chunk: halve it
+                size //= 2
+        if end > start:
+            self.count(start + 1, end - start)
+            block.keys += self.lines[start:end]
+            block.key_lines += range(start + 1, end + 1)
+            self.row = end
+
     def statements(self, opened: _Statement | None = None, depth: int = 0) -> list[_Statement]:
-        """Statements up to the ``}`` closing ``opened`` (or the end of the file)."""
+        """Statements up to the ``}`` closing ``opened`` (or the end of the file); a keys
+        block's go to its :attr:`_Statement.keys`."""
         result: list[_Statement] = []
+        keys = opened.keys if opened is not None else None
         words: list[str] = []
         line = 0
-        for token, number in self.tokens:
+        while True:
+            if keys is not None and not words and not self.queue:
+                assert opened is not None
+                self.key_lines(opened)
+            token = self.token()
+            if token is None:
+                break
             if not words:
-                line = number
+                line = self.row
             if token == ";":
                 if words:
-                    result.append(_Statement(words, line))
-                    self.inner += depth > 0
-                    if self.inner > MAX_KEYS:
-                        raise self.error(line, f"more than {MAX_KEYS:,} keys and settings "
-                                               "in blocks, past the limit")
+                    if depth > 0:
+                        self.count(line)
+                    if keys is not None:
+                        assert opened is not None and opened.key_lines is not None
+                        keys.append(" ".join(words) + ";")
+                        opened.key_lines.append(line)
+                    else:
+                        result.append(_Statement(words, line))
                 words = []
             elif token == "{":
                 if depth >= MAX_NESTING:
-                    raise self.error(number, f"blocks nested deeper than the limit of "
-                                             f"{MAX_NESTING} (a .anim nests 2: animData "
-                                             "{ keys { } })")
+                    raise self.error(self.row, f"blocks nested deeper than the limit of "
+                                               f"{MAX_NESTING} (a .anim nests 2: animData "
+                                               "{ keys { } })")
+                if keys is not None:
+                    raise self.error(line, f"block {' '.join(words)!r} inside a keys block; "
+                                           "expected key statements")
                 block = _Statement(words, line)
+                if words[:1] == ["keys"]:
+                    block.keys, block.key_lines = [], []
                 block.body = self.statements(block, depth + 1)
                 result.append(block)
                 words = []
@@ -123,7 +191,7 @@ class _Parser:
                 if words:
                     raise self.error(line, f"statement {' '.join(words)!r} lacks its ';'")
                 if opened is None:
-                    raise self.error(number, "'}' closes no block")
+                    raise self.error(self.row, "'}' closes no block")
                 return result
             else:
                 words.append(token)
@@ -239,48 +307,127 @@ def _read_block(parser: _Parser, block: _Statement, header: _Header, name: str) 
             angle_unit = _angle_unit(parser, value, line)
     if keys_block is None:
         raise parser.error(block.line, f"animData for {name} has no keys block")
-    keys, lines = _read_keys(parser, keys_block, header.version, fps, ANGULAR_UNITS[angle_unit])
+    columns, lines = _read_keys(parser, keys_block, header.version, fps,
+                                ANGULAR_UNITS[angle_unit])
     try:
-        return Curve.from_keys(keys, **options, name=name)
+        return Curve(**columns, **options, name=name)
     except CurveError as exc:
         line = lines[exc.index] if exc.index is not None else keys_block.line
         raise parser.error(line, str(exc)) from None
 
 
+def _numbers(cells: np.ndarray, what: str) -> tuple[np.ndarray, tuple[int, str] | None]:
+    """The cells (strings) as floats, and the first one that is not a finite number with
+    what is wrong with it."""
+    try:
+        values = np.fromiter(map(float, cells), np.float64, cells.size)
+    except ValueError:
+        values = np.fromiter(map(_float_or_nan, cells), np.float64, cells.size)
+    bad = np.flatnonzero(~np.isfinite(values))
+    if not bad.size:
+        return values, None
+    text = cells[bad[0]]
+    try:
+        float(text)
+        kind = "a finite number"
+    except ValueError:
+        kind = "a number"
+    return values, (int(bad[0]), f"{what} {text!r} is not {kind}")
+
+
+def _float_or_nan(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        return math.nan
+
+
+def _fields(keys: list[str]) -> tuple[np.ndarray, np.ndarray]:
+    """All fields of the key statements in one array (strings), and each key's count of
+    them; the statements hold no whitespace but spaces and tabs (see :data:`_NOT_IN_KEY`)."""
+    text = "\n".join(keys).replace(";", " ")
+    fields = np.array(text.split(), dtype=object)
+    data = np.frombuffer(text.encode(), np.uint8)
+    space = (data == 32) | (data == 9) | (data == 10)
+    starts = ~space
+    starts[1:] &= space[:-1]
+    rows = np.concatenate([[0], np.flatnonzero(data == 10) + 1])
+    return fields, np.add.reduceat(starts, rows, dtype=np.int64)
+
+
 def _read_keys(parser: _Parser, block: _Statement, version: float, fps: float,
-               degrees: float) -> tuple[list[Key], list[int]]:
+               degrees: float) -> tuple[dict[str, np.ndarray], np.ndarray]:
+    """The keys of a keys block as :class:`Curve` arguments, and each key's line.
+
+    The keys' fields are split at once and the keys grouped by their count of fields;
+    each group is a table whose columns are checked and converted at once. Of all the
+    faults found, the one reported is the first a key-by-key reading would meet.
+    """
+    assert block.keys is not None and block.key_lines is not None
     base = 7 if version >= 1.1 else 6
-    keys: list[Key] = []
-    lines = []
-    for statement in block.body or []:
-        words, line = statement.words, statement.line
-        if statement.body is not None or len(words) < base:
-            raise parser.error(line, f"a key needs {base} fields (time value inTangent "
-                                     "outTangent tanLocked weightLocked"
-                                     f"{' breakdown' if base == 7 else ''}), got {len(words)}")
-        in_fixed, out_fixed = words[2] == "fixed", words[3] == "fixed"
-        extra = words[base:]
-        expected = 2 * (in_fixed + out_fixed)
-        if len(extra) == 4 and expected == 2:
-            extra = extra[:2] if in_fixed else extra[2:]
-        elif len(extra) != expected:
-            raise parser.error(line, f"a key with tangents {words[2]}/{words[3]} takes "
-                                     f"{base + expected} fields, got {len(words)}")
-        numbers = [_number(parser, x, line, "tangent angle/weight") for x in extra]
-        in_angle, in_weight = numbers[:2] if in_fixed else (0.0, 1.0)
-        out_angle, out_weight = numbers[-2:] if out_fixed else (0.0, 1.0)
-        keys.append(Key(
-            time=_number(parser, words[0], line, "key time") / fps,
-            value=_number(parser, words[1], line, "key value"),
-            in_type=words[2], out_type=words[3],
-            in_angle=in_angle * degrees, in_weight=in_weight,
-            out_angle=out_angle * degrees, out_weight=out_weight,
-            tan_locked=_flag(parser, words[4], line, "tanLocked"),
-            weight_locked=_flag(parser, words[5], line, "weightLocked"),
-            breakdown=base == 7 and _flag(parser, words[6], line, "breakdown"),
-        ))
-        lines.append(line)
-    return keys, lines
+    lines = np.array(block.key_lines, dtype=np.int64)
+    fields, widths = _fields(block.keys) if lines.size else (np.empty(0, object), lines)
+    first = np.cumsum(widths) - widths  # each key's first field
+    lines, widths, first = lines[widths > 0], widths[widths > 0], first[widths > 0]  # ';' alone
+    count = lines.size
+    columns: dict[str, np.ndarray] = {
+        "times": np.empty(count), "values": np.empty(count),
+        "in_types": np.empty(count, object), "out_types": np.empty(count, object),
+        "in_angles": np.zeros(count), "in_weights": np.ones(count),
+        "out_angles": np.zeros(count), "out_weights": np.ones(count),
+        "tan_locked": np.empty(count, bool), "weight_locked": np.empty(count, bool),
+        "breakdown": np.zeros(count, bool)}
+    faults: list[tuple[int, int, str]] = []  # (key, order of the check in a key, message)
+    for width in np.unique(widths).tolist():
+        keys = np.flatnonzero(widths == width)
+        if width < base:
+            faults.append((int(keys[0]), 0, f"a key needs {base} fields (time value inTangent "
+                                            "outTangent tanLocked weightLocked"
+                                            f"{' breakdown' if base == 7 else ''}), got {width}"))
+            continue
+        table = fields[first[keys, None] + np.arange(width)]
+        in_fixed, out_fixed = table[:, 2] == "fixed", table[:, 3] == "fixed"
+        expected = 2 * (in_fixed.astype(np.int64) + out_fixed)
+        extra = width - base
+        wrong = (expected != extra) & ~((extra == 4) & (expected == 2))
+        if wrong.any():
+            i = int(np.argmax(wrong))
+            faults.append((int(keys[i]), 1, f"a key with tangents {table[i, 2]}/{table[i, 3]} "
+                                            f"takes {base + expected[i]} fields, got {width}"))
+            keys, table = keys[~wrong], table[~wrong]
+            in_fixed, out_fixed = in_fixed[~wrong], out_fixed[~wrong]
+        out_column = base + 2 if extra == 4 else base
+        every = np.ones(keys.size, bool)
+        tangent = "tangent angle/weight"
+        checks = [(in_fixed, base, "in_angles", tangent), (in_fixed, base + 1, "in_weights", tangent),
+                  (out_fixed, out_column, "out_angles", tangent),
+                  (out_fixed, out_column + 1, "out_weights", tangent),
+                  (every, 0, "times", "key time"), (every, 1, "values", "key value")]
+        for order, (chosen, column, name, what) in enumerate(checks, start=2):
+            if not chosen.any():  # no such tangent here (and maybe no such column)
+                continue
+            numbers, fault = _numbers(table[chosen, column], what)
+            columns[name][keys[chosen]] = numbers
+            if fault is not None:
+                faults.append((int(keys[chosen][fault[0]]), order, fault[1]))
+        columns["in_types"][keys], columns["out_types"][keys] = table[:, 2], table[:, 3]
+        flags = (("tan_locked", "tanLocked"), ("weight_locked", "weightLocked"),
+                 ("breakdown", "breakdown"))[:base - 4]
+        for order, (column, (name, what)) in enumerate(zip((4, 5, 6), flags), start=8):
+            cells = table[:, column]
+            ones = cells == "1"
+            bad = np.flatnonzero(~ones & (cells != "0"))
+            if bad.size:
+                faults.append((int(keys[bad[0]]), order,
+                               f"{what} {cells[bad[0]]!r} must be 0 or 1"))
+            columns[name][keys] = ones
+    if faults:
+        key, _, message = min(faults)
+        raise parser.error(int(lines[key]), message)
+    columns["times"] /= fps
+    columns["in_angles"] *= degrees
+    columns["out_angles"] *= degrees
+    return columns, lines
 
 
 def _walk(parser: _Parser, statements: list[_Statement], header: _Header) -> Iterator[_Target]:
