@@ -311,3 +311,51 @@ def test_read_through_the_dispatcher(tmp_path):
     assert notes == [f"{path}: timecode at 59.94 fps (as given)"]
     with pytest.raises(InputError, match="the option animation does not apply to a Live Link"):
         read_curves(path, animation="take")
+
+
+def long_take(count: int = 10_000) -> tuple[str, np.ndarray, np.ndarray]:
+    """A take of ``count`` rows, more than are turned to numbers at a time, a dropout every
+    997th row, with its sample times (from the timecode text) and JawOpen values."""
+    rows, times, jaw = [], [], []
+    for i in range(count):
+        stamp = f"01:{i // 3600:02d}:{i // 60 % 60:02d}:{i % 60:02d}.000"
+        if i % 997 == 500:
+            rows.append(f"{stamp},0")
+            continue
+        value = (i * 7919 % 10007) / 10007
+        rows.append(row(stamp, JawOpen=value))
+        times.append(seconds(stamp) - 3600)
+        jaw.append(round(value, 10))
+    return take(*rows), np.array(times), np.array(jaw)
+
+
+def test_a_long_take_is_read_sample_by_sample():
+    text, times, jaw = long_take()
+    curves = parse_livelink(text, source="take.csv", gaps="linear")
+    curve = curves["JawOpen"]
+    assert len(curve) == times.size == 10_000 - 10
+    np.testing.assert_allclose(curve.times, times, atol=1e-9)
+    np.testing.assert_array_equal(curve.values, jaw)
+    assert not curves["JawLeft"].values.any()
+
+
+@pytest.mark.parametrize("line, column", [(9000, 20), (4098, 63), (4097, 3)])
+def test_a_bad_cell_of_a_long_take_is_named_at_its_line_and_column(line, column):
+    text, _, _ = long_take()
+    lines = text.splitlines()
+    lines[line - 1] = _cell(lines[line - 1], column, "x1")
+    with pytest.raises(InputError, match=f"^take.csv:{line}:{column}: .* 'x1' is not a "
+                                         "finite number"):
+        parse_livelink("\n".join(lines) + "\n", source="take.csv")
+
+
+def test_the_first_faulty_row_is_the_one_named():
+    text, _, _ = long_take()
+    lines = text.splitlines()
+    lines[5000] = _cell(lines[5000], 20, "x1")  # a bad number on line 5001 ...
+    lines[5001] = lines[5001].rsplit(",", 1)[0]  # ... before a short row on line 5002
+    with pytest.raises(InputError, match="^take.csv:5001:20: JawOpen 'x1'"):
+        parse_livelink("\n".join(lines) + "\n", source="take.csv")
+    del lines[5000]
+    with pytest.raises(InputError, match="^take.csv:5001: 62 fields; expected 63"):
+        parse_livelink("\n".join(lines) + "\n", source="take.csv")

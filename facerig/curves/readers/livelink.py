@@ -74,6 +74,7 @@ _SECONDS_PER_DAY = 86400.0
 _SHOWN = 10  # unknown columns named in the report; the rest are counted
 #: The longest line read, in characters; a take's rows are about 800.
 MAX_LINE = 65536
+_CHUNK = 4096  # rows turned from strings to numbers at a time
 
 Report = Callable[[str], None]
 
@@ -115,12 +116,16 @@ def _read_header(names: list[str], source: str, report: Report | None) -> _Heade
 
 
 def _lines(text: str, source: str) -> Iterator[str]:
-    """The lines of ``text`` for the CSV reader, each at most :data:`MAX_LINE` long."""
-    for number, line in enumerate(io.StringIO(text), start=1):
-        if len(line) > MAX_LINE:
-            raise InputError(f"{located(source, number)}: a line of {len(line):,} characters, "
-                             f"past the limit of {MAX_LINE:,}")
-        yield line
+    """The lines of ``text`` (each ended by its ``\\n``) for the CSV reader, one at a time,
+    each at most :data:`MAX_LINE` long."""
+    start, number = 0, 1
+    while start < len(text):
+        end = text.find("\n", start) + 1 or len(text)
+        if end - start > MAX_LINE:
+            raise InputError(f"{located(source, number)}: a line of {end - start:,} "
+                             f"characters, past the limit of {MAX_LINE:,}")
+        yield text[start:end]
+        start, number = end, number + 1
 
 
 def _records(text: str, source: str) -> Iterator[tuple[int, list[str]]]:
@@ -137,19 +142,63 @@ def _records(text: str, source: str) -> Iterator[tuple[int, list[str]]]:
         raise InputError(f"{located(source, reader.line_num)}: not CSV ({exc})") from None
 
 
-def _rows(records: Iterator[tuple[int, list[str]]], header: _Header,
-          source: str) -> list[tuple[int, list[str]]]:
-    """The rows after the header: at most :data:`~facerig.curves.curve.MAX_KEYS`, and at
-    most :data:`~facerig.curves.curve.MAX_FILE_KEYS` keys of all curves together, refused
-    at the first row past them (before it is kept)."""
+@dataclass
+class _Rows:
+    """The rows after the header, as they are kept: per row its line and timecode text;
+    per sample (a row that is no dropout) its row and its numbers, float64."""
+
+    lines: list[int]
+    stamps: list[str]
+    samples: list[int]  # the row of each sample
+    table: np.ndarray  # samples x the columns read
+
+
+def _read_rows(records: Iterator[tuple[int, list[str]]], header: _Header, columns: list[int],
+               names: list[str], capacity: int, source: str) -> _Rows:
+    """The rows after the header, each sample's cells of ``columns`` turned to numbers
+    :data:`_CHUNK` rows at a time, so that the take is never held as strings.
+
+    At most :data:`~facerig.curves.curve.MAX_KEYS` rows and at most
+    :data:`~facerig.curves.curve.MAX_FILE_KEYS` keys of all curves together are read,
+    refused at the first row past them (before it is kept); ``capacity`` is the most rows
+    the text can hold. A fault is reported at the first row that has one.
+    """
     most = min(MAX_KEYS, MAX_FILE_KEYS // max(1, len(header.curves)))
-    rows: list[tuple[int, list[str]]] = []
+    rows = _Rows([], [], [], np.empty((min(capacity, most), len(columns))))
+    cells: list[list[str]] = []  # samples not yet turned to numbers
+    done = 0
+
+    def convert() -> None:
+        nonlocal done
+        lines = [rows.lines[i] for i in rows.samples[done:]]
+        rows.table[done:done + len(cells)] = _numbers(cells, lines, columns, names, source)
+        done += len(cells)
+        cells.clear()
+
     for line, fields in records:
-        if len(rows) == most:
-            raise InputError(f"{located(source, line)}: more than {most:,} rows of "
-                             f"{len(header.curves)} curves, past the limits of {MAX_KEYS:,} "
-                             f"rows and {MAX_FILE_KEYS:,} keys a take may hold")
-        rows.append((line, fields))
+        dropout = _is_dropout(fields, header)
+        problem = ""
+        if len(rows.lines) == most:
+            problem = (f"more than {most:,} rows of {len(header.curves)} curves, past the "
+                       f"limits of {MAX_KEYS:,} rows and {MAX_FILE_KEYS:,} keys a take may hold")
+        elif not dropout and len(fields) != header.width:
+            expected = " or TIMECODE,0 for a dropout" if header.count is not None else ""
+            problem = (f"{len(fields)} fields; expected {header.width}, one per "
+                       f"column{expected}")
+        elif len(fields) <= header.timecode:
+            problem = f"no Timecode field (column {header.timecode + 1})"
+        if problem:
+            convert()  # a bad number on a row before this one is reported first
+            raise InputError(f"{located(source, line)}: {problem}")
+        rows.lines.append(line)
+        rows.stamps.append(fields[header.timecode])
+        if not dropout:
+            rows.samples.append(len(rows.lines) - 1)
+            cells.append([fields[i] for i in columns])
+            if len(cells) == _CHUNK:
+                convert()
+    convert()
+    rows.table = rows.table[:done]
     return rows
 
 
@@ -162,24 +211,23 @@ def _is_dropout(fields: list[str], header: _Header) -> bool:
         return False
 
 
-def _numbers(rows: list[tuple[int, list[str]]], columns: list[int], names: list[str],
+def _numbers(cells: list[list[str]], lines: list[int], columns: list[int], names: list[str],
              source: str) -> np.ndarray:
-    """The cells of ``columns`` as float64 (rows, columns), naming the first bad cell."""
-    cells = [[fields[i] for i in columns] for _, fields in rows]
+    """Rows of cells (of ``columns``, on ``lines``) as float64, naming the first bad cell."""
     try:
-        table = np.array(cells, dtype=np.float64).reshape(len(rows), len(columns))
+        table = np.array(cells, dtype=np.float64).reshape(len(cells), len(columns))
         if np.all(np.isfinite(table)):
             return table
     except ValueError:
         pass
-    for line, fields in rows:
-        for i, name in zip(columns, names):
+    for line, row in zip(lines, cells):
+        for i, name, cell in zip(columns, names, row):
             try:
-                ok = bool(np.isfinite(float(fields[i])))
+                ok = bool(np.isfinite(float(cell)))
             except ValueError:
                 ok = False
             if not ok:
-                raise InputError(f"{located(source, line, i + 1)}: {name} {fields[i]!r} is "
+                raise InputError(f"{located(source, line, i + 1)}: {name} {cell!r} is "
                                  "not a finite number")
     raise AssertionError("unreachable: a cell failed to parse but none is bad")
 
@@ -205,32 +253,33 @@ def _rate_text(fps: float) -> str:
     return f"{round(fps, 3):g} fps"
 
 
-def _seconds(rows: list[tuple[int, list[str]]], column: int, fps: float | None, source: str,
+def _seconds(rows: _Rows, column: int, fps: float | None, source: str,
              report: Report | None) -> np.ndarray:
     """Seconds of every row from the first (samples and dropouts alike)."""
     parts = []
-    for line, fields in rows:
+    for line, text in zip(rows.lines, rows.stamps):
         try:
-            parts.append(split_timecode(fields[column]))
+            parts.append(split_timecode(text))
         except InputError as exc:
             raise InputError(f"{located(source, line, column + 1)}: {exc}") from None
     stamps = np.array(parts, dtype=np.float64).reshape(-1, 6)
     drop = stamps[:, 5].astype(bool)
     if drop.any() and not drop.all():
         first = int(np.flatnonzero(drop != drop[0])[0])
-        raise InputError(f"{located(source, rows[first][0], column + 1)}: timecode "
-                         f"{rows[first][1][column]} mixes drop-frame (';') and non-drop "
-                         f"(':') timecode with line {rows[0][0]} ({rows[0][1][column]})")
+        raise InputError(f"{located(source, rows.lines[first], column + 1)}: timecode "
+                         f"{rows.stamps[first]} mixes drop-frame (';') and non-drop "
+                         f"(':') timecode with line {rows.lines[0]} ({rows.stamps[0]})")
     rate, reason = _rate(stamps, bool(drop[0]), fps)
     try:
         timecode_base(rate)
         missing = missing_frames(stamps[:, 1], stamps[:, 2], stamps[:, 3], rate, bool(drop[0]))
     except InputError as exc:
-        raise InputError(f"{located(source, rows[0][0], column + 1)}: {exc}") from None
+        raise InputError(f"{located(source, rows.lines[0], column + 1)}: {exc}") from None
     if missing.any():
-        line, fields = rows[int(np.flatnonzero(missing)[0])]
+        first = int(np.flatnonzero(missing)[0])
         kind = "drop-frame " if drop[0] else ""
-        raise InputError(f"{located(source, line, column + 1)}: timecode {fields[column]} "
+        raise InputError(f"{located(source, rows.lines[first], column + 1)}: timecode "
+                         f"{rows.stamps[first]} "
                          f"names a frame that {kind}timecode at {_rate_text(rate)} does not "
                          f"have (frames run 0 to {timecode_base(rate) - 1})")
     seconds = timecode_seconds(*stamps[:, :5].T, rate, drop_frame=bool(drop[0]))
@@ -239,21 +288,20 @@ def _seconds(rows: list[tuple[int, list[str]]], column: int, fps: float | None, 
         [[0], np.cumsum(steps < -_SECONDS_PER_DAY / 2)])  # a take that runs past midnight
     late = np.flatnonzero(np.diff(seconds) <= 0)
     if late.size:
-        (line, fields), (_, before) = rows[late[0] + 1], rows[late[0]]
-        raise InputError(f"{located(source, line, column + 1)}: timecode {fields[column]} does "
-                         f"not come after {before[column]} on the row before; rows must be in "
-                         "increasing time order")
+        after = int(late[0]) + 1
+        raise InputError(f"{located(source, rows.lines[after], column + 1)}: timecode "
+                         f"{rows.stamps[after]} does not come after {rows.stamps[after - 1]} "
+                         "on the row before; rows must be in increasing time order")
     if report is not None:
         report(f"{source}: timecode at {_rate_text(rate)} ({reason})")
     return seconds - seconds[0]
 
 
-def _check_counts(counts: np.ndarray, rows: list[tuple[int, list[str]]], header: _Header,
-                  source: str) -> None:
+def _check_counts(counts: np.ndarray, lines: list[int], header: _Header, source: str) -> None:
     allowed = sorted({len(header.curves), *COUNTS}, reverse=True)
     bad = np.flatnonzero(~np.isin(counts, allowed))
     if bad.size:
-        line = rows[int(bad[0])][0]
+        line = lines[int(bad[0])]
         assert header.count is not None
         raise InputError(f"{located(source, line, header.count + 1)}: BlendShapeCount is "
                          f"{counts[bad[0]]:g}; expected {', '.join(map(str, allowed))} (the "
@@ -297,34 +345,26 @@ def parse_livelink(data: bytes | str, *, source: str | os.PathLike = "<csv>",
     if first is None:
         raise InputError(f"{source}: is empty; expected a Live Link Face CSV header")
     header = _read_header(first[1], source, report)
-    rows = _rows(records, header, source)
-    if not rows:
-        raise InputError(f"{source}: has a header but no samples")
-    is_sample = np.ones(len(rows), dtype=bool)
-    for index, (line, fields) in enumerate(rows):
-        if _is_dropout(fields, header):
-            is_sample[index] = False
-        elif len(fields) != header.width:
-            expected = (" or TIMECODE,0 for a dropout" if header.count is not None else "")
-            raise InputError(f"{located(source, line)}: {len(fields)} fields; expected "
-                             f"{header.width}, one per column{expected}")
-        if len(fields) <= header.timecode:
-            raise InputError(f"{located(source, line)}: no Timecode field (column "
-                             f"{header.timecode + 1})")
-    seconds = _seconds(rows, header.timecode, fps, source, report)
-    samples = [row for row, keep in zip(rows, is_sample) if keep]
-    if not samples:
-        raise InputError(f"{source}: every row is a dropout (BlendShapeCount 0): tracking "
-                         "never found a face")
     named = dict(header.curves)
     if header.count is not None:
         named = {"BlendShapeCount": header.count, **named}
-    table = _numbers(samples, list(named.values()), list(named), source)
+    rows = _read_rows(records, header, list(named.values()), list(named),
+                      text.count("\n") + 1, source)
+    if not rows.lines:
+        raise InputError(f"{source}: has a header but no samples")
+    seconds = _seconds(rows, header.timecode, fps, source, report)
+    if not rows.samples:
+        raise InputError(f"{source}: every row is a dropout (BlendShapeCount 0): tracking "
+                         "never found a face")
+    sample_lines = [rows.lines[i] for i in rows.samples]
+    table = rows.table
     if header.count is not None:
-        _check_counts(table[:, 0], samples, header, source)
+        _check_counts(table[:, 0], sample_lines, header, source)
         table = table[:, 1:]
+    is_sample = np.zeros(len(rows.lines), dtype=bool)
+    is_sample[rows.samples] = True
     if not is_sample.all() and report is not None:
-        _report_gaps(is_sample, seconds, [line for line, _ in rows], gaps, source, report)
+        _report_gaps(is_sample, seconds, rows.lines, gaps, source, report)
     positions = np.flatnonzero(is_sample)
     out_types = np.full(positions.size, "linear", dtype=object)
     if gaps == "hold":
@@ -336,7 +376,7 @@ def parse_livelink(data: bytes | str, *, source: str | os.PathLike = "<csv>",
             curves[name] = Curve(times, table[:, k], in_types="linear",
                                  out_types=list(out_types), name=f"{source}: {name}")
         except CurveError as exc:
-            line = samples[exc.index][0] if exc.index is not None else 1
+            line = sample_lines[exc.index] if exc.index is not None else 1
             raise InputError(f"{located(source, line, column + 1)}: "
                              f"{str(exc).removeprefix(f'{source}: ')}") from None
     return curves
