@@ -100,14 +100,16 @@ def test_fps_from_the_caller_when_the_file_has_none():
 @pytest.mark.parametrize("old, new, message", [
     ("tangent: linear}", "tangent: lnear}", ":6:\\d+: channels.AU12_L: key 0 has unknown in"),
     ("{frame: 12,", "{frame: 30,", ":8:\\d+: channels.AU12_L: key 2 at 1 s does not come after key 1"),
-    ("{time: 1.0, value: 0.2", "{time: 1.0, value: high", ":8:\\d+: .*keys\\[2\\].value: 'high'"),
+    ("{time: 1.0, value: 0.2", "{time: 1.0, value: high",
+     ":8:\\d+: .*keys\\[2\\].value must be a finite number, not 'high'"),
     ("{time: 1.0,", "{time: 1.0, frame: 24,", ":8:\\d+: .*keys\\[2\\]: give exactly one"),
     ("{time: 0, value: 1}", "{time: 0}", ":12:\\d+: channels.AU4.keys\\[0\\]: has no 'value'"),
     ("post_infinity: cycle", "post_infinity: loop", ":4:\\d+: .*unknown infinity 'loop'"),
-    ("post_infinity: cycle", "post_infinty: cycle", ":4:\\d+: channels.AU12_L.post_infinty: unknown"),
+    ("post_infinity: cycle", "post_infinty: cycle", ":4:\\d+: channels.AU12_L: unknown key "
+     "'post_infinty' \\(expected pre_infinity, post_infinity.*did you mean 'post_infinity'"),
     ("fps: 24", "fps: fast", ":1:\\d+: fps: frame rate 'fast'"),
     ("      - {time: 0, value: 1}\n", "", ":11:\\d+: channels.AU4.keys: expected a list"),
-    ("channels:", "channel:", ":2:\\d+: channel: unknown field"),
+    ("channels:", "channel:", ":2:\\d+: the file: unknown key 'channel'.*did you mean 'channels'"),
     ("    keys:\n      - {frame: 0", "    keys:\n    - {frame: 0", "not valid YAML"),
 ])
 def test_keyframe_errors_name_the_line(old, new, message):
@@ -115,6 +117,31 @@ def test_keyframe_errors_name_the_line(old, new, message):
     with pytest.raises(InputError, match=message) as info:
         parse_keyframes(KEYFRAMES.replace(old, new), source="k.yaml")
     assert str(info.value).startswith("k.yaml:")
+
+
+@pytest.mark.parametrize("old, new, token, message", [
+    ("post_infinity: cycle", "post_infinity: cycle\n    weighted: maybe", "maybe",
+     "channels.AU12_L.weighted must be true or false, not 'maybe'"),
+    ("post_infinity: cycle", "post_infinity: 7", "7",
+     "channels.AU12_L.post_infinity must be a name or path, not '7'"),
+    ("{frame: 0, value: 0,", "{frame: 0, value: 0, in: [flat],", "[flat]",
+     "channels.AU12_L.keys[0].in must be a name or path, not a list"),
+    ("{frame: 0, value: 0,", "{frame: 0, value: 0, value: 1,", "value: 1,",
+     "channels.AU12_L.keys[0]: key 'value' is given twice"),
+    ("{frame: 0, value: 0,", "{frame: 0, value: 1" + "0" * 400 + ",", "1000",
+     "channels.AU12_L.keys[0].value must be a finite number, not '1000"),
+])
+def test_keyframe_fields_are_read_as_rigs_read_theirs(old, new, token, message):
+    """Numbers, flags, names and mappings of keyframes are read by the rig reader's
+    TreeReader, each problem (and only it) at FILE:LINE:COLUMN of its value."""
+    assert old in KEYFRAMES
+    text = KEYFRAMES.replace(old, new)
+    line = next(i for i, t in enumerate(text.splitlines(), 1) if token in t)
+    column = text.splitlines()[line - 1].index(token) + 1
+    with pytest.raises(InputError) as info:
+        parse_keyframes(text, source="k.yaml")
+    assert str(info.value).startswith(f"k.yaml:{line}:{column}: {message}"), str(info.value)
+    assert "problems" not in str(info.value)
 
 
 def test_bad_json_and_empty_files():

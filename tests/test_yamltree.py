@@ -72,3 +72,12 @@ def test_reader_collects_every_problem_in_file_order():
     assert [(p.line, p.column) for p in info.value.problems] == [(1, 7), (2, 8), (3, 1)]
     assert "unknown key 'extra' (expected gain, range)" in info.value.problems[2].message
     assert str(info.value).startswith("3 problems in r.yaml:\n  r.yaml:1:7: gain must be a finite number")
+
+
+@pytest.mark.parametrize("text", ["9" * 400, "-" + "9" * 400, "1.0e+400", ".nan", ".inf"])
+def test_a_number_past_float_range_is_a_problem_not_a_crash(text):
+    root = compose(f"gain: {text}\n", "r.yaml")
+    reader = TreeReader("r.yaml")
+    assert reader.number(root.value[0][1], "gain") is None
+    assert [(p.line, p.column, p.message) for p in reader.problems] == [
+        (1, 7, f"gain must be a finite number, not {text!r}")]

@@ -252,7 +252,10 @@ class TreeReader:
     def number(self, node: Node, what: str) -> float | None:
         """A finite number."""
         if isinstance(node, ScalarNode) and node.tag in (INT, FLOAT):
-            value = float(self.value(node))
+            try:
+                value = float(self.value(node))
+            except (OverflowError, ValueError):  # an integer of hundreds of digits
+                value = math.inf
             if math.isfinite(value):
                 return value
         self.error(node, f"{what} must be a finite number, not {describe(node)}")

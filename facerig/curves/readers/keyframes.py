@@ -25,7 +25,6 @@ files hold the same structure. Errors name the file, the line and the field path
 from __future__ import annotations
 
 import json
-import math
 import os
 import sys
 from collections.abc import Mapping
@@ -37,8 +36,8 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from facerig.curves.curve import INFINITY_TYPES, Curve, CurveError, Key
 from facerig.curves.timing import parse_fps
-from facerig.errors import InputError, did_you_mean, located
-from facerig.io.yamltree import FLOAT, INT, STR, TreeReader, compose, describe
+from facerig.errors import InputError, located
+from facerig.io.yamltree import TreeReader, compose, describe
 
 __all__ = ["parse_keyframes", "format_keyframes"]
 
@@ -50,48 +49,16 @@ _NUMBERS = ("frame", "time", "value", "in_angle", "in_weight", "out_angle", "out
 
 
 class _Reader(TreeReader):
-    """Reads the keyframe schema, naming each field by its path (``channels.AU4.keys[0]``)."""
+    """Reads the keyframe schema with :class:`~facerig.io.yamltree.TreeReader`'s readers,
+    naming each field by its path (``channels.AU4.keys[0].value``)."""
 
     def field(self, node: Node, path: str, message: str) -> None:
         self.error(node, f"{path}: {message}")
 
     def fields(self, node: Node, path: str, allowed: tuple[str, ...]) -> dict[str, Node] | None:
-        if not isinstance(node, MappingNode):
-            self.field(node, path or "the file", f"expected a mapping, not {describe(node)}")
-            return None
-        found: dict[str, Node] = {}
-        for key_node, value_node in node.value:
-            key = str(key_node.value)
-            if key not in allowed:
-                self.field(key_node, f"{path}.{key}" if path else key,
-                           f"unknown field; expected one of {', '.join(allowed)}"
-                           f"{did_you_mean(key, allowed)}")
-            else:
-                found[key] = value_node
-        return found
-
-    def real(self, node: Node, path: str) -> float | None:
-        if isinstance(node, ScalarNode) and node.tag in (INT, FLOAT):
-            try:
-                value = float(self.value(node))
-            except (OverflowError, ValueError):  # an integer of hundreds of digits
-                value = math.inf
-            if math.isfinite(value):
-                return value
-        self.field(node, path, f"{describe(node)} is not a finite number")
-        return None
-
-    def truth(self, node: Node, path: str) -> bool | None:
-        flag = self.flag(node)
-        if flag is None:
-            self.field(node, path, f"{describe(node)} is not true or false")
-        return flag
-
-    def word(self, node: Node, path: str) -> str | None:
-        if isinstance(node, ScalarNode) and node.tag == STR:
-            return node.value
-        self.field(node, path, f"{describe(node)} is not a name")
-        return None
+        """The value nodes of a mapping of the ``allowed`` fields, by field."""
+        items = self.mapping(node, path or "the file", allowed)
+        return None if items is None else {key: value for key, (_, value) in items.items()}
 
     def channel(self, name: str, node: Node, defaults: dict[str, Any],
                 fps: float | None) -> Curve | None:
@@ -102,17 +69,17 @@ class _Reader(TreeReader):
         options: dict[str, Any] = {"weighted": defaults["weighted"]}
         for field in ("pre_infinity", "post_infinity"):
             if field in spec:
-                kind = self.word(spec[field], f"{path}.{field}")
+                kind = self.string(spec[field], f"{path}.{field}")
                 if kind is not None and kind not in INFINITY_TYPES:
                     self.field(spec[field], f"{path}.{field}", f"unknown infinity {kind!r}; "
                                                               f"expected one of {', '.join(INFINITY_TYPES)}")
                 elif kind is not None:
                     options[field] = kind
         if "weighted" in spec:
-            options["weighted"] = self.truth(spec["weighted"], f"{path}.weighted")
+            options["weighted"] = self.boolean(spec["weighted"], f"{path}.weighted")
         tangent = defaults["tangent"]
         if "tangent" in spec:
-            tangent = self.word(spec["tangent"], f"{path}.tangent") or tangent
+            tangent = self.string(spec["tangent"], f"{path}.tangent") or tangent
         keys = spec.get("keys")
         if not isinstance(keys, SequenceNode) or not keys.value:
             self.field(keys or node, f"{path}.keys", "expected a list of at least one key")
@@ -138,7 +105,7 @@ class _Reader(TreeReader):
         if "value" not in key:
             self.field(node, where, "has no 'value'")
             return None
-        number = {f: self.real(key[f], f"{where}.{f}") for f in _NUMBERS if f in key}
+        number = {f: self.number(key[f], f"{where}.{f}") for f in _NUMBERS if f in key}
         if any(value is None for value in number.values()):
             return None
         if "frame" in number:
@@ -147,9 +114,11 @@ class _Reader(TreeReader):
                            "keys in frames need 'fps' at the top of the file")
                 return None
             number["time"] = number["frame"] / fps
-        both = self.word(key["tangent"], f"{where}.tangent") if "tangent" in key else tangent
-        sides = {side: self.word(key[side], f"{where}.{side}") if side in key else both
+        both = self.string(key["tangent"], f"{where}.tangent") if "tangent" in key else tangent
+        sides = {side: self.string(key[side], f"{where}.{side}") if side in key else both
                  for side in ("in", "out")}
+        if None in sides.values():  # a bad name, reported
+            return None
         tangents = {f: number[f] for f in _NUMBERS[3:] if f in number}
         return Key(number["time"], number["value"], sides["in"], sides["out"], **tangents)
 
@@ -191,9 +160,9 @@ def parse_keyframes(data: bytes | str, *, source: str | os.PathLike = "<keyframe
             reader.field(top["fps"], "fps", str(exc))
     defaults: dict[str, Any] = {"weighted": False, "tangent": "auto"}
     if "weighted" in top:
-        defaults["weighted"] = reader.truth(top["weighted"], "weighted")
+        defaults["weighted"] = reader.boolean(top["weighted"], "weighted")
     if "tangent" in top:
-        defaults["tangent"] = reader.word(top["tangent"], "tangent") or "auto"
+        defaults["tangent"] = reader.string(top["tangent"], "tangent") or "auto"
     channels = top.get("channels")
     if not isinstance(channels, MappingNode) or not channels.value:
         reader.field(channels or root, "channels", "expected a mapping of channel names to keys")
