@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 import base64
+import csv
 import json
 import struct
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,6 +16,7 @@ import pytest
 from facerig.curves.readers import read_curves
 from facerig.errors import InputError
 from facerig.curves.readers.gltf import parse_gltf
+from facerig.io.mapfiles import write_normals
 
 
 class Builder:
@@ -217,3 +222,81 @@ def test_not_json():
         parse_gltf(b"{nope", source="bad.gltf")
     with pytest.raises(InputError, match="GLB header is truncated"):
         parse_gltf(b"glTF? no", source="bad.glb")
+
+
+# --- `facerig weights --animation` in a real process ---------------------------------------
+
+RIG = """\
+method: compound
+base: {normal: base.png}
+layers:
+  - name: brow
+    maps: {normal: brow.png}
+    weight: browInnerUp
+  - name: jaw
+    maps: {normal: jaw.png}
+    weight: jawOpen
+"""
+
+
+@pytest.fixture
+def two_takes(tmp_path: Path, random_normals) -> tuple[Path, Path]:
+    """A rig reading browInnerUp and jawOpen, and a glTF of two animations of them:
+    #0 'take' over 0..2 s and #1 'blink' over 0..1 s, with other keys."""
+    for name in ("base", "brow", "jaw"):
+        write_normals(tmp_path / f"{name}.png", random_normals(4, 4, min_z=0.5))
+    (tmp_path / "rig.yaml").write_text(RIG)
+    builder = Builder().animate(TIMES, WEIGHTS)
+    sampler = {"input": builder.accessor([0.0, 0.5, 1.0]),
+               "output": builder.accessor([0.2, 0.9, 0.6, 0.3, 1.0, 0.0]),
+               "interpolation": "LINEAR"}
+    builder.doc["animations"].append({"name": "blink", "samplers": [sampler], "channels": [
+        {"sampler": 0, "target": {"node": 0, "path": "weights"}}]})
+    (tmp_path / "face.gltf").write_bytes(builder.gltf())
+    return tmp_path / "rig.yaml", tmp_path / "face.gltf"
+
+
+def run_weights(rig: Path, curves: Path, *options: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "facerig", "weights", str(rig), str(curves),
+                           "--fps", "4", "-o", str(curves.parent / "w.csv"), *options],
+                          capture_output=True, text=True, timeout=120)
+
+
+def read_rows(path: Path) -> tuple[list[str], np.ndarray]:
+    with path.open(newline="") as stream:
+        header, *rows = list(csv.reader(stream))
+    return header, np.array(rows, dtype=np.float64)
+
+
+# The keys of each animation joined by straight lines at 4 fps, worked out by hand.
+TAKE_ROWS = {"brow": [0, 0.25, 0.5, 0.75, 1, 0.875, 0.75, 0.625, 0.5],
+             "jaw": [1, 0.75, 0.5, 0.25, 0, 0.125, 0.25, 0.375, 0.5]}
+BLINK_ROWS = {"brow": [0.2, 0.4, 0.6, 0.8, 1.0], "jaw": [0.9, 0.6, 0.3, 0.15, 0.0]}
+
+
+@pytest.mark.parametrize("options, expected", [
+    ((), TAKE_ROWS), (("--animation", "take"), TAKE_ROWS), (("--animation", "0"), TAKE_ROWS),
+    (("--animation", "blink"), BLINK_ROWS), (("--animation", "1"), BLINK_ROWS),
+])
+def test_weights_follow_the_animation_chosen(two_takes, options, expected):
+    rig, gltf = two_takes
+    done = run_weights(rig, gltf, *options)
+    assert done.returncode == 0, done.stderr
+    header, table = read_rows(gltf.parent / "w.csv")
+    assert header == ["frame", "seconds", "brow", "jaw"]
+    frames = np.arange(len(expected["brow"]))
+    np.testing.assert_array_equal(table[:, 0], frames)
+    np.testing.assert_allclose(table[:, 1], frames / 4, atol=1e-6)
+    np.testing.assert_allclose(table[:, 2], expected["brow"], atol=1e-6)
+    np.testing.assert_allclose(table[:, 3], expected["jaw"], atol=1e-6)
+
+
+@pytest.mark.parametrize("chosen, shown", [("walk", "'walk'"), ("2", "'2'")])
+def test_an_unknown_animation_is_refused_with_the_files_list(two_takes, chosen, shown):
+    rig, gltf = two_takes
+    before = sorted(p.name for p in gltf.parent.iterdir())
+    done = run_weights(rig, gltf, "--animation", chosen)
+    assert done.returncode == 2, done.stderr
+    assert done.stderr == (f"facerig ERROR: weights: {gltf}: no animation named or numbered "
+                           f"{shown}; it has #0 'take', #1 'blink'\n"), done.stderr
+    assert sorted(p.name for p in gltf.parent.iterdir()) == before  # no weights written
