@@ -139,6 +139,24 @@ def test_a_full_disk_never_leaves_a_truncated_image(tiny_disk):
     assert _listing(tiny_disk) == ["joy.png"]
 
 
+@pytest.mark.parametrize("name, codec", [("r.png", None), ("r.exr", "none")])
+def test_a_full_disk_mid_stream_keeps_the_old_file(tiny_disk, tmp_path, random_normals, name,
+                                                   codec):
+    from facerig.engine.streamed import fold_files
+    from facerig.io.mapfiles import read_normals, write_normals
+
+    maps = [write_normals(tmp_path / f"{i}.exr", random_normals(600, 600), bits="32")
+            for i in range(2)]  # the fold's output, ~2 MB, cannot fit
+    good = write_normals(tiny_disk / name, random_normals(8, 8))
+    before = good.read_bytes()
+    with pytest.raises(FacerigError) as info:
+        fold_files(maps[0], [maps[1]], good, compression=codec)
+    assert info.value.exit_code == 1 and str(good) in str(info.value)
+    assert good.read_bytes() == before
+    assert read_normals(good).shape == (8, 8, 3)
+    assert _listing(tiny_disk) == [name]
+
+
 def test_the_atomic_target_is_refused_plainly(tmp_path):
     with pytest.raises(InputError, match="folder .* does not exist"):
         with atomic_target(tmp_path / "no" / "x.txt"):

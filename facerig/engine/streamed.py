@@ -4,7 +4,7 @@ Folding whole maps holds every input decoded at once (200 MB of float32 per 4K m
 reads, folds and writes one after another. Here each input is opened and checked from its
 header (size, channels, mask channel) before any pixel is read; then strips of
 :data:`ROWS` rows are read, folded and written in a pipeline: one thread reads the next
-strips and one writes the last while the calling thread folds this one. OpenImageIO
+strips and one writes the last while others fold the ones between. OpenImageIO
 decodes and encodes in C++ outside the GIL, and numpy's loops run outside it too, so the
 three overlap; memory stays at a few strips whatever the map size or the layer count.
 
@@ -34,13 +34,13 @@ from facerig.maps.blend import blend_stack, resolve
 from facerig.maps.channels import channel_index
 from facerig.maps.normals import Convention, Encoding, check_channels, decode, encode
 
-__all__ = ["ROWS", "MaskFile", "fold_files"]
+__all__ = ["ROWS", "FOLDS", "MaskFile", "fold_files"]
 
 #: Rows per strip: a multiple of the EXR codecs' blocks (16 rows for zip, 32 for PIZ), and
 #: small enough that a strip's arrays stay near the caches (3 MB per 4K float32 input).
 ROWS = 64
-#: Strips read ahead of the fold, and written behind it, at most.
-AHEAD = 2
+#: Threads folding strips at once (numpy's loops run outside the GIL).
+FOLDS = min(os.cpu_count() or 1, 8)
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ class _Decoding:
         reported for the whole file (how many texels, and the first), as a whole read is."""
         try:
             return decode(pixels, convention=self.convention, encoding=self.encoding,
-                          repair=self.repair, source=str(path), copy=False)
+                          repair=self.repair, source=str(path), copy=False, compiled=False)
         except InputError:
             read_normals(path, convention=self.convention, encoding=self.encoding,
                          repair=self.repair)
@@ -138,23 +138,36 @@ def fold_files(
 def _pipeline(starts: Sequence[int], read: Callable[[int], list[np.ndarray]],
               fold: Callable[[list[np.ndarray]], np.ndarray],
               write: Callable[[int, np.ndarray], None]) -> None:
-    """Read, fold and write each strip in order: reads run ahead and writes behind the
-    fold, each on a thread of its own. The first failure (or interrupt) is raised once
-    the strip each thread is on is done; the strips not begun are dropped."""
+    """Read, fold and write each strip: one thread reads in order, ahead of the folds;
+    :data:`FOLDS` threads fold; one thread writes, in order. The first failure (or an
+    interrupt) is raised once the strips being worked on are done; those not begun are
+    dropped."""
     reads = ThreadPoolExecutor(1, thread_name_prefix="facerig-read")
+    folds = ThreadPoolExecutor(FOLDS, thread_name_prefix="facerig-fold")
     writes = ThreadPoolExecutor(1, thread_name_prefix="facerig-write")
+    ahead = FOLDS + 1
+    read_queue: deque[Future] = deque(reads.submit(read, start) for start in starts[:ahead])
+    fold_queue: deque[tuple[int, Future]] = deque()
+    write_queue: deque[Future] = deque()
+
+    def write_next() -> None:
+        start, folded = fold_queue.popleft()
+        write_queue.append(writes.submit(write, start, folded.result()))
+        while len(write_queue) > 2:
+            write_queue.popleft().result()
+
     try:
-        ahead: deque[Future] = deque(reads.submit(read, start) for start in starts[:AHEAD])
-        behind: deque[Future] = deque()
         for index, start in enumerate(starts):
-            strip = ahead.popleft().result()
-            if index + AHEAD < len(starts):
-                ahead.append(reads.submit(read, starts[index + AHEAD]))
-            behind.append(writes.submit(write, start, fold(strip)))
-            while len(behind) > AHEAD:
-                behind.popleft().result()
-        for done in behind:
-            done.result()
+            strip = read_queue.popleft().result()
+            if index + ahead < len(starts):
+                read_queue.append(reads.submit(read, starts[index + ahead]))
+            fold_queue.append((start, folds.submit(fold, strip)))
+            if len(fold_queue) > FOLDS:
+                write_next()
+        while fold_queue:
+            write_next()
+        for written in write_queue:
+            written.result()
     finally:
-        reads.shutdown(cancel_futures=True)
-        writes.shutdown(cancel_futures=True)
+        for pool in (reads, folds, writes):
+            pool.shutdown(cancel_futures=True)

@@ -220,17 +220,27 @@ class ImageWriter:
         self.path = path
         self.shape = shape
         self._out = out
+        self._failure: str | None = None
 
     def _check(self, ok: bool) -> None:
         if not ok:  # opened, so the data fits: the machine failed
-            raise write_error(self.path, self._out.geterror() or _oiio().geterror())
+            self._failure = self._out.geterror() or _oiio().geterror()
+            raise write_error(self.path, self._failure)
+
+    def _refuse_after_failure(self) -> None:
+        # OpenEXR's writer never returns from a write after a failed one (seen on a full disk)
+        if self._failure is not None:
+            raise write_error(self.path, self._failure)
 
     def write(self, pixels: np.ndarray) -> None:
         """Write every pixel (HxWxC float32, the writer's shape)."""
+        self._refuse_after_failure()
         self._check(self._out.write_image(pixels))
 
     def write_rows(self, start: int, pixels: np.ndarray) -> None:
-        """Write rows ``start`` on (float32 hxWxC); strips must come in order."""
+        """Write rows ``start`` on (float32 hxWxC); strips must come in order. After a
+        failed write, every later one fails the same way without touching the file."""
+        self._refuse_after_failure()
         self._check(self._out.write_scanlines(start, start + pixels.shape[0], 0, pixels))
 
 

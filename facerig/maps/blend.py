@@ -21,7 +21,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from facerig.errors import InputError
-from facerig.maps.normals import encode, normalize, slopes, to_hemisphere, weighted
+from facerig.maps.normals import dot, encode, normalize, slopes, to_hemisphere, weighted
 
 __all__ = ["METHODS", "ALIASES", "method_names", "describe", "resolve", "blend", "blend_stack"]
 
@@ -110,7 +110,7 @@ def rnm(b: np.ndarray, a: np.ndarray) -> np.ndarray:
     t = b.copy()
     t[..., 2] += 1.0
     u = a * np.array([-1.0, -1.0, 1.0], dtype=np.float32)
-    scale = np.einsum("...i,...i->...", t, u) / t[..., 2]
+    scale = dot(t, u) / t[..., 2]
     return normalize(t * scale[..., None] - u)
 
 

@@ -2,7 +2,7 @@
 undone, green flipped, the validity check and the normalisation, texel by texel.
 
 The operations are numpy's, in numpy's order (``2 p - 1``, ``y * -1``, the squared
-length as ``(x x + y y) + z z`` as ``einsum`` sums it, ``sqrt``, division; no fast-math),
+length as ``(x x + y y) + z z`` as :func:`~facerig.maps.normals.dot` sums it, ``sqrt``, division; no fast-math),
 so the texels it normalises are bit-identical to :func:`facerig.maps.normals.decode`'s
 numpy sequence. This module imports numba: import it only inside the function that decodes.
 """

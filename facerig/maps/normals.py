@@ -19,6 +19,7 @@ __all__ = [
     "FLAT",
     "CONVENTIONS",
     "ENCODINGS",
+    "dot",
     "normalize",
     "check_channels",
     "decode",
@@ -45,10 +46,23 @@ ENCODINGS = ("encoded", "signed")
 Z_FLOOR = 1e-3
 
 
+def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The dot product along the last axis, summed in order, ``(a0 b0 + a1 b1) + a2 b2``,
+    as ``einsum`` and the compiled kernels sum it, bit for bit; on 3-vectors three times
+    as fast as ``einsum``, which runs a general loop over the short axis."""
+    with np.errstate(over="ignore", invalid="ignore"):  # inf and NaN are the callers' to judge
+        out = np.multiply(a[..., 0], b[..., 0])
+        term = np.empty_like(out)
+        for k in range(1, a.shape[-1]):
+            np.multiply(a[..., k], b[..., k], out=term)
+            out += term
+    return out
+
+
 def normalize(v: np.ndarray) -> np.ndarray:
     """Scale vectors along the last axis to unit length (float32); zero vectors become U."""
     v = np.asarray(v, dtype=np.float32)
-    length = np.sqrt(np.einsum("...i,...i->...", v, v))
+    length = np.sqrt(dot(v, v))
     out = v / np.where(length > 0, length, 1.0)[..., None]
     zero = length == 0
     if np.any(zero):
@@ -74,7 +88,7 @@ def to_convention(n: np.ndarray, convention: Convention) -> np.ndarray:
 def reconstruct_z(xy: np.ndarray) -> np.ndarray:
     """Rebuild a unit normal from its X and Y (two-channel, BC5-style maps)."""
     xy = np.asarray(xy, dtype=np.float32)
-    z = np.sqrt(np.maximum(0.0, 1.0 - np.einsum("...i,...i->...", xy, xy)))
+    z = np.sqrt(np.maximum(0.0, 1.0 - dot(xy, xy)))
     return np.concatenate([xy, z[..., None]], axis=-1)
 
 
@@ -128,6 +142,7 @@ def decode(
     repair: bool = False,
     source: str = "normal map",
     copy: bool = True,
+    compiled: bool | None = None,
 ) -> np.ndarray:
     """Turn stored pixel values (HxWx2 or HxWx3+, any float range) into unit OpenGL normals.
 
@@ -135,16 +150,23 @@ def decode(
     first location, unless ``repair`` is set: NaN texels then become U and, once renormalised,
     texels with z below :data:`Z_FLOOR` are laid on the horizon (:func:`to_hemisphere`).
     ``copy=False`` lets decode work in ``pixels`` itself when it is a float32 HxWx3 array
-    (a reader's own, freshly read), sparing a copy of the map.
+    (a reader's own, freshly read), sparing a copy of the map. ``compiled`` picks the
+    compiled pass (True) or the numpy sequence (False), which give the same bits; by
+    default the compiled pass runs where it pays (see :data:`COMPILED_FROM`).
     """
     _check_choice("encoding", encoding, ENCODINGS)
     _check_choice("convention", convention, CONVENTIONS)
     pixels = np.asarray(pixels, dtype=np.float32)
     check_channels(pixels.shape, source)
-    if pixels.shape[2] >= 3 and pixels.flags.c_contiguous and _compiled_pays(pixels):
+    if compiled is None:
+        compiled = _compiled_pays(pixels)
+    if pixels.shape[2] >= 3 and pixels.flags.c_contiguous and compiled:
         return _decode_3(pixels, convention, encoding, repair, source, copy)
-    # Two channels, or strided pixels: one float32 copy, worked on in place.
-    v = np.empty(pixels.shape[:2] + (min(pixels.shape[2], 3),), dtype=np.float32)
+    # In place where allowed; otherwise (two channels, more than three, a caller's array)
+    # one float32 copy, worked on in place.
+    in_place = not copy and pixels.shape[2] == 3 and pixels.flags.writeable
+    v = pixels if in_place else np.empty(pixels.shape[:2] + (min(pixels.shape[2], 3),),
+                                         dtype=np.float32)
     if encoding == "encoded":
         np.multiply(pixels[..., :3], 2.0, out=v)
         v -= 1.0
@@ -154,7 +176,7 @@ def decode(
         v = reconstruct_z(v)
     if convention == "dx":
         v[..., 1] *= -1.0
-    squared = np.einsum("...i,...i->...", v, v)
+    squared = dot(v, v)
     # a NaN or infinite component makes its squared length non-finite: one scan finds both
     if np.isfinite(squared).all() and (v[..., 2] > 0).all():
         length = np.sqrt(squared, out=squared)
@@ -199,7 +221,7 @@ def _decode_3(pixels: np.ndarray, convention: Convention, encoding: Encoding, re
     v = pixels if in_place else np.empty(pixels.shape[:2] + (3,), dtype=np.float32)
     invalid, left = decode_pass(pixels, v, encoding == "encoded", convention == "dx")
     if left:
-        squared = np.einsum("...i,...i->...", v, v)
+        squared = dot(v, v)
         unnormalised = ~(np.isfinite(squared) & (v[..., 2] > 0) & (squared != 0))
         if not invalid:  # only zero lengths: divided by, as the numpy sequence does
             v[unnormalised] /= np.sqrt(squared[unnormalised])[..., None]
