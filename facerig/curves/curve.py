@@ -78,7 +78,7 @@ __all__ = [
 TANGENT_TYPES: tuple[str, ...] = (
     "step", "stepnext", "linear", "flat", "spline", "clamped", "plateau", "auto", "fixed",
 )
-_TANGENT_SET = frozenset(TANGENT_TYPES)
+_CODE = {kind: np.int8(i) for i, kind in enumerate(TANGENT_TYPES)}  # compared as numbers
 INFINITY_TYPES: tuple[str, ...] = ("constant", "linear", "cycle", "cycleRelative", "oscillate")
 #: Two key values closer than this count as equal for ``clamped`` tangents.
 CLAMP_TOLERANCE = 1e-6
@@ -138,7 +138,7 @@ def _types(name: str, what: str, given: str | Sequence[str], count: int) -> np.n
     if types.shape != (count,):
         raise CurveError(f"{name}: {len(types)} {what} tangent types for {count} keys")
     try:
-        known = set(types.tolist()) <= _TANGENT_SET  # at C speed, for a million keys
+        known = set(types.tolist()) <= _CODE.keys()  # at C speed, for a million keys
     except TypeError:  # an unhashable type
         known = False
     for index, kind in enumerate(() if known else types):
@@ -237,15 +237,18 @@ class Curve:
         self.post_infinity = post_infinity
         self.in_types = _types(name, "in", in_types, count)
         self.out_types = _types(name, "out", out_types, count)
+        self._in_codes, self._out_codes = (  # the types as numbers, to compare fast
+            np.fromiter(map(_CODE.__getitem__, t.tolist()), np.int8, count)
+            for t in (self.in_types, self.out_types))
         self.in_angles = _floats(name, "in angle", in_angles, 0.0, count)
         self.out_angles = _floats(name, "out angle", out_angles, 0.0, count)
         self.in_weights = _floats(name, "in weight", in_weights, 1.0, count, MAX_WEIGHT)
         self.out_weights = _floats(name, "out weight", out_weights, 1.0, count, MAX_WEIGHT)
-        for what, types, angles, weights in (("in", self.in_types, self.in_angles,
+        for what, codes, angles, weights in (("in", self._in_codes, self.in_angles,
                                               self.in_weights),
-                                             ("out", self.out_types, self.out_angles,
+                                             ("out", self._out_codes, self.out_angles,
                                               self.out_weights)):
-            fixed = types == "fixed"
+            fixed = codes == _CODE["fixed"]
             angles[~fixed], weights[~fixed] = 0.0, 1.0  # only fixed tangents carry them
             bad = np.flatnonzero(fixed & (np.abs(angles) >= 90.0))
             if bad.size:
@@ -366,16 +369,17 @@ class Curve:
         kinds = (set(self.in_types.tolist()) | set(self.out_types.tolist())) - {"fixed"}
         rules = {kind: self.rule_slopes(kind) for kind in kinds}  # each gives in and out
         result = []
-        for types, angles, weights, span, side in (
-            (self.in_types, self.in_angles, self.in_weights, d_in, 0),
-            (self.out_types, self.out_angles, self.out_weights, d_out, 1),
+        for codes, angles, weights, span, side in (
+            (self._in_codes, self.in_angles, self.in_weights, d_in, 0),
+            (self._out_codes, self.out_angles, self.out_weights, d_out, 1),
         ):
-            slope = np.zeros(types.size)
-            for kind in set(types.tolist()) - {"fixed"}:
-                mask = types == kind
-                slope[mask] = rules[kind][side][mask]
+            slope = np.zeros(codes.size)
+            for code in np.unique(codes).tolist():
+                if code != _CODE["fixed"]:
+                    mask = codes == code
+                    slope[mask] = rules[TANGENT_TYPES[code]][side][mask]
             x = span.copy()
-            fixed = types == "fixed"
+            fixed = codes == _CODE["fixed"]
             radians = np.radians(angles[fixed])
             slope[fixed] = np.tan(radians)
             if self.weighted:
@@ -419,9 +423,9 @@ class Curve:
             dy1 = self.out_slopes[:-1] * span * _THIRD
             dy2 = self.in_slopes[1:] * span * _THIRD
         y1, y2 = y0 + dy1, y3 - dy2
-        step = self.out_types[:-1] == "step"
-        step_next = self.out_types[:-1] == "stepnext"
-        linear = (self.out_types[:-1] == "linear") & (self.in_types[1:] == "linear")
+        out, into = self._out_codes[:-1], self._in_codes[1:]
+        step, step_next = out == _CODE["step"], out == _CODE["stepnext"]
+        linear = (out == _CODE["linear"]) & (into == _CODE["linear"])
         # Bezier -> power basis: c0 + c1 u + c2 u^2 + c3 u^3.
         ycoef = np.stack([y0, 3 * (y1 - y0), 3 * (y0 - 2 * y1 + y2),
                           y3 - y0 + 3 * (y1 - y2)], axis=1)

@@ -320,7 +320,7 @@ def _numbers(cells: np.ndarray, what: str) -> tuple[np.ndarray, tuple[int, str] 
     """The cells (strings) as floats, and the first one that is not a finite number with
     what is wrong with it."""
     try:
-        values = np.fromiter(map(float, cells), np.float64, cells.size)
+        values = cells.astype(np.float64)  # float() of each, at C speed
     except ValueError:
         values = np.fromiter(map(_float_or_nan, cells), np.float64, cells.size)
     bad = np.flatnonzero(~np.isfinite(values))
