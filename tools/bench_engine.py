@@ -9,6 +9,7 @@ and without its cache; base detail kept by every method; reading a normal map ag
 bare OpenImageIO read; and ``facerig blend`` against ``oiiotool`` doing the same compound.
 
     .venv/bin/python tools/bench_engine.py [--sizes 1024,2048,4096] [--repeats 5] [--quick]
+    .venv/bin/python tools/bench_engine.py --cli-only   # only blend against oiiotool, 4K
 """
 
 from __future__ import annotations
@@ -247,31 +248,52 @@ def bench_reading(size: int, repeats: int, folder: Path) -> str:
             + table(["file", "OpenImageIO read", "read_normals", "ratio"], rows))
 
 
-def bench_cli(size: int, folder: Path) -> str:
-    from facerig.io.mapfiles import write_normals
+def _run_once(command: list[str], folder: Path) -> tuple[float, float]:
+    """Wall seconds and peak resident memory (MB) of one run of ``command`` in ``folder``."""
+    start = time.perf_counter()
+    child = subprocess.Popen(command, cwd=folder)
+    _, status, usage = os.wait4(child.pid, 0)
+    elapsed = time.perf_counter() - start
+    if status != 0:
+        raise SystemExit(f"{' '.join(command)} failed with status {status}")
+    return elapsed, usage.ru_maxrss / 1024
 
-    write_normals(folder / "base.exr", skin(size, 4), bits="half")
-    write_normals(folder / "layer.exr", wrinkles(size), bits="half")
-    facerig = [sys.executable, "-m", "facerig", "blend", "base.exr", "layer.exr", "-o",
-               "facerig_out.exr"]
+
+def bench_cli(size: int, folder: Path, repeats: int = 3) -> str:
+    """``facerig blend`` against ``oiiotool`` doing the same compound of two zip EXRs (the
+    issue's files), each with its default output codec and with the other's."""
+    from facerig.io.images import write_image
+    from facerig.maps.normals import encode
+
+    write_image(folder / "base.exr", encode(skin(size, 4)), bits="half", compression="zip")
+    write_image(folder / "layer.exr", encode(wrinkles(size)), bits="half", compression="zip")
     oiiotool = shutil.which("oiiotool") or str(Path(sys.executable).parent / "oiiotool")
+    if not Path(oiiotool).exists():
+        return "### facerig blend against oiiotool\n\noiiotool not found"
+    facerig = [sys.executable, "-m", "facerig", "blend", "base.exr", "layer.exr"]
     peer = [oiiotool, "base.exr", "layer.exr", "--add", "--subc", "0,0,0.5",
-            "--normalize:incenter=1:outcenter=0.5:scale=0.5", "-o", "oiio_out.exr"]
+            "--normalize:incenter=1:outcenter=0.5:scale=0.5"]
+    pairs = [  # (output codecs, facerig's command, oiiotool's)
+        ("each its default: piz / zip (the input's)", facerig + ["-o", "f.exr"],
+         peer + ["-o", "o.exr"]),
+        ("both zip", facerig + ["--compression", "zip", "-o", "f.exr"],
+         peer + ["-o", "o.exr"]),
+        ("both piz", facerig + ["-o", "f.exr"], peer + ["--compression", "piz", "-o", "o.exr"]),
+    ]
     rows = []
-    times = {}
-    for name, command in (("facerig blend", facerig), ("oiiotool", peer)):
-        if not Path(command[0]).exists():
-            rows.append([name, "not found", ""])
-            continue
-        subprocess.run(command, cwd=folder, check=True)  # warm the file cache and numba's
-        times[name] = best_of(3, lambda: subprocess.run(command, cwd=folder, check=True))
-        rows.append([name, f"{times[name]:.2f}", " ".join(Path(c).name for c in command[:1])
-                     + " " + " ".join(command[1:] if name == "oiiotool" else command[2:])])
-    if len(times) == 2:
-        rows.append(["oiiotool / facerig", f"{times['oiiotool'] / times['facerig blend']:.2f}x",
-                     ""])
-    return (f"### compound of two {size}x{size} half EXRs, whole process (s, best of 3)\n\n"
-            + table(["", "s", "command"], rows))
+    for label, ours, theirs in pairs:
+        runs = {}
+        for name, command in (("facerig", ours), ("oiiotool", theirs)):
+            _run_once(command, folder)  # the file cache warm for both
+            runs[name] = min(_run_once(command, folder) for _ in range(repeats))
+        rows.append([label, f"{runs['facerig'][0]:.2f}", f"{runs['oiiotool'][0]:.2f}",
+                     f"{runs['oiiotool'][0] / runs['facerig'][0]:.2f}x",
+                     f"{runs['facerig'][1]:.0f} / {runs['oiiotool'][1]:.0f}"])
+    return (f"### compound of two {size}x{size} half zip EXRs, whole process (s, best of "
+            f"{repeats}; peak memory of that run)\n\n`{' '.join(['facerig'] + facerig[3:])} -o "
+            f"f.exr` against `oiiotool {' '.join(peer[1:])} -o o.exr`\n\n"
+            + table(["output codec", "facerig blend", "oiiotool", "oiiotool / facerig",
+                     "peak MB facerig / oiiotool"], rows))
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -279,11 +301,17 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--sizes", default="1024,2048,4096", help="map sizes, comma-separated")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--quick", action="store_true", help="small maps, few repeats")
+    parser.add_argument("--cli-only", action="store_true",
+                        help="only facerig blend against oiiotool, at the largest size")
     args = parser.parse_args(argv)
     sizes = [512, 1024] if args.quick else [int(s) for s in args.sizes.split(",")]
     repeats = 2 if args.quick else args.repeats
     top = max(sizes)
     print(f"# facerig engine benchmark ({os.cpu_count()} cores)\n")
+    if args.cli_only:
+        with tempfile.TemporaryDirectory() as folder:
+            print(bench_cli(top, Path(folder)))
+        return
     print(bench_compile(), end="\n\n")
     scene = Scene(top)
     print(bench_methods(scene, repeats, fold=True), end="\n\n")

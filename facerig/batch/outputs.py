@@ -20,6 +20,7 @@ from facerig.errors import InputError
 from facerig.io.images import DEFAULT_EXR_COMPRESSION, check_compression, resolve_bits, write_image
 from facerig.maps.colour import linear_to_srgb
 from facerig.maps.normals import encode
+from facerig.rig.schema import MAP_KINDS
 
 __all__ = [
     "CHANNELS",
@@ -32,8 +33,8 @@ __all__ = [
     "write_frame",
 ]
 
-#: The channels a bake writes, in the order a rig names its maps.
-CHANNELS = ("normal", "albedo", "roughness", "cavity")
+#: The channels a bake writes: the maps a rig names, in its order.
+CHANNELS = MAP_KINDS
 #: Channels that are data, not colour: tagged ``Raw``, never lossily compressed.
 DATA_CHANNELS = ("normal", "roughness", "cavity")
 

@@ -3,16 +3,23 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
-from facerig.batch import CHANNELS, DEFAULT_EXR_COMPRESSION, Chunk, bake, parse_channels
 from facerig.cli.maps import add_bits_option, add_repair_option
 from facerig.curves.timing import parse_fps
 from facerig.errors import InputError
+from facerig.io.images import DEFAULT_EXR_COMPRESSION
+from facerig.rig.schema import MAP_KINDS as CHANNELS
+
+if TYPE_CHECKING:
+    from facerig.batch import Chunk
 
 __all__ = ["register"]
 
 
 def _chunk(args: argparse.Namespace) -> Chunk | None:
+    from facerig.batch import Chunk
+
     if (args.chunk is None) != (args.chunk_index is None):
         raise InputError("--chunk and --chunk-index go together: the chunk's size in frames "
                          "and which chunk (from 0)")
@@ -31,6 +38,8 @@ def _command(args: argparse.Namespace) -> list[str]:
 
 
 def _bake(args: argparse.Namespace) -> None:
+    from facerig.batch import bake, parse_channels
+
     summary = bake(
         args.rig, args.curves, args.output, fps=parse_fps(args.fps), frames=args.frames,
         channels=parse_channels(args.channels), bits=args.bits, compression=args.compression,

@@ -3,10 +3,11 @@
 Folding whole maps holds every input decoded at once (200 MB of float32 per 4K map) and
 reads, folds and writes one after another. Here each input is opened and checked from its
 header (size, channels, mask channel) before any pixel is read; then strips of
-:data:`ROWS` rows are read, folded and written in a pipeline: one thread reads the next
-strips and one writes the last while others fold the ones between. OpenImageIO
-decodes and encodes in C++ outside the GIL, and numpy's loops run outside it too, so the
-three overlap; memory stays at a few strips whatever the map size or the layer count.
+:data:`ROWS` rows are read, folded (:data:`FOLD_ROWS` at a time) and written in a
+pipeline: one thread reads the next strips and one writes the last while others fold the
+ones between. OpenImageIO decodes and encodes in C++ outside the GIL, and numpy's loops
+run outside it too, so the three overlap; memory stays at a few strips whatever the map
+size or the layer count.
 
 Each strip is folded by the reference maths, :func:`facerig.maps.blend.blend_stack`,
 which works texel by texel, so the file holds exactly the whole-map fold. The compiled
@@ -34,11 +35,14 @@ from facerig.maps.blend import blend_stack, resolve
 from facerig.maps.channels import channel_index
 from facerig.maps.normals import Convention, Encoding, check_channels, decode, encode
 
-__all__ = ["ROWS", "FOLDS", "MaskFile", "fold_files"]
+__all__ = ["ROWS", "FOLD_ROWS", "FOLDS", "MaskFile", "fold_files"]
 
-#: Rows per strip: a multiple of the EXR codecs' blocks (16 rows for zip, 32 for PIZ), and
-#: small enough that a strip's arrays stay near the caches (3 MB per 4K float32 input).
-ROWS = 64
+#: Rows read and written at once: several of the EXR codecs' blocks (16 rows for zip, 32
+#: for PIZ), so that OpenEXR works on them in parallel.
+ROWS = 128
+#: Rows folded at once: a 4K input's block (768 KB of float32) stays in the cache between
+#: numpy's passes; a quarter less CPU than folding 64 rows at once.
+FOLD_ROWS = 16
 #: Threads folding strips at once (numpy's loops run outside the GIL).
 FOLDS = min(os.cpu_count() or 1, 8)
 
@@ -118,16 +122,23 @@ def fold_files(
         def read(start: int) -> list[np.ndarray]:
             return [source.read_rows(start, min(start + rows, height)) for source in sources]
 
-        def fold(strip: list[np.ndarray]) -> np.ndarray:
+        def fold_block(block: list[np.ndarray]) -> np.ndarray:
             normals = [decoding.normals(pixels, source.path)
-                       for pixels, source in zip(strip, sources[:count + 1])]
-            planes = iter(strip[count + 1:])
+                       for pixels, source in zip(block, sources[:count + 1])]
+            planes = iter(block[count + 1:])
             weight_maps = [None if mask is None else mask_channel(next(planes), mask.channel,
                                                                   mask.path)
                            for mask in masks]
             out = blend_stack(normals[0], normals[1:], method, weights=weights,
                               masks=weight_maps)
             return encode(out, convention=convention, encoding=encoding)
+
+        def fold(strip: list[np.ndarray]) -> np.ndarray:
+            out = np.empty(strip[0].shape[:2] + (3,), np.float32)
+            for top in range(0, out.shape[0], FOLD_ROWS):
+                out[top:top + FOLD_ROWS] = fold_block([pixels[top:top + FOLD_ROWS]
+                                                       for pixels in strip])
+            return out
 
         with image_writer(output, (height, width, 3), bits=bits,
                           compression=compression) as writer:
