@@ -259,7 +259,7 @@ def two_takes(tmp_path: Path, random_normals) -> tuple[Path, Path]:
 def run_weights(rig: Path, curves: Path, *options: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "facerig", "weights", str(rig), str(curves),
                            "--fps", "4", "-o", str(curves.parent / "w.csv"), *options],
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=120, check=False)
 
 
 def read_rows(path: Path) -> tuple[list[str], np.ndarray]:

@@ -102,7 +102,7 @@ def main(argv: list[str] | None = None) -> None:
                            args.per_sample)
         print(f"| {label} | {fast:,.0f} | {slow:,.0f} | {fast / slow:,.0f}x |")
     keys, size, parse, split = anim_times(args.anim_keys)
-    print(f"\n| .anim read | keys | MB | seconds | keys/s | read and split the bytes, s | "
+    print("\n| .anim read | keys | MB | seconds | keys/s | read and split the bytes, s | "
           "ratio |")
     print("|---|---:|---:|---:|---:|---:|---:|")
     print(f"| parse_anim | {keys:,} | {size / 1e6:.1f} | {parse:.2f} | {keys / parse:,.0f} | "

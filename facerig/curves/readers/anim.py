@@ -381,9 +381,9 @@ def _read_keys(parser: _Parser, block: _Statement, version: float, fps: float,
     for width in np.unique(widths).tolist():
         keys = np.flatnonzero(widths == width)
         if width < base:
-            faults.append((int(keys[0]), 0, f"a key needs {base} fields (time value inTangent "
-                                            "outTangent tanLocked weightLocked"
-                                            f"{' breakdown' if base == 7 else ''}), got {width}"))
+            names = "time value inTangent outTangent tanLocked weightLocked" + \
+                (" breakdown" if base == 7 else "")
+            faults.append((int(keys[0]), 0, f"a key needs {base} fields ({names}), got {width}"))
             continue
         table = fields[first[keys, None] + np.arange(width)]
         in_fixed, out_fixed = table[:, 2] == "fixed", table[:, 3] == "fixed"
@@ -392,14 +392,16 @@ def _read_keys(parser: _Parser, block: _Statement, version: float, fps: float,
         wrong = (expected != extra) & ~((extra == 4) & (expected == 2))
         if wrong.any():
             i = int(np.argmax(wrong))
-            faults.append((int(keys[i]), 1, f"a key with tangents {table[i, 2]}/{table[i, 3]} "
-                                            f"takes {base + expected[i]} fields, got {width}"))
+            message = (f"a key with tangents {table[i, 2]}/{table[i, 3]} takes "
+                       f"{base + expected[i]} fields, got {width}")
+            faults.append((int(keys[i]), 1, message))
             keys, table = keys[~wrong], table[~wrong]
             in_fixed, out_fixed = in_fixed[~wrong], out_fixed[~wrong]
         out_column = base + 2 if extra == 4 else base
         every = np.ones(keys.size, bool)
         tangent = "tangent angle/weight"
-        checks = [(in_fixed, base, "in_angles", tangent), (in_fixed, base + 1, "in_weights", tangent),
+        checks = [(in_fixed, base, "in_angles", tangent),
+                  (in_fixed, base + 1, "in_weights", tangent),
                   (out_fixed, out_column, "out_angles", tangent),
                   (out_fixed, out_column + 1, "out_weights", tangent),
                   (every, 0, "times", "key time"), (every, 1, "values", "key value")]
