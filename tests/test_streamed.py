@@ -9,6 +9,7 @@ import pytest
 
 import facerig.engine.streamed as streamed
 from facerig.cli import main
+from facerig.errors import InputError
 from facerig.engine.streamed import MaskFile, fold_files
 from facerig.io.images import read_image, write_image
 from facerig.io.mapfiles import read_mask, read_normals, write_normals
@@ -112,3 +113,13 @@ def test_a_codec_the_output_cannot_take_is_refused(name, codec, message, inputs,
     code = main(["blend", str(base), str(l1), "--compression", codec, "-o", str(out / name)])
     assert code == 2 and message in capsys.readouterr().err
     assert list(out.iterdir()) == []
+
+
+def test_counts_and_weights_are_checked_before_anything_is_read(inputs, tmp_path):
+    base, l1, l2, _ = inputs
+    out = tmp_path / "out.exr"
+    with pytest.raises(InputError, match=r"^2 layer\(s\) but 1 weight\(s\) and 2 mask\(s\)$"):
+        fold_files(base, [l1, l2], out, weights=[1.0])
+    with pytest.raises(InputError, match=r"weights \[1.0, nan\]: expected finite numbers"):
+        fold_files(base, [l1, l2], out, weights=[1.0, float("nan")])
+    assert not out.exists()

@@ -248,15 +248,22 @@ def bench_reading(size: int, repeats: int, folder: Path) -> str:
             + table(["file", "OpenImageIO read", "read_normals", "ratio"], rows))
 
 
+#: Runs its arguments as a command; prints the command's wall seconds and peak resident
+#: memory in KB. A small process starts it, as a child's peak counts the pages it inherits.
+_TIMED = ("import os, subprocess, sys, time; start = time.perf_counter(); "
+          "child = subprocess.Popen(sys.argv[1:]); _, status, usage = os.wait4(child.pid, 0); "
+          "print(time.perf_counter() - start, usage.ru_maxrss); "
+          "sys.exit(os.waitstatus_to_exitcode(status))")
+
+
 def _run_once(command: list[str], folder: Path) -> tuple[float, float]:
     """Wall seconds and peak resident memory (MB) of one run of ``command`` in ``folder``."""
-    start = time.perf_counter()
-    child = subprocess.Popen(command, cwd=folder)
-    _, status, usage = os.wait4(child.pid, 0)
-    elapsed = time.perf_counter() - start
-    if status != 0:
-        raise SystemExit(f"{' '.join(command)} failed with status {status}")
-    return elapsed, usage.ru_maxrss / 1024
+    done = subprocess.run([sys.executable, "-c", _TIMED, *command], cwd=folder,
+                          capture_output=True, text=True)
+    if done.returncode != 0:
+        raise SystemExit(f"{' '.join(command)} failed: {done.stderr}")
+    seconds, peak = done.stdout.split()[-2:]
+    return float(seconds), int(peak) / 1024
 
 
 def bench_cli(size: int, folder: Path, repeats: int = 3) -> str:
@@ -281,6 +288,7 @@ def bench_cli(size: int, folder: Path, repeats: int = 3) -> str:
         ("both piz", facerig + ["-o", "f.exr"], peer + ["--compression", "piz", "-o", "o.exr"]),
     ]
     rows = []
+    floor = {codec: best_of(repeats, lambda: _bare_io(folder, codec)) for codec in ("piz", "zip")}
     for label, ours, theirs in pairs:
         runs = {}
         for name, command in (("facerig", ours), ("oiiotool", theirs)):
@@ -293,7 +301,28 @@ def bench_cli(size: int, folder: Path, repeats: int = 3) -> str:
             f"{repeats}; peak memory of that run)\n\n`{' '.join(['facerig'] + facerig[3:])} -o "
             f"f.exr` against `oiiotool {' '.join(peer[1:])} -o o.exr`\n\n"
             + table(["output codec", "facerig blend", "oiiotool", "oiiotool / facerig",
-                     "peak MB facerig / oiiotool"], rows))
+                     "peak MB facerig / oiiotool"], rows)
+            + "\n\nThe codecs alone, in this process with no start-up: OpenImageIO reading "
+              f"both files and writing one, no arithmetic: {floor['piz']:.2f} s writing piz, "
+              f"{floor['zip']:.2f} s writing zip.")
+
+
+def _bare_io(folder: Path, codec: str) -> None:
+    """Read both inputs whole and write the base again as half ``codec``: what any tool
+    doing the compound pays to the codecs, with nothing computed."""
+    import OpenImageIO as oiio
+
+    pixels = []
+    for name in ("base.exr", "layer.exr"):
+        image = oiio.ImageInput.open(str(folder / name))
+        pixels.append(image.read_image(format="float"))
+        image.close()
+    spec = oiio.ImageSpec(pixels[0].shape[1], pixels[0].shape[0], 3, "half")
+    spec.attribute("compression", codec)
+    out = oiio.ImageOutput.create(str(folder / "bare.exr"))
+    out.open(str(folder / "bare.exr"), spec)
+    out.write_image(pixels[0])
+    out.close()
 
 
 def main(argv: list[str] | None = None) -> None:

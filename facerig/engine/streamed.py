@@ -18,6 +18,7 @@ cores, and more while the reader competes for them) costs more than it saves
 
 from __future__ import annotations
 
+import math
 import os
 from collections import deque
 from collections.abc import Callable, Sequence
@@ -100,23 +101,21 @@ def fold_files(
     masks = [None] * count if masks is None else list(masks)
     if len(weights) != count or len(masks) != count:
         raise InputError(f"{count} layer(s) but {len(weights)} weight(s) and {len(masks)} mask(s)")
+    if not all(math.isfinite(w) for w in weights):
+        raise InputError(f"weights {weights}: expected finite numbers")
     decoding = _Decoding(convention, encoding, repair)
     with ExitStack() as files:
         base_in = files.enter_context(ImageReader(base))
         check_channels(base_in.shape, str(base))
-        layer_in, mask_in = [], []
+        sources = [base_in]  # the base, the layers, then the masks given
         for path in layers:
-            layer_in.append(files.enter_context(ImageReader(path)))
-            check_channels(layer_in[-1].shape, str(path))
-            check_same_size(path, layer_in[-1].shape, str(base), base_in.shape)
-        for mask in masks:
-            if mask is None:
-                mask_in.append(None)
-                continue
-            mask_in.append(files.enter_context(ImageReader(mask.path)))
-            channel_index(mask.channel, mask_in[-1].shape[2], str(mask.path))
-            check_same_size(mask.path, mask_in[-1].shape, str(base), base_in.shape)
-        sources = [base_in, *layer_in, *(m for m in mask_in if m is not None)]
+            sources.append(files.enter_context(ImageReader(path)))
+            check_channels(sources[-1].shape, str(path))
+            check_same_size(path, sources[-1].shape, str(base), base_in.shape)
+        for mask in filter(None, masks):
+            sources.append(files.enter_context(ImageReader(mask.path)))
+            channel_index(mask.channel, sources[-1].shape[2], str(mask.path))
+            check_same_size(mask.path, sources[-1].shape, str(base), base_in.shape)
         height, width = base_in.shape[:2]
 
         def read(start: int) -> list[np.ndarray]:
