@@ -74,3 +74,29 @@ def disk_format() -> Callable[[Path], str]:
             image.close()
 
     return read
+
+
+#: A rig of two layers over a base: ``brow`` driven by browInnerUp, ``jaw`` by jawOpen.
+TWO_LAYER_RIG = """\
+method: compound
+base: {normal: base.png}
+layers:
+  - name: brow
+    maps: {normal: brow.png}
+    weight: browInnerUp
+  - name: jaw
+    maps: {normal: jaw.png}
+    weight: jawOpen
+"""
+
+
+@pytest.fixture
+def two_layer_rig(tmp_path: Path, random_normals: Callable[..., np.ndarray]) -> Path:
+    """``tmp_path/rig.yaml``, :data:`TWO_LAYER_RIG`, with its 4x4 maps beside it."""
+    from facerig.io.mapfiles import write_normals
+
+    for name in ("base", "brow", "jaw"):
+        write_normals(tmp_path / f"{name}.png", random_normals(4, 4, min_z=0.5))
+    path = tmp_path / "rig.yaml"
+    path.write_text(TWO_LAYER_RIG)
+    return path

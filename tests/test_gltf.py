@@ -16,7 +16,6 @@ import pytest
 from facerig.curves.readers import read_curves
 from facerig.errors import InputError
 from facerig.curves.readers.gltf import parse_gltf
-from facerig.io.mapfiles import write_normals
 
 
 class Builder:
@@ -226,26 +225,10 @@ def test_not_json():
 
 # --- `facerig weights --animation` in a real process ---------------------------------------
 
-RIG = """\
-method: compound
-base: {normal: base.png}
-layers:
-  - name: brow
-    maps: {normal: brow.png}
-    weight: browInnerUp
-  - name: jaw
-    maps: {normal: jaw.png}
-    weight: jawOpen
-"""
-
-
 @pytest.fixture
-def two_takes(tmp_path: Path, random_normals) -> tuple[Path, Path]:
+def two_takes(tmp_path: Path, two_layer_rig: Path) -> tuple[Path, Path]:
     """A rig reading browInnerUp and jawOpen, and a glTF of two animations of them:
     #0 'take' over 0..2 s and #1 'blink' over 0..1 s, with other keys."""
-    for name in ("base", "brow", "jaw"):
-        write_normals(tmp_path / f"{name}.png", random_normals(4, 4, min_z=0.5))
-    (tmp_path / "rig.yaml").write_text(RIG)
     builder = Builder().animate(TIMES, WEIGHTS)
     sampler = {"input": builder.accessor([0.0, 0.5, 1.0]),
                "output": builder.accessor([0.2, 0.9, 0.6, 0.3, 1.0, 0.0]),
@@ -253,7 +236,7 @@ def two_takes(tmp_path: Path, random_normals) -> tuple[Path, Path]:
     builder.doc["animations"].append({"name": "blink", "samplers": [sampler], "channels": [
         {"sampler": 0, "target": {"node": 0, "path": "weights"}}]})
     (tmp_path / "face.gltf").write_bytes(builder.gltf())
-    return tmp_path / "rig.yaml", tmp_path / "face.gltf"
+    return two_layer_rig, tmp_path / "face.gltf"
 
 
 def run_weights(rig: Path, curves: Path, *options: str) -> subprocess.CompletedProcess:

@@ -10,7 +10,6 @@ import json
 import struct
 import subprocess
 import sys
-import textwrap
 from collections.abc import Callable
 from pathlib import Path
 
@@ -24,28 +23,11 @@ from facerig.curves.curve import MAX_KEYS, Curve
 from facerig.curves.readers import anim, livelink, read_curves
 from facerig.curves.readers.livelink import BLENDSHAPE_COLUMNS
 from facerig.errors import InputError
-from facerig.io.mapfiles import write_normals
-
-RIG = """
-method: compound
-base: {normal: base.png}
-layers:
-  - name: raise
-    maps: {normal: raise.png}
-    weight: browInnerUp
-  - name: jaw
-    maps: {normal: jaw.png}
-    weight: jawOpen
-"""
-
 
 @pytest.fixture
-def rig(tmp_path: Path, random_normals) -> Path:
-    for name in ("base", "raise", "jaw"):
-        write_normals(tmp_path / f"{name}.png", random_normals(4, 4, min_z=0.5))
-    path = tmp_path / "rig.yaml"
-    path.write_text(textwrap.dedent(RIG).lstrip("\n"))
-    return path
+def rig(two_layer_rig: Path) -> Path:
+    """The rig every hostile file is read for (browInnerUp and jawOpen drive it)."""
+    return two_layer_rig
 
 
 # --- file makers -------------------------------------------------------------------------
