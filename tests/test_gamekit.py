@@ -28,7 +28,7 @@ from facerig.gamekit.texture import quantise, resize_normals, toksvig_roughness
 from facerig.io.images import read_image, write_image
 from facerig.io.mapfiles import read_mask, write_normals
 from facerig.maps.colour import linear_to_srgb
-from facerig.maps.normals import decode, from_heights, normalize, reconstruct_z
+from facerig.maps.normals import decode, from_heights, reconstruct_z
 from facerig.rig import load_rig
 
 SIZE = 64

@@ -161,10 +161,9 @@ def _decoded_or_refused(pixels: np.ndarray, **options) -> bytes | str:
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), bad=st.integers(0, 4))
 def test_compiled_pass_equals_the_numpy_sequence_bit_for_bit(options, seed, bad):
-    """Contiguous X, Y, Z pixels decode in one compiled pass, strided ones by the numpy
-    sequence: the same texels give the same bytes, or the same refusal."""
-    import numba  # noqa: F401 (loaded: every contiguous map takes the compiled pass)
-
+    """Contiguous X, Y, Z pixels decode in one compiled pass or, asked to, by the numpy
+    sequence in place; strided ones by the numpy sequence on a copy: the same texels give
+    the same bytes, or the same refusal."""
     rng = np.random.default_rng(seed)
     px = rng.uniform(-0.2, 1.2, (9, 7, 3)).astype(np.float32)
     values = [np.nan, np.inf, -np.inf, 0.0, 0.5, 1e30, 5e-46]
@@ -172,7 +171,9 @@ def test_compiled_pass_equals_the_numpy_sequence_bit_for_bit(options, seed, bad)
     px[0, 0] = [0.5, 0.5, 0.5000001] if options.get("encoding") is None else [0, 0, 1e-30]
     strided = np.repeat(px, 2, axis=1)[:, ::2]
     assert px.flags.c_contiguous and not strided.flags.c_contiguous
-    assert _decoded_or_refused(px, **options) == _decoded_or_refused(strided, **options)
+    compiled = _decoded_or_refused(px, compiled=True, **options)
+    assert compiled == _decoded_or_refused(strided, **options)
+    assert compiled == _decoded_or_refused(px.copy(), compiled=False, copy=False, **options)
 
 
 @pytest.mark.parametrize("shape", [(4,), (4, 4), (4, 4, 1), (2, 2, 2, 3)])

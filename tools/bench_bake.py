@@ -21,7 +21,6 @@ import argparse
 import multiprocessing
 import os
 import tempfile
-import textwrap
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
