@@ -12,9 +12,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from facerig.engine import Compositor, LayerStack, composite
-from facerig.engine.composite import (FUSED_METHODS, active_layers, fused_normals,
-                                      reference_normals)
+from facerig.engine import Compositor, LayerStack, StackLayer, composite
+from facerig.engine.composite import (FUSED_METHODS, active_layers, fused_colour, fused_normals,
+                                      reference_colour, reference_normals)
 from facerig.engine.detail import contrast_kept, detail_kept
 from facerig.engine.regions import TILE, region_of
 from facerig.errors import InputError
@@ -159,6 +159,86 @@ def test_regions_hold_masks_exactly_and_compactly():
             assert occupied == bool(np.any(block > 0))
     empty = region_of(np.zeros(shape, np.float32), shape)
     assert empty.empty and not empty.tiles.any()
+
+
+def colour_stack(base: np.ndarray, kind: str, maps: list[np.ndarray | None], modes: list[str],
+                 masks: list[np.ndarray | None]) -> LayerStack:
+    """A compound stack with flat normals whose layers carry ``kind`` maps (None: none)."""
+    shape = base.shape[:2]
+    flat = np.zeros((*shape, 3), np.float32)
+    flat[..., 2] = 1
+    layers = []
+    for i, (values, mode, mask) in enumerate(zip(maps, modes, masks)):
+        region = region_of(mask, shape)
+        box = region.rows, region.cols
+        held = {"normal": flat[box].copy()}
+        if values is not None:
+            held[kind] = values[box].copy()
+        layers.append(StackLayer(str(i + 1), region, held, {kind: mode}))
+    return LayerStack({"normal": flat, kind: base}, layers, method="compound")
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), height=st.integers(1, 2 * TILE + 9),
+       width=st.integers(1, 2 * TILE + 9), count=st.integers(0, 4),
+       kind=st.sampled_from(["albedo", "cavity"]), levels=st.sampled_from([255, 65535, 0]),
+       modes=st.lists(st.sampled_from(list(MODES)), min_size=4, max_size=4))
+def test_fused_colour_equals_the_mode_fold(seed, height, width, count, kind, levels, modes):
+    rng = np.random.default_rng(seed)
+    shape = (height, width, 3) if kind == "albedo" else (height, width)
+    base = rng.uniform(0, 1, shape).astype(np.float32)
+    maps = [rng.uniform(0, 1.5, shape).astype(np.float32) if rng.random() < 0.85 else None
+            for _ in range(count)]
+    masks = []
+    for _ in range(count):
+        if rng.random() < 0.3:
+            masks.append(None)
+        elif levels:  # held as uint8 or uint16 codes
+            masks.append(boxed_mask(rng, (height, width), levels))
+        else:  # any float32 value: held as float32
+            masks.append(boxed_mask(rng, (height, width), 255)
+                         * rng.random((height, width), dtype=np.float32))
+    weights = [float(w) for w in rng.choice([0.0, 1.0, 0.3, -0.7, 1.4], count)]
+    modes = modes[:count]
+    stack = colour_stack(base, kind, maps, modes, masks)
+    frame = {layer.name: w for layer, w in zip(stack.layers, weights)}
+    got = composite(stack, frame, channels=[kind])[kind]
+    assert got.dtype == np.float32 and got.shape == shape
+    used = [i for i in range(count) if maps[i] is not None]  # a layer without one: no change
+    expected = mode_stack(base, [maps[i] for i in used], [modes[i] for i in used],
+                          weights=[weights[i] for i in used], masks=[masks[i] for i in used])
+    np.testing.assert_allclose(got, expected, atol=1e-6, rtol=0)
+    active = active_layers(stack, frame)
+    np.testing.assert_array_equal(fused_colour(stack, kind, active),
+                                  reference_colour(stack, kind, active))
+    # texels no layer reaches are the base's, bit for bit
+    reached = np.zeros((height, width), dtype=bool)
+    for i in used:
+        if weights[i] != 0:
+            reached |= True if masks[i] is None else masks[i] > 0
+    np.testing.assert_array_equal(got[~reached], base[~reached])
+
+
+def test_the_colour_kernel_runs_every_mode():
+    from facerig.engine.colour_kernel import MODE_CODES
+
+    assert set(MODE_CODES) == set(MODES)
+
+
+def test_a_colour_map_of_another_size_is_refused():
+    base = np.zeros((8, 8, 3), np.float32)
+    flat = np.zeros((8, 8, 3), np.float32)
+    flat[..., 2] = 1
+    layer = StackLayer("crease", region_of(None, (8, 8)),
+                       {"normal": flat, "albedo": np.ones((4, 8, 3), np.float32)})
+    with pytest.raises(InputError, match=r"layer 'crease' albedo map is \(4, 8\) but its "
+                                         r"region's box is \(8, 8\)"):
+        LayerStack({"normal": flat, "albedo": base}, [layer], method="compound")
+    grey = StackLayer("crease", region_of(None, (8, 8)),
+                      {"normal": flat, "albedo": np.ones((8, 8), np.float32)})
+    stack = LayerStack({"normal": flat, "albedo": base}, [grey], method="compound")
+    with pytest.raises(InputError, match="layer 'crease' albedo map has shape"):
+        composite(stack, {"crease": 1.0})
 
 
 def test_multiply_by_hand():

@@ -3,10 +3,12 @@
 Prints, each as a Markdown table: the copy baseline and the engine per method for 8
 wrinkle-sized masked layers (each mask 3-8 % of the map) and 8 dense ones at the top size,
 as ms and as copies; the reference fold (``blend_stack``) on the same masked stack and the
-engine's speed-up over it; ms per frame at every size for 1, 4, 8 and 16 layers; the
-memory the stack holds and the peak of a frame; numba's first-call (compile) cost, with
-and without its cache; base detail kept by every method; reading a normal map against a
-bare OpenImageIO read; and ``facerig blend`` against ``oiiotool`` doing the same compound.
+engine's speed-up over it; the memory the stack holds and the peak of a frame; albedo on
+those layers for every mode, by the colour kernel and by the numpy path, beside the normal
+kernel on the same stack; ms per frame at every size for 1, 4, 8 and 16 layers; numba's
+first-call (compile) cost, with and without its cache; base detail kept by every method;
+reading a normal map against a bare OpenImageIO read; and ``facerig blend`` against
+``oiiotool`` doing the same compound.
 
     .venv/bin/python tools/bench_engine.py [--sizes 1024,2048,4096] [--repeats 5] [--quick]
     .venv/bin/python tools/bench_engine.py --cli-only   # only blend against oiiotool, 4K
@@ -27,8 +29,10 @@ from pathlib import Path
 import numpy as np
 from bench_blend import best_of
 
-from facerig.engine import LayerStack, composite
+from facerig.engine import LayerStack, StackLayer, composite
+from facerig.engine.composite import active_layers, reference_colour
 from facerig.engine.detail import contrast_kept, detail_kept
+from facerig.engine.regions import region_of
 from facerig.maps.blend import blend_stack, method_names
 from facerig.maps.modes import MODES, mode_stack
 from facerig.maps.normals import from_heights
@@ -72,6 +76,21 @@ def wrinkles(size: int) -> np.ndarray:
     return from_heights(0.004 * np.sin(2 * np.pi * 40 * v) * np.cos(2 * np.pi * 3 * u))
 
 
+def skin_albedo(size: int, seed: int) -> np.ndarray:
+    """Linear skin colour with freckles (float32 HxWx3), as :func:`detail_scene`'s."""
+    rng = np.random.default_rng(seed)
+    freckles = 0.6 + 0.15 * (rng.random((size, size, 1), dtype=np.float32) > 0.97)
+    return (freckles * np.array([1.0, 0.8, 0.7], np.float32)).astype(np.float32)
+
+
+def crease_albedo(size: int) -> np.ndarray:
+    """A layer's multiply map: darker along the creases of :func:`wrinkles` (float32 HxWx3)."""
+    v = np.arange(size, dtype=np.float32)[:, None] / size
+    u = np.arange(size, dtype=np.float32)[None, :] / size
+    shade = 1.0 - 0.3 * (np.sin(2 * np.pi * 40 * v) * np.cos(2 * np.pi * 3 * u)) ** 2
+    return np.repeat(shade.astype(np.float32)[..., None], 3, axis=-1)
+
+
 def table(header: list[str], rows: list[list[object]]) -> str:
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(str(cell) for cell in row) + " |" for row in rows]
@@ -91,6 +110,23 @@ class Scene:
         masks = self.masks[:count] if masked else None
         return LayerStack.from_maps(self.base, [self.layer] * count, method=method, masks=masks)
 
+    def colour_stack(self, count: int, masked: bool = True, mode: str = "multiply"
+                     ) -> LayerStack:
+        """A compound stack whose layers also carry an albedo map applied by ``mode`` (built
+        from :class:`StackLayer`: ``LayerStack.from_maps`` takes normals only)."""
+        if not hasattr(self, "albedo"):
+            self.albedo, self.crease = skin_albedo(self.size, 3), crease_albedo(self.size)
+        shape = (self.size, self.size)
+        layers = []
+        for i, mask in enumerate(self.masks[:count] if masked else [None] * count):
+            region = region_of(mask, shape)
+            box = region.rows, region.cols
+            maps = {"normal": np.ascontiguousarray(self.layer[box]),
+                    "albedo": np.ascontiguousarray(self.crease[box])}
+            layers.append(StackLayer(str(i + 1), region, maps, {"albedo": mode}))
+        return LayerStack({"normal": self.base, "albedo": self.albedo}, layers,
+                          method="compound")
+
     def copy_time(self, repeats: int) -> float:
         """A numpy copy of the base into a new array, as a frame is (pages faulted in)."""
         return best_of(repeats, lambda: np.array(self.base, copy=True))
@@ -101,34 +137,36 @@ class Scene:
         return best_of(repeats, lambda: np.copyto(out, self.base))
 
 
-def frame_time(stack: LayerStack, repeats: int, weight: float = 0.8) -> float:
+def frame_time(stack: LayerStack, repeats: int, weight: float = 0.8,
+               channels: list[str] | None = None) -> float:
     weights = {layer.name: weight for layer in stack.layers}
-    composite(stack, weights)  # compiles (or loads) the kernel
-    return best_of(repeats, lambda: composite(stack, weights))
+    composite(stack, weights, channels=channels)  # compiles (or loads) the kernel
+    return best_of(repeats, lambda: composite(stack, weights, channels=channels))
 
 
-def bench_methods(scene: Scene, repeats: int, fold: bool) -> str:
+def bench_colour(scene: Scene, repeats: int) -> str:
+    """Albedo by the fused colour kernel and by the numpy path, beside the compound normal
+    kernel on the same stacks."""
     copy = scene.copy_time(repeats)
-    copyto = scene.copyto_time(repeats)
-    rows = [["numpy copy of the base (new array): the baseline", f"{copy * 1e3:.1f}", "1.0", ""],
-            ["numpy copyto of the base (array allocated before)", f"{copyto * 1e3:.1f}",
-             f"{copyto / copy:.2f}", ""]]
-    for method in KERNEL_METHODS:
-        masked = frame_time(scene.stack(method, 8), repeats)
-        dense = frame_time(scene.stack(method, 8, masked=False), max(1, repeats // 2))
-        rows.append([f"engine {method}, 8 masked", f"{masked * 1e3:.1f}", f"{masked / copy:.1f}",
-                     ""])
-        rows.append([f"engine {method}, 8 dense", f"{dense * 1e3:.1f}", f"{dense / copy:.1f}",
-                     ""])
-        if fold:
-            start = time.perf_counter()
-            blend_stack(scene.base, [scene.layer] * 8, method, weights=[0.8] * 8,
-                        masks=scene.masks[:8])
-            folded = time.perf_counter() - start
-            rows.append([f"blend_stack {method}, 8 masked", f"{folded * 1e3:.0f}",
-                         f"{folded / copy:.0f}", f"{folded / masked:.0f}x"])
-    return (f"### {scene.size}x{scene.size}, frame time (best of {repeats})\n\n"
-            + table(["", "ms", "copies", "engine speed-up"], rows))
+    rows = [["numpy copy of the base normal map (new array): the baseline",
+             f"{copy * 1e3:.1f}", "1.0", "", "", ""]]
+    cases = [(f"albedo {mode}, 8 masked", True, mode) for mode in MODES]
+    cases.append(("albedo multiply, 8 dense", False, "multiply"))
+    for label, masked, mode in cases:
+        stack = scene.colour_stack(8, masked, mode)
+        runs = repeats if masked else max(1, repeats // 2)
+        normal = frame_time(stack, runs, channels=["normal"])
+        albedo = frame_time(stack, runs, channels=["albedo"])
+        active = active_layers(stack, {layer.name: 0.8 for layer in stack.layers})
+        numpy_path = best_of(runs, lambda: reference_colour(stack, "albedo", active))
+        rows.append([label, f"{albedo * 1e3:.1f}", f"{albedo / copy:.1f}",
+                     f"{numpy_path * 1e3:.1f}", f"{normal * 1e3:.1f}",
+                     f"{albedo / normal:.2f} / {numpy_path / normal:.2f}"])
+        del stack
+    return (f"### {scene.size}x{scene.size} albedo (HxWx3 linear), frame time beside the "
+            f"compound normal kernel on the same stack (best of {repeats})\n\n"
+            + table(["", "albedo ms (kernel)", "copies", "albedo ms (numpy path)",
+                     "normals ms", "albedo / normals: kernel / numpy"], rows))
 
 
 def bench_grid(sizes: list[int], repeats: int) -> str:
@@ -345,6 +383,7 @@ def main(argv: list[str] | None = None) -> None:
     scene = Scene(top)
     print(bench_methods(scene, repeats, fold=True), end="\n\n")
     print(bench_memory(scene), end="\n\n")
+    print(bench_colour(scene, repeats), end="\n\n")
     del scene
     print(bench_grid(sizes, repeats), end="\n\n")
     print(bench_detail(), end="\n\n")

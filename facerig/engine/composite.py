@@ -6,7 +6,9 @@ Colour (albedo in linear light, roughness, cavity): each layer's map applied by 
 under the same mask and weight. A layer whose weight is 0 is skipped, and no layer touches
 a texel outside its region. ``compound``, ``rnm``, ``surface`` and the other methods
 without rounding run in one fused, tiled, parallel kernel (:mod:`facerig.engine.kernels`);
-``overlay`` and ``photoshop`` run the reference maths on each layer's box.
+``overlay`` and ``photoshop`` run the reference maths on each layer's box. Every colour
+mode runs in the fused colour kernel (:mod:`facerig.engine.colour_kernel`);
+:func:`reference_colour` is the same maths in numpy on each layer's box.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import numpy as np
 
 from facerig.errors import InputError
 from facerig.maps.blend import blend
-from facerig.maps.modes import apply_mode
+from facerig.maps.modes import apply_mode, resolve_mode
 from facerig.engine.stack import LayerStack, StackLayer
 
 __all__ = ["composite", "Compositor", "active_layers", "FUSED_METHODS"]
@@ -72,7 +74,31 @@ def reference_normals(stack: LayerStack, active: Active) -> np.ndarray:
     return out
 
 
-def composite_colour(stack: LayerStack, kind: str, active: Active) -> np.ndarray:
+def fused_colour(stack: LayerStack, kind: str, active: Active) -> np.ndarray:
+    """The ``kind`` channel by the fused colour kernel (see :func:`reference_colour`)."""
+    from facerig.engine.colour_kernel import MODE_CODES, fused_colour as kernel
+
+    packed = stack.packed
+    base = np.ascontiguousarray(stack.base[kind], dtype=np.float32)
+    for layer, _ in active:
+        if kind in layer.maps and layer.maps[kind].shape[2:] != base.shape[2:]:
+            raise InputError(f"layer {layer.name!r} {kind} map has shape "
+                             f"{layer.maps[kind].shape} but the base's is {base.shape}")
+    modes = np.array([MODE_CODES[resolve_mode(layer.mode(kind))] if kind in layer.maps else -1
+                      for layer in stack.layers], dtype=np.int64)
+    values, offsets = packed.colour_maps(kind)
+    out = np.empty_like(base)  # the kernel writes every texel: the base's, or the composite
+    tiles, idle, starts, order, weights = packed.schedule(
+        [(layer, weight) for layer, weight in active if kind in layer.maps])
+    height, width = stack.shape
+    kernel(out.reshape(-1), base.reshape(-1), height, width, math.prod(base.shape[2:]),
+           packed.grid[1], tiles, idle, starts, order, packed.boxes, weights, modes, values,
+           offsets, packed.kinds, packed.mask_offsets, packed.m8, packed.m16, packed.m32,
+           packed.tables, packed.table_offsets)
+    return out
+
+
+def reference_colour(stack: LayerStack, kind: str, active: Active) -> np.ndarray:
     """The ``kind`` channel (albedo, roughness, cavity): each layer's map by its mode, at
     its weight times its mask, on its box; layers without a ``kind`` map change nothing."""
     out = np.array(stack.base[kind], copy=True)
@@ -102,7 +128,7 @@ def composite(stack: LayerStack, weights: Mapping[str, float], *,
     out = {}
     for kind in kinds:
         if kind != "normal":
-            out[kind] = composite_colour(stack, kind, active)
+            out[kind] = fused_colour(stack, kind, active)
         elif stack.method in FUSED_METHODS:
             out[kind] = fused_normals(stack, active)
         else:

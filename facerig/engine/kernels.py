@@ -190,13 +190,23 @@ def _tile_box(tile, height, width, grid_cols):
     return r0, c0, min(TILE, height - r0), min(TILE, width - c0)
 
 
+@njit(**_INLINE)
+def _overlap(boxes, layer, r0, c0, th, tw):
+    """Layer ``layer``'s box (row, col, height, width) and the rows ``i0:i1`` and columns
+    ``j0:j1`` of the map it shares with the tile at ``r0, c0`` of ``th`` x ``tw``."""
+    box_r, box_c, box_h, box_w = boxes[layer, 0], boxes[layer, 1], boxes[layer, 2], boxes[layer, 3]
+    return (box_r, box_c, box_h, box_w, max(r0, box_r), min(r0 + th, box_r + box_h),
+            max(c0, box_c), min(c0 + tw, box_c + box_w))
+
+
 @njit(**_OPTIONS)
-def _copy_tile(tile, flat, base, height, width, grid_cols):
-    """Tile number ``tile`` of ``base`` into ``flat`` (both HxWx3 flattened), row by row."""
+def _copy_tile(tile, flat, base, height, width, channels, grid_cols):
+    """Tile number ``tile`` of ``base`` into ``flat`` (both HxWxC flattened, C =
+    ``channels``), row by row."""
     r0, c0, th, tw = _tile_box(tile, height, width, grid_cols)
     for i in range(th):
-        at = ((r0 + i) * width + c0) * 3
-        flat[at:at + 3 * tw] = base[at:at + 3 * tw]
+        at = ((r0 + i) * width + c0) * channels
+        flat[at:at + channels * tw] = base[at:at + channels * tw]
 
 
 @njit(**_OPTIONS)
@@ -216,10 +226,7 @@ def _tile(n, flat, base, height, width, code, grid_cols, tiles, starts, order, b
             sz[i, j] = base[at + 3 * j + 2]
     for k in range(starts[n], starts[n + 1]):
         layer = order[k]
-        box_r, box_c = boxes[layer, 0], boxes[layer, 1]
-        box_h, box_w = boxes[layer, 2], boxes[layer, 3]
-        i0, i1 = max(r0, box_r), min(r0 + th, box_r + box_h)
-        j0, j1 = max(c0, box_c), min(c0 + tw, box_c + box_w)
+        box_r, box_c, box_h, box_w, i0, i1, j0, j1 = _overlap(boxes, layer, r0, c0, th, tw)
         size = box_h * box_w
         count = j1 - j0
         raw = kinds[layer] == 0 and weights[layer] == _ONE
@@ -261,4 +268,4 @@ def fused_normals(out, base, code, grid_cols, tiles, idle, starts, order, boxes,
         _tile(n, flat, source, height, width, code, grid_cols, tiles, starts, order, boxes,
               weights, planes, offsets, kinds, mask_offsets, m8, m16, m32, tables, table_offsets)
     for n in prange(idle.size):
-        _copy_tile(idle[n], flat, source, height, width, grid_cols)
+        _copy_tile(idle[n], flat, source, height, width, 3, grid_cols)

@@ -1,9 +1,10 @@
-"""The layers of a stack packed for the fused kernel: every layer's normals as x, y, z
-planes of its box in one buffer, its mask codes in one buffer per code type, and which
-tiles of the map each layer occupies.
+"""The layers of a stack packed for the fused kernels: every layer's normals as x, y, z
+planes of its box in one buffer, each colour channel's maps (albedo, roughness, cavity) as
+they are, box after box, in one buffer per channel, its mask codes in one buffer per code
+type, and which tiles of the map each layer occupies.
 
-Packing moves the data, it does not copy it twice: each layer's ``maps["normal"]`` and
-``region.codes`` become views into these buffers.
+Packing moves the data, it does not copy it twice: each layer's maps and ``region.codes``
+become views into these buffers.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from facerig.errors import InputError
 from facerig.engine.regions import tile_grid
 
 if TYPE_CHECKING:
@@ -25,11 +27,17 @@ _MASK_KINDS = {None: 0, np.dtype(np.uint8): 1, np.dtype(np.uint16): 2, np.dtype(
 
 
 class PackedLayers:
-    """The arrays :func:`facerig.engine.kernels.fused_normals` reads, for a stack's layers."""
+    """The arrays :func:`facerig.engine.kernels.fused_normals` and
+    :func:`facerig.engine.colour_kernel.fused_colour` read, for a stack's layers.
+
+    ``colour[kind]`` is ``(values, offsets)``: layer ``l``'s ``kind`` map, float32 as the
+    layer holds it (hxw or hxwxC), is ``values[offsets[l]:offsets[l + 1]]`` (empty: none).
+    """
 
     def __init__(self, layers: Sequence[StackLayer], shape: tuple[int, int],
                  planes: np.ndarray, offsets: np.ndarray, masks: dict[int, np.ndarray],
-                 mask_offsets: np.ndarray, tables: np.ndarray, table_offsets: np.ndarray):
+                 mask_offsets: np.ndarray, tables: np.ndarray, table_offsets: np.ndarray,
+                 colour: dict[str, tuple[np.ndarray, np.ndarray]]):
         count = len(layers)
         self.grid = tile_grid(shape)
         self.index = {layer.name: i for i, layer in enumerate(layers)}
@@ -43,6 +51,12 @@ class PackedLayers:
         self.planes, self.offsets = planes, offsets
         self.m8, self.m16, self.m32 = masks[1], masks[2], masks[3]
         self.mask_offsets, self.tables, self.table_offsets = mask_offsets, tables, table_offsets
+        self.colour = colour
+        self._no_colour = (np.zeros(1, np.float32), np.zeros(count + 1, np.int64))
+
+    def colour_maps(self, kind: str) -> tuple[np.ndarray, np.ndarray]:
+        """``(values, offsets)`` of the layers' ``kind`` maps (see the class)."""
+        return self.colour.get(kind, self._no_colour)
 
     def schedule(self, active: Sequence[tuple[StackLayer, float]]
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -62,10 +76,23 @@ class PackedLayers:
         return tiles.astype(np.int64), np.flatnonzero(idle), starts, chosen[which], weights
 
 
+def _colour_offsets(layers: Sequence[StackLayer], kind: str) -> np.ndarray:
+    """Where each layer's ``kind`` map starts in its channel's buffer (the last: the end);
+    a map whose size is not its region's box is refused."""
+    sizes = []
+    for layer in layers:
+        values = layer.maps.get(kind)
+        if values is not None and values.shape[:2] != layer.region.shape:
+            raise InputError(f"layer {layer.name!r} {kind} map is {values.shape[:2]} but its "
+                             f"region's box is {layer.region.shape}")
+        sizes.append(0 if values is None else values.size)
+    return np.cumsum([0, *sizes], dtype=np.int64)
+
+
 def pack_layers(layers: Sequence[StackLayer], shape: tuple[int, int]
                 ) -> tuple[list[StackLayer], PackedLayers]:
-    """The layers with their normals and mask codes moved into shared buffers, and those
-    buffers; a layer without a normal map (an empty region) packs nothing."""
+    """The layers with their maps and mask codes moved into shared buffers, and those
+    buffers; a layer without a normal map (an empty region) packs no normals."""
     sizes = [l.region.shape[0] * l.region.shape[1] if "normal" in l.maps else 0 for l in layers]
     offsets = np.cumsum([0, *(3 * s for s in sizes)], dtype=np.int64)
     planes = np.empty(int(offsets[-1]), dtype=np.float32)
@@ -85,6 +112,11 @@ def pack_layers(layers: Sequence[StackLayer], shape: tuple[int, int]
                 table_offsets[i] = table_fill
                 tables.append(layer.region.table)
                 table_fill += layer.region.table.size
+    kinds = dict.fromkeys(kind for l in layers for kind in l.maps if kind != "normal")
+    colour = {}
+    for kind in kinds:
+        ends = _colour_offsets(layers, kind)
+        colour[kind] = np.empty(max(1, int(ends[-1])), dtype=np.float32), ends
     dtypes = {1: np.uint8, 2: np.uint16, 3: np.float32}
     masks = {kind: np.concatenate([c.ravel() for c in parts]) if parts else np.zeros(1, dtypes[kind])
              for kind, parts in by_kind.items()}
@@ -97,6 +129,11 @@ def pack_layers(layers: Sequence[StackLayer], shape: tuple[int, int]
             view = planes[offsets[i]:offsets[i + 1]].reshape(3, h, w)
             view[...] = np.moveaxis(layer.maps["normal"], -1, 0)
             maps["normal"] = np.moveaxis(view, 0, -1)
+        for kind, (values, ends) in colour.items():
+            if kind in maps:
+                view = values[ends[i]:ends[i + 1]].reshape(maps[kind].shape)
+                view[...] = maps[kind]
+                maps[kind] = view
         if region.codes is not None:
             kind = _MASK_KINDS[region.codes.dtype]
             start = mask_offsets[i]
@@ -104,5 +141,5 @@ def pack_layers(layers: Sequence[StackLayer], shape: tuple[int, int]
             region = replace(region, codes=codes)
         packed_layers.append(replace(layer, maps=maps, region=region))
     packed = PackedLayers(packed_layers, shape, planes, offsets, masks, mask_offsets,
-                          np.concatenate(tables), table_offsets)
+                          np.concatenate(tables), table_offsets, colour)
     return packed_layers, packed
