@@ -30,7 +30,9 @@ def _turntable(args: argparse.Namespace) -> None:
         maps=args.maps or (), convention=args.convention, count=args.count, turn=args.yaw,
         swing=args.swing,
         size=args.size, frame=args.frame, methods=_methods(args.compare), split=args.split,
-        view=view, fps=parse_fps(args.fps), progress=_progress(args))
+        view=view, fps=parse_fps(args.fps), environment=args.env,
+        environment_rotate=args.env_rotate, lights_fixed_to=args.lights_fixed_to,
+        progress=_progress(args))
     if not args.quiet:
         print(f"{result.pattern} ({len(result.frames)} frames)")
         print("\n".join(str(p) for p in (result.mp4, result.gif, result.sheet)))
@@ -67,7 +69,8 @@ def _shared(p: argparse.ArgumentParser, count_help: str) -> None:
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "turntable", help="a lit head turning while a performance plays",
-        description="Render MESH turning one revolution under a key/fill/rim light rig while "
+        description="Render MESH turning one revolution under a key/fill/rim light rig (or an "
+                    "HDR environment, --env) while "
                     "RIG, driven by CURVES, plays through the engine (or fixed --maps), one GL "
                     "context for every frame. Writes the PNG sequence and, beside it, an MP4 "
                     "(H.264), a GIF and a contact sheet.",
@@ -92,6 +95,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--compare", metavar="M1,M2",
                    help="the same frames through several blend methods, side by side")
     p.add_argument("--split", action="store_true", help="neutral beside the expression")
+    light = p.add_argument_group("light")
+    light.add_argument("--env", metavar="FILE",
+                       help="a lat-long HDR environment (.exr or .hdr, linear) lights the head "
+                            "instead of the key/fill/rim rig: +Y up, the map's centre behind "
+                            "the camera (lighting the face at yaw 0), its right half on the "
+                            "camera's left")
+    light.add_argument("--env-rotate", type=float, default=0.0, metavar="DEG",
+                       help="turn the environment DEG degrees about +Y, right-handed (90 moves "
+                            "the map's centre to the camera's right)")
+    light.add_argument("--lights-fixed-to", choices=("camera", "head"), default="camera",
+                       help="camera: the head turns under the lights (default); head: the "
+                            "lights or environment turn with it")
     views = p.add_mutually_exclusive_group()
     views.add_argument("--wireframe", action="store_true", help="edges over the lit surface")
     views.add_argument("--normals", action="store_true", help="the normal map as colour")

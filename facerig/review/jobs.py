@@ -1,20 +1,23 @@
 """The review verbs from files: read and check every input, then render.
 
 ``facerig turntable`` and ``facerig review`` each call one function here; every input (mesh,
-rig and its maps, curves, frame range, methods, output template) is read and checked before
-the first frame is drawn, so bad input leaves no output behind.
+rig and its maps, curves, frame range, methods, environment, output template) is read and
+checked before the first frame is drawn, so bad input leaves no output behind.
 """
 
 from __future__ import annotations
 
 import os
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
 from facerig.errors import InputError
 from facerig.maps.blend import resolve
+from facerig.review.environment import load_environment
+from facerig.review.lights import STUDIO, LightRig, environment_rig
 from facerig.review.meshes import load_mesh
 from facerig.review.page import COMPARED_METHODS, Review, write_review
 from facerig.review.turntable import Turntable, check_output, pick_frames, render_turntable
@@ -61,6 +64,17 @@ def _fixed_maps(paths: Sequence[Path_], convention: str) -> tuple[np.ndarray, np
     return normal, albedo
 
 
+def _lights(environment: Path_ | None, rotate: float, fixed_to: str) -> LightRig:
+    """The studio rig, or the environment file's light alone, fixed to ``fixed_to``."""
+    if not np.isfinite(rotate):
+        raise InputError(f"--env-rotate {rotate}: expected a finite number of degrees")
+    if environment is None:
+        if rotate:
+            raise InputError("--env-rotate turns an environment: give one with --env FILE")
+        return replace(STUDIO, fixed_to=fixed_to)
+    return environment_rig(load_environment(environment, rotate=rotate), fixed_to=fixed_to)
+
+
 def run_turntable(
     output: Path_,
     *,
@@ -74,12 +88,18 @@ def run_turntable(
     fps: float = 24.0,
     methods: Sequence[str] = (),
     split: bool = False,
+    environment: Path_ | None = None,
+    environment_rotate: float = 0.0,
+    lights_fixed_to: str = "camera",
     **options: Any,
 ) -> Turntable:
     """A turntable of a rig driven by curves (``count`` frames spread over ``frames`` or
-    the curves' span), or of fixed ``maps`` (normal, optional albedo) over ``count`` frames.
-    ``options`` (turn, size, frame, view, progress) are :func:`render_turntable`'s."""
+    the curves' span), or of fixed ``maps`` (normal, optional albedo) over ``count`` frames,
+    under the studio lights or a lat-long HDR ``environment`` turned ``environment_rotate``
+    degrees about +Y, fixed to the camera or the head. ``options`` (turn, size, frame, view,
+    progress) are :func:`render_turntable`'s."""
     check_output(output)
+    options["lights"] = _lights(environment, environment_rotate, lights_fixed_to)
     if bool(maps) == bool(rig or curves):
         raise InputError("give --rig and --curves, or --maps NORMAL [ALBEDO], not both")
     if (rig is None) != (curves is None):

@@ -15,7 +15,7 @@ import numpy as np
 from facerig.errors import FacerigError, InputError
 from facerig.review.framing import Framing
 from facerig.review.glcontext import GLContext
-from facerig.review.lights import STUDIO, LightRig
+from facerig.review.lights import MAX_LIGHTS, STUDIO, LightRig, yaw_rotation
 from facerig.review.shaders import FRAGMENT, MODES, VERTEX
 from facerig.review.tangents import SurfaceMesh
 
@@ -27,13 +27,6 @@ MAX_SIZE = 8192
 VIEWS = ("shaded", "normals", "wireframe")
 _EDGE_COLOUR = (0.95, 0.75, 0.2, 0.4)  # drawn blended over the surface
 _FLOATS_PER_VERTEX = 12  # position 3, normal 3, tangent 4, uv 2
-
-
-def yaw_rotation(yaw_deg: float) -> np.ndarray:
-    """Rotation by ``yaw_deg`` about +Y, right-handed: +Z turns towards +X."""
-    yaw = np.radians(yaw_deg)
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
 
 
 def _gl():
@@ -202,13 +195,17 @@ class Renderer:
                               projection.astype(np.float32))
         rig = self.lights
         count = len(rig.lights)
-        towards = np.zeros((4, 3), np.float32)
-        radiance = np.zeros((4, 3), np.float32)
-        towards[:count] = [light.direction() for light in rig.lights]
-        radiance[:count] = [light.radiance() for light in rig.lights]
+        towards = np.zeros((MAX_LIGHTS, 3), np.float32)
+        radiance = np.zeros((MAX_LIGHTS, 3), np.float32)
+        towards[:count], environment = rig.in_view(yaw)
+        radiance[:count] = np.reshape([light.radiance() for light in rig.lights], (-1, 3))
         gl.glUniform1i(location("u_light_count"), count)
-        gl.glUniform3fv(location("u_light_towards"), 4, towards)
-        gl.glUniform3fv(location("u_light_radiance"), 4, radiance)
+        gl.glUniform3fv(location("u_light_towards"), MAX_LIGHTS, towards)
+        gl.glUniform3fv(location("u_light_radiance"), MAX_LIGHTS, radiance)
+        gl.glUniform1i(location("u_has_environment"), int(environment is not None))
+        if environment is not None:
+            gl.glUniformMatrix4fv(location("u_environment"), 3, gl.GL_TRUE,
+                                  np.ascontiguousarray(environment, np.float32))
         gl.glUniform1f(location("u_ambient"), rig.ambient)
         gl.glUniform1f(location("u_specular"), rig.specular)
         gl.glUniform1f(location("u_shininess"), rig.shininess)

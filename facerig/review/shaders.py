@@ -1,9 +1,12 @@
-"""GLSL of the review renderer: a tangent-space normal-mapped surface under directional lights.
+"""GLSL of the review renderer: a tangent-space normal-mapped surface under directional
+lights and, optionally, an environment's diffuse light.
 
 The pixel shader rebuilds the frame as MikkTSpace bakers expect: the interpolated vertex
 normal and tangent are not renormalised, the bitangent is ``w * cross(N, T)``, and only the
-perturbed normal is normalised. Colour textures hold linear light; the output is encoded to
-sRGB once, here.
+perturbed normal is normalised. The environment's irradiance is Ramamoorthi and Hanrahan's
+``(n, 1)^T M (n, 1)`` per channel at that normal (:mod:`facerig.review.environment`),
+divided by pi (Lambert) and clamped at 0. Colour textures hold linear light; the output is
+encoded to sRGB once, here.
 """
 
 from __future__ import annotations
@@ -45,6 +48,8 @@ uniform int u_light_count;
 uniform vec3 u_light_towards[4];
 uniform vec3 u_light_radiance[4];
 uniform float u_ambient;
+uniform int u_has_environment;
+uniform mat4 u_environment[3];
 uniform float u_specular;
 uniform float u_shininess;
 uniform vec4 u_flat_colour;
@@ -64,6 +69,12 @@ void main() {
     vec3 n = normalize(texel.x * v_tangent.xyz + texel.y * bitangent + texel.z * v_normal);
     vec3 albedo = texture(u_albedo_map, v_uv).rgb;
     vec3 diffuse = vec3(u_ambient);
+    if (u_has_environment == 1) {
+        vec4 n4 = vec4(n, 1.0);
+        vec3 irradiance = vec3(dot(n4, u_environment[0] * n4), dot(n4, u_environment[1] * n4),
+                               dot(n4, u_environment[2] * n4));
+        diffuse += max(irradiance, 0.0) / 3.14159265;
+    }
     vec3 highlight = vec3(0.0);
     for (int i = 0; i < u_light_count; ++i) {
         float lambert = max(dot(n, u_light_towards[i]), 0.0);

@@ -1,5 +1,6 @@
-"""Turntables: the head turning under fixed lights while a performance plays through the
-engine, written as a PNG sequence, an MP4, a GIF and a contact sheet.
+"""Turntables: the head turning under lights fixed to the camera (or to the head) while a
+performance plays through the engine, written as a PNG sequence, an MP4, a GIF and a
+contact sheet. The lights are the studio rig or an HDR environment (:mod:`.environment`).
 
 One :class:`~facerig.review.renderer.Renderer` (one GL context) draws every frame. A frame
 is one or more panels side by side: the expression, or neutral beside it (``split``), or
@@ -23,6 +24,7 @@ from facerig.io.sequences import parse_sequence
 from facerig.maps.blend import resolve
 from facerig.review.contactsheet import Card, contact_sheet, labelled
 from facerig.review.framing import frame_mesh
+from facerig.review.lights import STUDIO, LightRig
 from facerig.review.meshes import load_mesh
 from facerig.review.renderer import VIEWS, Renderer
 from facerig.review.tangents import SurfaceMesh
@@ -153,6 +155,7 @@ def render_turntable(
     split: bool = False,
     view: str = "shaded",
     fps: float = 24.0,
+    lights: LightRig = STUDIO,
     progress: Callable[[str], None] | None = None,
 ) -> Turntable:
     """Render a turntable to the PNG sequence ``output`` (``out/turntable.####.png``), with
@@ -164,7 +167,8 @@ def render_turntable(
     (default: the bundled head) turns ``turn`` degrees over the sequence (0 holds it still),
     right-handed about +Y (the face turns towards the viewer's right first); or, with
     ``swing``, sways ``swing`` degrees to each side and back once, the face always in view
-    (a take's expressions need not peak while the back of the head is shown).
+    (a take's expressions need not peak while the back of the head is shown). ``lights``:
+    the studio rig by default, or :func:`~facerig.review.lights.environment_rig`.
     """
     sequence = check_output(output)
     if view not in VIEWS:
@@ -191,7 +195,7 @@ def render_turntable(
     written, cards = [], []
     compose = render = 0.0
     mp4, gif = sequence.beside(".mp4"), sequence.beside(".gif")
-    with Renderer(mesh, size) as renderer:  # no GL, no output folder
+    with Renderer(mesh, size, lights=lights) as renderer:  # no GL, no output folder
         ensure_folder(sequence.path(1).parent)
         with movies(mp4, gif, fps, count) as add_to_movies:
             for index, (yaw, weights) in enumerate(zip(yaws, rows)):
