@@ -144,6 +144,30 @@ def frame_time(stack: LayerStack, repeats: int, weight: float = 0.8,
     return best_of(repeats, lambda: composite(stack, weights, channels=channels))
 
 
+def bench_methods(scene: Scene, repeats: int, fold: bool) -> str:
+    copy = scene.copy_time(repeats)
+    copyto = scene.copyto_time(repeats)
+    rows = [["numpy copy of the base (new array): the baseline", f"{copy * 1e3:.1f}", "1.0", ""],
+            ["numpy copyto of the base (array allocated before)", f"{copyto * 1e3:.1f}",
+             f"{copyto / copy:.2f}", ""]]
+    for method in KERNEL_METHODS:
+        masked = frame_time(scene.stack(method, 8), repeats)
+        dense = frame_time(scene.stack(method, 8, masked=False), max(1, repeats // 2))
+        rows.append([f"engine {method}, 8 masked", f"{masked * 1e3:.1f}", f"{masked / copy:.1f}",
+                     ""])
+        rows.append([f"engine {method}, 8 dense", f"{dense * 1e3:.1f}", f"{dense / copy:.1f}",
+                     ""])
+        if fold:
+            start = time.perf_counter()
+            blend_stack(scene.base, [scene.layer] * 8, method, weights=[0.8] * 8,
+                        masks=scene.masks[:8])
+            folded = time.perf_counter() - start
+            rows.append([f"blend_stack {method}, 8 masked", f"{folded * 1e3:.0f}",
+                         f"{folded / copy:.0f}", f"{folded / masked:.0f}x"])
+    return (f"### {scene.size}x{scene.size}, frame time (best of {repeats})\n\n"
+            + table(["", "ms", "copies", "engine speed-up"], rows))
+
+
 def bench_colour(scene: Scene, repeats: int) -> str:
     """Albedo by the fused colour kernel and by the numpy path, beside the compound normal
     kernel on the same stacks."""
