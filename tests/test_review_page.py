@@ -105,3 +105,24 @@ def test_a_frame_outside_the_take_is_refused_before_anything_is_written(tmp_path
     assert code == 2
     assert re.search(r"frame 99999 is not in the take's frames 0\.\.\d+$", capsys.readouterr().err)
     assert not folder.exists()
+
+
+def test_an_environment_lights_the_turntable_and_the_method_strip(page, tmp_path):
+    from facerig.io.images import write_image
+
+    sky = np.zeros((32, 64, 3), np.float32)
+    sky[:, 40:56] = 4.0  # bright on the camera's left only (the map's right half)
+    env = write_image(tmp_path / "left.exr", sky, bits="32")
+    folder = tmp_path / "lit"
+    code = main(["review", "--rig", str(BUNDLED_RIG), "--curves", str(BUNDLED_TAKE),
+                 "--count", "3", "--size", "96", "--compare", "compound,average",
+                 "--env", str(env), "-o", str(folder), "--quiet"])
+    assert code == 0
+    studio = {p.name: read_image(p) for p in page.parent.glob("compare.*.png")}
+    lit = {p.name: read_image(p) for p in folder.glob("compare.*.png")}
+    assert studio.keys() == lit.keys() and len(lit) == 1
+    (name, strip), = lit.items()
+    assert strip.shape == studio[name].shape and np.abs(strip - studio[name]).mean() > 0.02
+    frame = read_image(folder / "turntable" / "turntable.0001.png")
+    half = frame.shape[1] // 2
+    assert frame[:, :half].mean() > frame[:, half:].mean()  # lit from the camera's left

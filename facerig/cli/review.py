@@ -46,9 +46,27 @@ def _review(args: argparse.Namespace) -> None:
     review = run_review(
         args.output, rig=args.rig, curves=args.curves, mesh=args.mesh, frames=args.frames,
         count=args.count, size=args.size, frame=args.frame, bake_frame=args.bake_frame,
-        fps=parse_fps(args.fps), swing=args.swing, progress=_progress(args), **kwargs)
+        fps=parse_fps(args.fps), swing=args.swing, environment=args.env,
+        environment_rotate=args.env_rotate, lights_fixed_to=args.lights_fixed_to,
+        progress=_progress(args), **kwargs)
     if not args.quiet:
         print(review.index)
+
+
+def _light_options(p: argparse.ArgumentParser) -> None:
+    """``--env``, ``--env-rotate`` and ``--lights-fixed-to``."""
+    light = p.add_argument_group("light")
+    light.add_argument("--env", metavar="FILE",
+                       help="a lat-long HDR environment (.exr or .hdr, linear) lights the head "
+                            "instead of the key/fill/rim rig: +Y up, the map's centre behind "
+                            "the camera (lighting the face at yaw 0), its right half on the "
+                            "camera's left")
+    light.add_argument("--env-rotate", type=float, default=0.0, metavar="DEG",
+                       help="turn the environment DEG degrees about +Y, right-handed (90 moves "
+                            "the map's centre to the camera's right)")
+    light.add_argument("--lights-fixed-to", choices=("camera", "head"), default="camera",
+                       help="camera: the head turns under the lights (default); head: the "
+                            "lights or environment turn with it")
 
 
 def _shared(p: argparse.ArgumentParser, count_help: str) -> None:
@@ -95,18 +113,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--compare", metavar="M1,M2",
                    help="the same frames through several blend methods, side by side")
     p.add_argument("--split", action="store_true", help="neutral beside the expression")
-    light = p.add_argument_group("light")
-    light.add_argument("--env", metavar="FILE",
-                       help="a lat-long HDR environment (.exr or .hdr, linear) lights the head "
-                            "instead of the key/fill/rim rig: +Y up, the map's centre behind "
-                            "the camera (lighting the face at yaw 0), its right half on the "
-                            "camera's left")
-    light.add_argument("--env-rotate", type=float, default=0.0, metavar="DEG",
-                       help="turn the environment DEG degrees about +Y, right-handed (90 moves "
-                            "the map's centre to the camera's right)")
-    light.add_argument("--lights-fixed-to", choices=("camera", "head"), default="camera",
-                       help="camera: the head turns under the lights (default); head: the "
-                            "lights or environment turn with it")
+    _light_options(p)
     views = p.add_mutually_exclusive_group()
     views.add_argument("--wireframe", action="store_true", help="edges over the lit surface")
     views.add_argument("--normals", action="store_true", help="the normal map as colour")
@@ -131,4 +138,5 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--bake-frame", type=int, metavar="F",
                    help="the frame whose maps and method strip are shown (default: where the "
                         "weights peak)")
+    _light_options(p)
     p.set_defaults(func=_review, count=48)

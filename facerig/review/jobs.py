@@ -134,14 +134,19 @@ def run_review(
     bake_frame: int | None = None,
     fps: float = 24.0,
     swing: float | None = None,
+    environment: Path_ | None = None,
+    environment_rotate: float = 0.0,
+    lights_fixed_to: str = "camera",
     progress: Callable[[str], None] | None = None,
 ) -> Review:
     """The review page of a take (every frame of ``frames``, or the curves' span) in
-    ``folder``."""
+    ``folder``, lit as :func:`run_turntable` lights it."""
+    lights = _lights(environment, environment_rotate, lights_fixed_to)
     methods = [resolve(name) for name in methods]
     surface = load_mesh(mesh)
     stack, table = _stack_and_table(rig, curves, frames, None, fps)
     return write_review(folder, rig=stack.rig, table=table, take=str(curves), stack=stack,
                           mesh=surface, count=count, size=size, frame=frame, methods=methods,
-                          bake_frame=bake_frame, fps=fps, swing=swing, progress=progress)
+                          bake_frame=bake_frame, fps=fps, swing=swing, lights=lights,
+                          progress=progress)
 

@@ -25,6 +25,7 @@ from facerig.io.mapfiles import write_normals
 from facerig.maps.colour import linear_to_srgb
 from facerig.review.meshes import load_mesh
 from facerig.review.tangents import SurfaceMesh
+from facerig.review.lights import STUDIO, LightRig
 from facerig.review.turntable import Turntable, compare_strip, pick_frames, render_turntable
 
 __all__ = ["COMPARED_METHODS", "Review", "peak_frame", "table_rows", "write_review"]
@@ -151,6 +152,7 @@ def write_review(
     bake_frame: int | None = None,
     fps: float = 24.0,
     swing: float | None = None,
+    lights: LightRig = STUDIO,
     progress: Callable[[str], None] | None = None,
 ) -> Review:
     """Write the review of ``table`` (a ``WeightTable`` of ``rig`` over a take, every frame)
@@ -159,7 +161,8 @@ def write_review(
     ``turntable`` reuses one already rendered inside ``folder``; otherwise
     ``count`` frames spread over the take are rendered at ``size``. ``bake_frame`` (default:
     the frame where the weights peak) is the frame the method strip and baked maps show;
-    ``swing`` sways the head instead of turning it (see :func:`render_turntable`).
+    ``swing`` sways the head instead of turning it and ``lights`` light it (see
+    :func:`render_turntable`).
     """
     from facerig.engine import LayerStack, composite
     from facerig.review.plots import plot_weights
@@ -179,7 +182,7 @@ def write_review(
         rows = table_rows(table, pick_frames(np.arange(len(frames)), count))
         turntable = render_turntable(folder / "turntable" / "turntable.####.png", mesh=mesh,
                                      stack=stack, table=rows, size=size, frame=frame, fps=fps,
-                                     swing=swing, progress=progress)
+                                     swing=swing, lights=lights, progress=progress)
     _check_inside(folder, turntable)
     plot = plot_weights(folder / "weights.png", table, title=title)
 
@@ -197,7 +200,7 @@ def write_review(
                          else np.full((8, 8, 3), 0.5, np.float32), bits=8, colorspace="sRGB")
     compare = write_image(folder / f"compare.{bake:04d}.png",
                           compare_strip(stack, weights, methods, mesh=mesh,
-                                        size=min(size, 384), frame=frame),
+                                        size=min(size, 384), frame=frame, lights=lights),
                           bits=8, colorspace="sRGB")
 
     files = {"mp4": turntable.mp4, "gif": turntable.gif, "sheet": turntable.sheet,

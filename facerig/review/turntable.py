@@ -118,11 +118,12 @@ def _panels(renderer: Renderer, framing, labels: Sequence[str],
 
 def compare_strip(stack, weights: Mapping[str, float], methods: Sequence[str], *,
                   mesh: SurfaceMesh | None = None, size: int = 384, frame: str = "face",
-                  yaw: float = 25.0) -> np.ndarray:
-    """One frame's weights through each blend method, side by side and labelled (HxWx3)."""
+                  yaw: float = 25.0, lights: LightRig = STUDIO) -> np.ndarray:
+    """One frame's weights through each blend method, side by side and labelled (HxWx3),
+    under ``lights`` (see :func:`render_turntable`)."""
     mesh = load_mesh() if mesh is None else mesh
     maps = _Maps(stack, None, None, methods, False)
-    with Renderer(mesh, size) as renderer:
+    with Renderer(mesh, size, lights=lights) as renderer:
         panels = _panels(renderer, frame_mesh(mesh.positions, frame), maps.labels,
                          maps(weights), yaw, "shaded")
     return np.concatenate(panels, axis=1)
