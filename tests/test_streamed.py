@@ -3,6 +3,11 @@ values across every strip boundary, errors placed in the whole file, nothing lef
 
 from __future__ import annotations
 
+import signal
+import subprocess
+import sys
+import time
+
 import numpy as np
 import OpenImageIO as oiio
 import pytest
@@ -123,3 +128,29 @@ def test_counts_and_weights_are_checked_before_anything_is_read(inputs, tmp_path
     with pytest.raises(InputError, match=r"weights \[1.0, nan\]: expected finite numbers"):
         fold_files(base, [l1, l2], out, weights=[1.0, float("nan")])
     assert not out.exists()
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_signal_mid_blend_stops_every_thread_and_leaves_the_old_output(sig, code, tmp_path,
+                                                                          random_normals):
+    """A real process, its reader, folds and writer busy on 2048 rows: the signal ends it
+    promptly, with the old output and no temporary left."""
+    maps = [write_normals(tmp_path / f"{i}.exr", random_normals(2048, 2048), bits="32")
+            for i in range(2)]
+    out = tmp_path / "out"
+    out.mkdir()
+    old = write_normals(out / "r.exr", random_normals(8, 8))
+    before = old.read_bytes()
+    run = subprocess.Popen([sys.executable, "-m", "facerig", "blend", str(maps[0]),
+                            str(maps[1]), "--method", "surface", "--compression", "zip",
+                            "-o", str(old)], stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not any(p.name.startswith(".~fr.") for p in out.iterdir()):  # the write has begun
+        assert run.poll() is None and time.monotonic() < deadline
+        time.sleep(0.01)
+    run.send_signal(sig)
+    _, err = run.communicate(timeout=30)
+    assert run.returncode == code, err
+    assert "nothing was written" in err
+    assert sorted(p.name for p in out.iterdir()) == ["r.exr"]
+    assert old.read_bytes() == before
