@@ -164,18 +164,10 @@ def test_regions_hold_masks_exactly_and_compactly():
 def colour_stack(base: np.ndarray, kind: str, maps: list[np.ndarray | None], modes: list[str],
                  masks: list[np.ndarray | None]) -> LayerStack:
     """A compound stack with flat normals whose layers carry ``kind`` maps (None: none)."""
-    shape = base.shape[:2]
-    flat = np.zeros((*shape, 3), np.float32)
+    flat = np.zeros((*base.shape[:2], 3), np.float32)
     flat[..., 2] = 1
-    layers = []
-    for i, (values, mode, mask) in enumerate(zip(maps, modes, masks)):
-        region = region_of(mask, shape)
-        box = region.rows, region.cols
-        held = {"normal": flat[box].copy()}
-        if values is not None:
-            held[kind] = values[box].copy()
-        layers.append(StackLayer(str(i + 1), region, held, {kind: mode}))
-    return LayerStack({"normal": flat, kind: base}, layers, method="compound")
+    return LayerStack.from_maps(flat, [flat] * len(maps), method="compound", masks=masks,
+                                colour={kind: (base, maps)}, modes={kind: modes})
 
 
 @settings(max_examples=60, deadline=None)
@@ -395,3 +387,20 @@ def test_freckles_keep_their_contrast_under_a_multiply_crease():
     assert detail_kept(out, skin, region) >= 0.99
     assert contrast_kept(out, skin, region) == pytest.approx(1.0, abs=1e-3)
     assert linear_to_srgb(out).max() <= 1.0
+
+
+@pytest.mark.parametrize("colour, modes, message", [
+    ({"gloss": (np.zeros((4, 4)), [None])}, {}, "'gloss' is not a colour channel"),
+    ({"cavity": (np.zeros((4, 4)), [])}, {}, r"1 layer\(s\) but 0 cavity map\(s\) and 1 mode"),
+    ({"cavity": (np.zeros((4, 4)), [None])}, {"cavity": ["screen"]},
+     "cavity mode 'screen' is not one of multiply, lerp, overlay, add"),
+    ({}, {"albedo": ["lerp"]}, "modes for albedo but no albedo maps"),
+    ({"cavity": (np.zeros((4, 4)), [np.zeros((4, 5))])}, {},
+     r"layer '1' cavity is not the base cavity's shape \(4, 4\)"),
+    ({"cavity": (np.zeros((5, 4)), [None])}, {}, "base cavity is not the base's size 4x4"),
+])
+def test_from_maps_checks_its_colour_maps(colour, modes, message):
+    flat = np.zeros((4, 4, 3), np.float32)
+    flat[..., 2] = 1
+    with pytest.raises(InputError, match=message):
+        LayerStack.from_maps(flat, [flat], method="compound", colour=colour, modes=modes)

@@ -29,10 +29,9 @@ from pathlib import Path
 import numpy as np
 from bench_blend import best_of
 
-from facerig.engine import LayerStack, StackLayer, composite
+from facerig.engine import LayerStack, composite
 from facerig.engine.composite import active_layers, reference_colour
 from facerig.engine.detail import contrast_kept, detail_kept
-from facerig.engine.regions import region_of
 from facerig.maps.blend import blend_stack, method_names
 from facerig.maps.modes import MODES, mode_stack
 from facerig.maps.normals import from_heights
@@ -112,20 +111,14 @@ class Scene:
 
     def colour_stack(self, count: int, masked: bool = True, mode: str = "multiply"
                      ) -> LayerStack:
-        """A compound stack whose layers also carry an albedo map applied by ``mode`` (built
-        from :class:`StackLayer`: ``LayerStack.from_maps`` takes normals only)."""
+        """A compound stack whose layers also carry an albedo map applied by ``mode``."""
         if not hasattr(self, "albedo"):
             self.albedo, self.crease = skin_albedo(self.size, 3), crease_albedo(self.size)
-        shape = (self.size, self.size)
-        layers = []
-        for i, mask in enumerate(self.masks[:count] if masked else [None] * count):
-            region = region_of(mask, shape)
-            box = region.rows, region.cols
-            maps = {"normal": np.ascontiguousarray(self.layer[box]),
-                    "albedo": np.ascontiguousarray(self.crease[box])}
-            layers.append(StackLayer(str(i + 1), region, maps, {"albedo": mode}))
-        return LayerStack({"normal": self.base, "albedo": self.albedo}, layers,
-                          method="compound")
+        return LayerStack.from_maps(
+            self.base, [self.layer] * count, method="compound",
+            masks=self.masks[:count] if masked else None,
+            colour={"albedo": (self.albedo, [self.crease] * count)},
+            modes={"albedo": [mode] * count})
 
     def copy_time(self, repeats: int) -> float:
         """A numpy copy of the base into a new array, as a frame is (pages faulted in)."""
@@ -186,7 +179,6 @@ def bench_colour(scene: Scene, repeats: int) -> str:
         rows.append([label, f"{albedo * 1e3:.1f}", f"{albedo / copy:.1f}",
                      f"{numpy_path * 1e3:.1f}", f"{normal * 1e3:.1f}",
                      f"{albedo / normal:.2f} / {numpy_path / normal:.2f}"])
-        del stack
     return (f"### {scene.size}x{scene.size} albedo (HxWx3 linear), frame time beside the "
             f"compound normal kernel on the same stack (best of {repeats})\n\n"
             + table(["", "albedo ms (kernel)", "copies", "albedo ms (numpy path)",

@@ -11,7 +11,7 @@ linear light here, once; roughness and cavity are the first channel, as data.
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -23,7 +23,7 @@ from facerig.io.mapfiles import mask_channel, read_normals
 from facerig.maps.channels import channel_list
 from facerig.maps.blend import resolve
 from facerig.maps.colour import srgb_to_linear
-from facerig.maps.modes import DEFAULT_MODE
+from facerig.maps.modes import DEFAULT_MODE, MODES
 from facerig.engine.packed import pack_layers
 from facerig.engine.regions import Region, region_of
 from facerig.rig import MAP_KINDS, Asset, Layer, Problem, Rig, RigError
@@ -169,26 +169,64 @@ class LayerStack:
     @classmethod
     def from_maps(cls, base: np.ndarray, layers: Sequence[np.ndarray], *, method: str,
                   masks: Sequence[np.ndarray | None] | None = None,
-                  names: Sequence[str] | None = None) -> LayerStack:
-        """A normal-only stack of decoded arrays (a base and layers of one size, masks HxW
-        0..1 or None), named ``names`` (default ``"1"``, ``"2"``, ...)."""
+                  names: Sequence[str] | None = None,
+                  colour: Mapping[str, tuple[np.ndarray, Sequence[np.ndarray | None]]]
+                  | None = None,
+                  modes: Mapping[str, Sequence[str]] | None = None) -> LayerStack:
+        """A stack of decoded arrays: a base normal map and layers of one size, masks HxW
+        0..1 or None, named ``names`` (default ``"1"``, ``"2"``, ...).
+
+        ``colour`` maps a colour channel (``albedo`` linear HxWx3, ``roughness``/``cavity``
+        HxW) to its base map and each layer's map (None: that layer has none); ``modes``
+        gives each layer's mode for it (default multiply).
+        """
         count = len(layers)
         masks = [None] * count if masks is None else list(masks)
         names = [str(i + 1) for i in range(count)] if names is None else list(names)
+        colour = dict(colour or {})
+        modes = dict(modes or {})
         if len(masks) != count or len(names) != count:
             raise InputError(f"{count} layer(s) but {len(masks)} mask(s) and {len(names)} name(s)")
+        unmapped = [kind for kind in modes if kind not in colour]
+        if unmapped:
+            raise InputError(f"modes for {unmapped[0]} but no {unmapped[0]} maps")
+        for kind, (_, maps) in colour.items():
+            if kind not in COLOUR_KINDS:
+                raise InputError(f"{kind!r} is not a colour channel; channels: "
+                                 f"{', '.join(COLOUR_KINDS)}")
+            modes[kind] = list(modes.get(kind, [DEFAULT_MODE] * count))
+            if len(maps) != count or len(modes[kind]) != count:
+                raise InputError(f"{count} layer(s) but {len(maps)} {kind} map(s) and "
+                                 f"{len(modes[kind])} mode(s)")
+            unknown = [mode for mode in modes[kind] if mode not in MODES]
+            if unknown:
+                raise InputError(f"{kind} mode {unknown[0]!r} is not one of {', '.join(MODES)}")
         base = np.asarray(base, dtype=np.float32)
         shape = base.shape[:2]
+        held = {"normal": base}
+        for kind, (values, _) in colour.items():
+            held[kind] = np.ascontiguousarray(values, dtype=np.float32)
+            if held[kind].shape[:2] != shape:
+                raise InputError(f"base {kind} is not the base's size {_size(shape)}")
         stacked = []
-        for name, layer, mask in zip(names, layers, masks):
+        for i, (name, layer, mask) in enumerate(zip(names, layers, masks)):
             layer = np.asarray(layer, dtype=np.float32)
             if layer.shape != base.shape or (mask is not None and np.shape(mask) != shape):
                 raise InputError(f"layer {name!r} is not the base's size {_size(shape)}")
             mask = None if mask is None else np.clip(np.asarray(mask, dtype=np.float32), 0, 1)
             region = region_of(mask, shape)
-            stacked.append(StackLayer(name, region, {
-                "normal": np.ascontiguousarray(layer[region.rows, region.cols])}))
-        return cls({"normal": base}, stacked, method=method)
+            box = region.rows, region.cols
+            maps = {"normal": np.ascontiguousarray(layer[box])}
+            for kind, (values, layer_maps) in colour.items():
+                if layer_maps[i] is not None:
+                    values = np.asarray(layer_maps[i], dtype=np.float32)
+                    if values.shape != held[kind].shape:
+                        raise InputError(f"layer {name!r} {kind} is not the base {kind}'s shape "
+                                         f"{held[kind].shape}")
+                    maps[kind] = np.ascontiguousarray(values[box])
+            stacked.append(StackLayer(name, region, maps,
+                                      {kind: modes[kind][i] for kind in modes}))
+        return cls(held, stacked, method=method)
 
     def files(self) -> list[Path]:
         """Every file read to build the stack, once each, in the order read."""
