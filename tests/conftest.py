@@ -4,6 +4,8 @@ the storage type of a written file as OpenImageIO reads it."""
 from __future__ import annotations
 
 import os
+import subprocess
+import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -100,3 +102,17 @@ def two_layer_rig(tmp_path: Path, random_normals: Callable[..., np.ndarray]) -> 
     path = tmp_path / "rig.yaml"
     path.write_text(TWO_LAYER_RIG)
     return path
+
+
+@pytest.fixture(scope="session")
+def wait_for_write() -> Callable[[subprocess.Popen, Path], None]:
+    """``wait_for_write(process, folder)``: wait until ``process`` has begun a write into
+    ``folder`` (a facerig temporary is there); fail if it ends or 120 s pass first."""
+
+    def wait(process: subprocess.Popen, folder: Path) -> None:
+        deadline = time.monotonic() + 120
+        while not any(p.name.startswith(".~fr.") for p in folder.iterdir()):
+            assert process.poll() is None and time.monotonic() < deadline
+            time.sleep(0.01)
+
+    return wait

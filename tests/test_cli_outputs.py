@@ -8,7 +8,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -66,16 +65,14 @@ def test_a_failed_verb_removes_the_folders_it_made(tmp_path, capsys):
 
 @pytest.mark.parametrize("sig, code, word", [(signal.SIGTERM, 143, "terminated"),
                                              (signal.SIGINT, 130, "interrupted")])
-def test_a_signal_mid_write_leaves_the_old_outputs_and_no_temporaries(tmp_path, sig, code, word):
+def test_a_signal_mid_write_leaves_the_old_outputs_and_no_temporaries(tmp_path, sig, code, word,
+                                                                       wait_for_write):
     out = tmp_path / "maps"
     subprocess.run([*FACERIG, "testmaps", "-o", str(out), "--size", "16", "--quiet"], check=True)
     before = _snapshot(out)
     run = subprocess.Popen([*FACERIG, "testmaps", "-o", str(out), "--size", "1024", "--quiet"],
                            stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
-    while not any(p.name.startswith(".~fr.") for p in out.iterdir()):  # a write has begun
-        assert run.poll() is None and time.monotonic() < deadline
-        time.sleep(0.02)
+    wait_for_write(run, out)
     run.send_signal(sig)
     _, err = run.communicate(timeout=60)
     assert run.returncode == code
@@ -84,14 +81,11 @@ def test_a_signal_mid_write_leaves_the_old_outputs_and_no_temporaries(tmp_path, 
     assert sorted(p.name for p in out.iterdir()) == sorted(before)
 
 
-def test_temporaries_of_a_killed_run_are_removed_by_the_next(tmp_path):
+def test_temporaries_of_a_killed_run_are_removed_by_the_next(tmp_path, wait_for_write):
     out = tmp_path / "maps"
     out.mkdir()
     run = subprocess.Popen([*FACERIG, "testmaps", "-o", str(out), "--size", "1024", "--quiet"])
-    deadline = time.monotonic() + 120
-    while not any(p.name.startswith(".~fr.") for p in out.iterdir()):
-        assert run.poll() is None and time.monotonic() < deadline
-        time.sleep(0.02)
+    wait_for_write(run, out)
     os.kill(run.pid, signal.SIGKILL)
     run.wait()
     assert any(p.name.startswith(".~fr.") for p in out.iterdir())  # SIGKILL cannot clean up

@@ -6,7 +6,6 @@ from __future__ import annotations
 import signal
 import subprocess
 import sys
-import time
 
 import numpy as np
 import OpenImageIO as oiio
@@ -132,7 +131,8 @@ def test_counts_and_weights_are_checked_before_anything_is_read(inputs, tmp_path
 
 @pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
 def test_a_signal_mid_blend_stops_every_thread_and_leaves_the_old_output(sig, code, tmp_path,
-                                                                          random_normals):
+                                                                          random_normals,
+                                                                          wait_for_write):
     """A real process, its reader, folds and writer busy on 2048 rows: the signal ends it
     promptly, with the old output and no temporary left."""
     maps = [write_normals(tmp_path / f"{i}.exr", random_normals(2048, 2048), bits="32")
@@ -144,10 +144,7 @@ def test_a_signal_mid_blend_stops_every_thread_and_leaves_the_old_output(sig, co
     run = subprocess.Popen([sys.executable, "-m", "facerig", "blend", str(maps[0]),
                             str(maps[1]), "--method", "surface", "--compression", "zip",
                             "-o", str(old)], stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
-    while not any(p.name.startswith(".~fr.") for p in out.iterdir()):  # the write has begun
-        assert run.poll() is None and time.monotonic() < deadline
-        time.sleep(0.01)
+    wait_for_write(run, out)
     run.send_signal(sig)
     _, err = run.communicate(timeout=30)
     assert run.returncode == code, err
