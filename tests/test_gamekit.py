@@ -8,6 +8,7 @@ cheek group of two layers with their own maps and masks in files of their own.
 from __future__ import annotations
 
 import json
+import struct
 import subprocess
 import sys
 from pathlib import Path
@@ -21,7 +22,7 @@ from hypothesis.extra import numpy as hnp
 
 from facerig.engine import LayerStack, composite
 from facerig.errors import InputError
-from facerig.gamekit import plan_prepare, preset_names, run_prepare, settings
+from facerig.gamekit import dds, plan_prepare, preset_names, run_prepare, settings
 from facerig.gamekit.masks import unpack_mask
 from facerig.gamekit.presets import preset_fields
 from facerig.gamekit.texture import quantise, resize_normals, toksvig_roughness
@@ -236,7 +237,7 @@ def test_every_dds_reads_back_through_openimageio_with_its_mips(tmp_path):
     out = tmp_path / "out"
     for name, compression, channels in (("tiny_base_normal", "BC5", 2),
                                         ("tiny_base_albedo", "DXT1", 4),
-                                        ("tiny_masks1", "DXT5", 4)):
+                                        ("tiny_masks1", "BC7", 4)):
         image = oiio.ImageInput.open(str(out / f"{name}.dds"))
         assert image is not None, oiio.geterror()
         spec = image.spec()
@@ -250,6 +251,57 @@ def test_every_dds_reads_back_through_openimageio_with_its_mips(tmp_path):
         assert levels == 7
         png = read_image(out / f"{name}.png")
         assert np.abs(pixels[..., :2] - png[..., :2]).mean() < 4 * STEP
+
+
+def test_bc7_mask_dds_has_the_dx10_header_and_every_mip_through_openimageio(tmp_path):
+    import OpenImageIO as oiio
+
+    run_prepare(plan_prepare(make_config(tmp_path, "dds: [mask]\nmips: true\n")))
+    path = tmp_path / "out" / "tiny_masks1.dds"
+    raw = path.read_bytes()
+    assert raw[84:88] == b"DX10"
+    # DDS_HEADER_DXT10: BC7_UNORM, TEXTURE2D, no misc flags, one texture, alpha mode unknown
+    assert struct.unpack("<5I", raw[128:148]) == (98, 3, 0, 1, 0)
+    sizes = [SIZE >> level for level in range(7)]  # 64, 32, ..., 1
+    assert len(raw) == 148 + sum(16 * ((size + 3) // 4) ** 2 for size in sizes)
+    image = oiio.ImageInput.open(str(path))
+    assert image is not None, oiio.geterror()
+    assert image.spec().get_string_attribute("compression") == "BC7"
+    png = read_image(tmp_path / "out" / "tiny_masks1.png")
+    for level, size in enumerate(sizes):
+        assert image.seek_subimage(0, level)
+        spec = image.spec()
+        assert (spec.width, spec.height, spec.nchannels) == (size, size, 4)
+        if level == 0:
+            pixels = image.read_image(format="float")
+            assert np.abs(pixels - png).max() <= 6 * STEP  # measured 4 levels
+    assert not image.seek_subimage(0, 7)
+    image.close()
+
+
+def test_bc7_keeps_four_packed_channels_apart_where_bc3_bleeds(tmp_path):
+    import OpenImageIO as oiio
+
+    # four overlapping blobs, one per channel: every block holds unrelated R, G, B and A
+    mask = np.stack([_blob(0.3, 0.3, 0.35), _blob(0.7, 0.3, 0.35), _blob(0.3, 0.7, 0.35),
+                     _blob(0.6, 0.6, 0.4)], axis=-1)
+    codes = np.rint(mask * 255)
+    errors = {}
+    for block_format in ("bc3", "bc7"):
+        path = dds.write_dds(tmp_path / f"{block_format}.dds", [codes / 255], block_format)
+        image = oiio.ImageInput.open(str(path))
+        assert image is not None, oiio.geterror()
+        errors[block_format] = np.abs(image.read_image(format="float") * 255 - codes)
+        image.close()
+    bc3_max, bc7_max = (errors[f].max(axis=(0, 1)) for f in ("bc3", "bc7"))
+    bc3_mean, bc7_mean = (errors[f].mean(axis=(0, 1)) for f in ("bc3", "bc7"))
+    # measured (levels of 255), max R G B A: BC3 35 35 38 6, BC7 19 25 20 17; mean: BC3
+    # 2.9 2.2 2.4 0.8, BC7 0.9 0.9 0.9 1.1. BC3 draws R, G and B from one line per block;
+    # BC7 splits a block into up to three subsets with lines of their own, so the colour
+    # channels bleed far less, while its alpha is no longer a block of its own
+    assert np.all(bc3_max[:3] >= 32) and np.all(bc7_max[:3] <= 28)
+    assert np.all(bc3_mean[:3] >= 2.0) and np.all(bc7_mean[:3] <= 1.2)
+    assert bc7_max.max() < bc3_max.max() and bc7_mean.mean() < bc3_mean.mean() / 1.5
 
 
 def test_normal_aware_resize_averages_then_renormalises_and_toksvig_widens():

@@ -1,8 +1,14 @@
-"""Block-compressed DDS files (BC1, BC3, BC5) with their mip chains, through etcpak.
+"""Block-compressed DDS files (BC1, BC3, BC5, BC7) with their mip chains, through etcpak.
 
-The header is the classic one with a FourCC (``DXT1``, ``DXT5``, ``ATI2``), which every
-engine and OpenImageIO read. Levels smaller than a 4x4 block are padded by repeating their
-edge texels, as block compressors do. etcpak is imported when a DDS is first written.
+BC1, BC3 and BC5 use the classic header with a FourCC (``DXT1``, ``DXT5``, ``ATI2``),
+which every engine and OpenImageIO read. BC7 has no FourCC of its own: the FourCC is
+``DX10`` and the 124-byte header is followed by a 20-byte DDS_HEADER_DXT10 of five
+little-endian uint32s: dxgiFormat 98 (DXGI_FORMAT_BC7_UNORM), resourceDimension 3
+(TEXTURE2D), miscFlag 0 (not a cube map), arraySize 1 and miscFlags2 0 (alpha mode
+unknown), so its blocks (16 bytes each) start at byte 148. BC7 is encoded with equal
+R, G, B, A weights, since its channels are data. Levels smaller than a 4x4 block are
+padded by repeating their edge texels, as block compressors do. etcpak is imported when
+a DDS is first written.
 """
 
 from __future__ import annotations
@@ -21,7 +27,10 @@ __all__ = ["BLOCK_FORMATS", "compress", "write_dds"]
 
 #: Block format -> (FourCC, bytes per 4x4 block, the etcpak function).
 BLOCK_FORMATS = {"bc1": (b"DXT1", 8, "compress_bc1"), "bc3": (b"DXT5", 16, "compress_bc3"),
-                 "bc5": (b"ATI2", 16, "compress_bc5")}
+                 "bc5": (b"ATI2", 16, "compress_bc5"), "bc7": (b"DX10", 16, "compress_bc7")}
+#: DXGI formats of the block formats that need the DX10 header extension.
+_DXGI_FORMATS = {"bc7": 98}  # DXGI_FORMAT_BC7_UNORM
+_DIMENSION_TEXTURE2D = 3
 
 _DDSD = 0x1 | 0x2 | 0x4 | 0x1000 | 0x80000  # caps, height, width, pixel format, linear size
 _DDSD_MIPMAPCOUNT = 0x20000
@@ -53,12 +62,17 @@ def _rgba8(pixels: np.ndarray) -> np.ndarray:
 
 
 def compress(pixels: np.ndarray, block_format: str) -> bytes:
-    """One level (HxWxC, 0..1) compressed to ``block_format`` (bc1, bc3 or bc5)."""
+    """One level (HxWxC, 0..1) compressed to ``block_format`` (a key of BLOCK_FORMATS)."""
     if block_format not in BLOCK_FORMATS:
         raise InputError(f"unknown block format {block_format!r}; formats: "
                          f"{', '.join(BLOCK_FORMATS)}")
     rgba = _rgba8(pixels)
-    function = getattr(_etcpak(), BLOCK_FORMATS[block_format][2])
+    etcpak = _etcpak()
+    function = getattr(etcpak, BLOCK_FORMATS[block_format][2])
+    if block_format == "bc7":  # channels are data: equal RGBA weights, not perceptual YCbCr
+        params = etcpak.BC7CompressBlockParams()
+        params.init_linear_weights()
+        return function(rgba.tobytes(), rgba.shape[1], rgba.shape[0], params)
     return function(rgba.tobytes(), rgba.shape[1], rgba.shape[0])
 
 
@@ -69,7 +83,9 @@ def _header(width: int, height: int, levels: int, block_format: str) -> bytes:
     caps = _DDSCAPS_TEXTURE | (_DDSCAPS_COMPLEX | _DDSCAPS_MIPMAP if levels > 1 else 0)
     pixel_format = struct.pack("<II4s5I", 32, _DDPF_FOURCC, fourcc, 0, 0, 0, 0, 0)
     header = struct.pack("<7I44x", 124, flags, height, width, linear, 0, levels)
-    return b"DDS " + header + pixel_format + struct.pack("<5I", caps, 0, 0, 0, 0)
+    dx10 = (struct.pack("<5I", _DXGI_FORMATS[block_format], _DIMENSION_TEXTURE2D, 0, 1, 0)
+            if block_format in _DXGI_FORMATS else b"")
+    return b"DDS " + header + pixel_format + struct.pack("<5I", caps, 0, 0, 0, 0) + dx10
 
 
 def write_dds(path: str | os.PathLike, levels: Sequence[np.ndarray], block_format: str) -> Path:

@@ -24,8 +24,9 @@ __all__ = ["PRESET_FOLDER", "FORMATS", "DDS_KINDS", "SHADER_LANGUAGES", "Setting
 PRESET_FOLDER = Path(__file__).with_name("presets")
 #: Image formats a preset may write (8-bit), by their file suffix.
 FORMATS = ("png", "tga")
-#: What may also be written as DDS, and the block format each uses.
-DDS_KINDS = {"normal": "bc5", "colour": "bc1", "mask": "bc3"}
+#: What may also be written as DDS, and the block format each uses: masks are BC7, whose
+#: blocks keep packed channels apart (BC3 shares one colour line between R, G and B).
+DDS_KINDS = {"normal": "bc5", "colour": "bc1", "mask": "bc7"}
 SHADER_LANGUAGES = ("glsl", "hlsl", "gdshader")
 #: Templates every preset names, and the fields each may use.
 NAME_FIELDS = {
