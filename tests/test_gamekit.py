@@ -350,6 +350,8 @@ def test_two_channel_normals_leave_blue_at_zero_and_rebuild(tmp_path):
     ("poses: [frown, grin]\n", "unknown pose 'grin'"),
     ("take: nowhere.anim\n", "nowhere.anim"),
     ("sizee: 32\n", "unknown setting 'sizee'; did you mean 'size'"),
+    ("dds: {mask: bc5}\n", r"dds must be .*mask: bc7, bc3"),
+    ("dds: [normal, gloss]\n", r"dds must be a list of normal, colour, mask, or a mapping"),
 ])
 def test_bad_config_is_refused_and_old_outputs_survive(tmp_path, extra, expected):
     config = make_config(tmp_path, extra)
@@ -443,3 +445,19 @@ def test_a_group_whose_different_maps_overlap_is_refused(tmp_path):
     with pytest.raises(InputError, match="layers 'brow_L' and 'cheek_L' have different "
                                          "normal maps where their masks overlap"):
         plan_prepare(config)
+
+
+@pytest.mark.parametrize("dds_setting, fourcc", [("[mask]", b"DX10"), ("{mask: bc7}", b"DX10"),
+                                                 ("{mask: bc3}", b"DXT5")])
+def test_the_config_picks_each_kind_s_block_format(tmp_path, dds_setting, fourcc):
+    run_prepare(plan_prepare(make_config(tmp_path, f"dds: {dds_setting}\nmips: true\n")))
+    import OpenImageIO as oiio
+
+    raw = (tmp_path / "out" / "tiny_masks1.dds").read_bytes()
+    assert raw[84:88] == fourcc
+    image = oiio.ImageInput.open(str(tmp_path / "out" / "tiny_masks1.dds"))
+    pixels = image.read_image(format="float")
+    image.close()
+    png = read_image(tmp_path / "out" / "tiny_masks1.png")
+    assert pixels.shape[:2] == png.shape[:2]
+    assert np.abs(pixels[..., :3] - png[..., :3]).mean() < 4 / 255  # the same mask, encoded

@@ -24,7 +24,7 @@ from facerig.gamekit.config import PrepareConfig, load_config
 from facerig.gamekit.curvetables import curve_table_csv, curves_json
 from facerig.gamekit.layout import Layout, plan_layout
 from facerig.gamekit.masks import manifest, pack_masks
-from facerig.gamekit.presets import DDS_KINDS, Settings
+from facerig.gamekit.presets import Settings
 from facerig.gamekit.shader import SUFFIXES, ShaderLayer, ShaderPlan, shader_source
 from facerig.io.files import ensure_folder, staged, write_text
 from facerig.io.images import read_image, write_image
@@ -262,7 +262,7 @@ class _Writer:
                     colorspace=colourspace)
         if kind in s.dds:  # the DDS holds the mips
             dds_levels = [texture.quantise(level, 8, dither=dither) for level in levels]
-            dds.write_dds(self.folder / f"{stem}.dds", dds_levels, DDS_KINDS[kind])
+            dds.write_dds(self.folder / f"{stem}.dds", dds_levels, s.dds[kind])
             return
         for k, level in enumerate(quantised[1:], start=1):
             write_image(self.folder / (s.name("mip", self.rig, name=stem, level=k) + suffix),

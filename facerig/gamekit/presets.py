@@ -18,15 +18,17 @@ import yaml
 from facerig.errors import InputError, did_you_mean
 from facerig.maps.normals import CONVENTIONS
 
-__all__ = ["PRESET_FOLDER", "FORMATS", "DDS_KINDS", "SHADER_LANGUAGES", "Settings",
+__all__ = ["PRESET_FOLDER", "FORMATS", "DDS_FORMATS", "DDS_KINDS", "SHADER_LANGUAGES", "Settings",
            "preset_names", "preset_fields", "merge", "settings"]
 
 PRESET_FOLDER = Path(__file__).with_name("presets")
 #: Image formats a preset may write (8-bit), by their file suffix.
 FORMATS = ("png", "tga")
-#: What may also be written as DDS, and the block format each uses: masks are BC7, whose
-#: blocks keep packed channels apart (BC3 shares one colour line between R, G and B).
-DDS_KINDS = {"normal": "bc5", "colour": "bc1", "mask": "bc7"}
+#: What may also be written as DDS, and the block formats each may use, the default first:
+#: masks are BC7, whose blocks keep packed channels apart (BC3 shares one colour line
+#: between R, G and B, but keeps alpha apart).
+DDS_FORMATS = {"normal": ("bc5",), "colour": ("bc1", "bc7"), "mask": ("bc7", "bc3")}
+DDS_KINDS = {kind: formats[0] for kind, formats in DDS_FORMATS.items()}
 SHADER_LANGUAGES = ("glsl", "hlsl", "gdshader")
 #: Templates every preset names, and the fields each may use.
 NAME_FIELDS = {
@@ -53,7 +55,7 @@ class Settings:
     toksvig: bool
     roughness: float
     normal_channels: int
-    dds: tuple[str, ...]
+    dds: dict[str, str]  # kind -> block format
     groups: str | dict[str, tuple[str, ...]]
     masks: str | dict[str, tuple[str, ...]]
     fps: float
@@ -166,8 +168,14 @@ def settings(preset: str, overrides: Mapping[str, Any] | None = None,
     _check(f, "fps", isinstance(fps, (int, float)) and 0 < fps <= 1000, "a rate 0..1000",
            collected)
     dds = f.get("dds") or []
-    _check(f, "dds", isinstance(dds, list) and set(dds) <= set(DDS_KINDS),
-           f"a list of {', '.join(DDS_KINDS)}", collected)
+    if isinstance(dds, list):  # kinds, each in its default block format
+        dds = {kind: DDS_KINDS.get(kind) for kind in dds}
+    choices = "; ".join(f"{kind}: {', '.join(formats)}" for kind, formats in DDS_FORMATS.items())
+    dds_ok = isinstance(dds, Mapping) and all(fmt in DDS_FORMATS.get(kind, ())
+                                              for kind, fmt in dds.items())
+    _check(f, "dds", dds_ok,
+           f"a list of {', '.join(DDS_KINDS)}, or a mapping of them to block formats ({choices})",
+           collected)
     shaders = f.get("shaders") or []
     _check(f, "shaders", isinstance(shaders, list) and set(shaders) <= set(SHADER_LANGUAGES),
            f"a list of {', '.join(SHADER_LANGUAGES)}", collected)
@@ -201,7 +209,7 @@ def settings(preset: str, overrides: Mapping[str, Any] | None = None,
         toksvig=bool(f.get("toksvig")),
         roughness=float(rough) if isinstance(rough, (int, float)) else 0.5,
         normal_channels=f["normal_channels"] if f.get("normal_channels") in (2, 3) else 3,
-        dds=tuple(dds) if isinstance(dds, list) else (),
+        dds=dict(dds) if dds_ok else {},
         groups=groups, masks=masks,
         fps=float(fps) if isinstance(fps, (int, float)) else 30.0,
         shaders=tuple(shaders) if isinstance(shaders, list) else (),
