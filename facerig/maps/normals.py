@@ -48,8 +48,9 @@ Z_FLOOR = 1e-3
 
 def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The dot product along the last axis, summed in order, ``(a0 b0 + a1 b1) + a2 b2``,
-    as ``einsum`` and the compiled kernels sum it, bit for bit; on 3-vectors three times
-    as fast as ``einsum``, which runs a general loop over the short axis."""
+    as the compiled kernels sum it and, for float32, bit for bit as ``einsum`` does; on
+    3-vectors three times as fast as ``einsum``, which runs a general loop over the short
+    axis."""
     with np.errstate(over="ignore", invalid="ignore"):  # inf and NaN are the callers' to judge
         out = np.multiply(a[..., 0], b[..., 0])
         term = np.empty_like(out)
@@ -160,13 +161,13 @@ def decode(
     check_channels(pixels.shape, source)
     if compiled is None:
         compiled = _compiled_pays(pixels)
-    if pixels.shape[2] >= 3 and pixels.flags.c_contiguous and compiled:
-        return _decode_3(pixels, convention, encoding, repair, source, copy)
     # In place where allowed; otherwise (two channels, more than three, a caller's array)
-    # one float32 copy, worked on in place.
+    # into one float32 copy.
     in_place = not copy and pixels.shape[2] == 3 and pixels.flags.writeable
     v = pixels if in_place else np.empty(pixels.shape[:2] + (min(pixels.shape[2], 3),),
                                          dtype=np.float32)
+    if pixels.shape[2] >= 3 and pixels.flags.c_contiguous and compiled:
+        return _decode_3(pixels, v, convention, encoding, repair, source)
     if encoding == "encoded":
         np.multiply(pixels[..., :3], 2.0, out=v)
         v -= 1.0
@@ -210,15 +211,14 @@ def _refuse_or_repair(v: np.ndarray, left: np.ndarray, repair: bool, source: str
     return to_hemisphere(v, copy=False) if repair else v
 
 
-def _decode_3(pixels: np.ndarray, convention: Convention, encoding: Encoding, repair: bool,
-              source: str, copy: bool) -> np.ndarray:
-    """Decode of C-contiguous float32 pixels with X, Y, Z: one compiled pass over the map
-    (:mod:`facerig.maps.decode_kernel`), the numpy sequence's results bit for bit, instead
-    of seven; only the texels it leaves unnormalised are worked on again."""
+def _decode_3(pixels: np.ndarray, v: np.ndarray, convention: Convention, encoding: Encoding,
+              repair: bool, source: str) -> np.ndarray:
+    """Decode of C-contiguous float32 pixels with X, Y, Z into ``v`` (HxWx3, may be
+    ``pixels``): one compiled pass over the map (:mod:`facerig.maps.decode_kernel`), the
+    numpy sequence's results bit for bit, instead of seven; only the texels it leaves
+    unnormalised are worked on again."""
     from facerig.maps.decode_kernel import decode_pass
 
-    in_place = not copy and pixels.shape[2] == 3
-    v = pixels if in_place else np.empty(pixels.shape[:2] + (3,), dtype=np.float32)
     invalid, left = decode_pass(pixels, v, encoding == "encoded", convention == "dx")
     if left:
         squared = dot(v, v)
