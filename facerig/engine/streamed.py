@@ -56,24 +56,6 @@ class MaskFile:
     channel: str | int | None = None
 
 
-@dataclass(frozen=True)
-class _Decoding:
-    convention: Convention
-    encoding: Encoding
-    repair: bool
-
-    def normals(self, pixels: np.ndarray, path: Path) -> np.ndarray:
-        """A strip of ``path``'s pixels as unit normals. A strip that does not decode is
-        reported for the whole file (how many texels, and the first), as a whole read is."""
-        try:
-            return decode(pixels, convention=self.convention, encoding=self.encoding,
-                          repair=self.repair, source=str(path), copy=False, compiled=False)
-        except InputError:
-            read_normals(path, convention=self.convention, encoding=self.encoding,
-                         repair=self.repair)
-            raise
-
-
 def fold_files(
     base: str | os.PathLike,
     layers: Sequence[str | os.PathLike],
@@ -103,7 +85,6 @@ def fold_files(
         raise InputError(f"{count} layer(s) but {len(weights)} weight(s) and {len(masks)} mask(s)")
     if not all(math.isfinite(w) for w in weights):
         raise InputError(f"weights {weights}: expected finite numbers")
-    decoding = _Decoding(convention, encoding, repair)
     with ExitStack() as files:
         base_in = files.enter_context(ImageReader(base))
         check_channels(base_in.shape, str(base))
@@ -121,8 +102,18 @@ def fold_files(
         def read(start: int) -> list[np.ndarray]:
             return [source.read_rows(start, min(start + rows, height)) for source in sources]
 
+        def decoded(pixels: np.ndarray, path: Path) -> np.ndarray:
+            """A block of ``path``'s pixels as unit normals. A block that does not decode
+            is reported for the whole file (how many texels, the first), as a whole read is."""
+            options = dict(convention=convention, encoding=encoding, repair=repair)
+            try:
+                return decode(pixels, **options, source=str(path), copy=False, compiled=False)
+            except InputError:
+                read_normals(path, **options)
+                raise
+
         def fold_block(block: list[np.ndarray]) -> np.ndarray:
-            normals = [decoding.normals(pixels, source.path)
+            normals = [decoded(pixels, source.path)
                        for pixels, source in zip(block, sources[:count + 1])]
             planes = iter(block[count + 1:])
             weight_maps = [None if mask is None else mask_channel(next(planes), mask.channel,
