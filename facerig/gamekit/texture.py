@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from facerig.errors import InputError
-from facerig.maps.normals import normalize
+from facerig.maps.normals import dot, normalize
 
 __all__ = ["is_power_of_two", "box_average", "resize_normals", "mip_sizes", "normal_mips",
            "data_mips", "toksvig_roughness", "quantise", "two_channel"]
@@ -59,7 +59,7 @@ def _factor(shape: tuple[int, ...], size: int) -> int:
 def resize_normals(normals: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray]:
     """Unit normals averaged over blocks to ``size`` x ``size``, and each average's length."""
     mean = box_average(normals, _factor(normals.shape, size))
-    length = np.sqrt(np.einsum("...i,...i->...", mean, mean))
+    length = np.sqrt(dot(mean, mean))
     return normalize(mean), length
 
 
