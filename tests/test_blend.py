@@ -1,4 +1,5 @@
-"""Blend methods against vectors worked by hand, and the invariants DESIGN.md promises."""
+"""Blend methods against vectors worked by hand, and the invariants docs/conventions.md
+promises ("Normal maps", "Blend methods")."""
 
 from __future__ import annotations
 

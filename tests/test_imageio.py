@@ -263,7 +263,8 @@ def test_single_channel_images_read_as_hxwx1(tmp_path):
 
 
 def test_write_failures_exit_by_whose_fault_it_is(tmp_path):
-    """A path that cannot be written is bad input (2); a machine failure is 1 (DESIGN.md)."""
+    """A path that cannot be written is bad input (2); a machine failure is 1
+    (docs/conventions.md, "Exit codes")."""
     import errno
 
     from facerig.errors import FacerigError

@@ -13,7 +13,8 @@ import facerig
 
 PACKAGE = Path(facerig.__file__).parent
 BELOW_ENGINE = {"errors", "maps", "io", "curves", "rig", "engine"}
-#: What each stage may import of facerig, besides itself (DESIGN.md's package table).
+#: What each stage may import of facerig, besides itself (docs/conventions.md,
+#: "Package layout").
 ALLOWED: dict[str, set[str]] = {
     "errors": set(),
     "maps": {"errors"},

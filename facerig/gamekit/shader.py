@@ -4,7 +4,8 @@ The snippet does per texel what the offline engine does per map: the base normal
 each layer in stack order over the composite beneath it, with the rig's method, the
 layer scaled by its weight (a uniform) times its mask (a channel of a packed texture),
 weight 0 changing nothing and composites laid on the horizon where they dip below it
-(DESIGN.md). Each layer reads its group's layer map, which holds the layer's normal and
+(docs/conventions.md, "Normal maps"). Each layer reads its group's layer map, which
+holds the layer's normal and
 colour wherever its mask is above 0. Colour follows each layer's mode in linear light.
 
 The method bodies are written once, in the subset of GLSL that HLSL shares once ``vec``

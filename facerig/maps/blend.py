@@ -115,7 +115,8 @@ def rnm(b: np.ndarray, a: np.ndarray) -> np.ndarray:
 
 
 def surface(b: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """The layer's height displaced along the base surface's normal (DESIGN.md, "surface").
+    """The layer's height displaced along the base surface's normal (docs/conventions.md,
+    "Blend methods").
 
     With T_u = (1, 0, h_u), T_v = (0, 1, h_v) from b's slopes and a_u, a_v from a's:
     normalize((T_u + a_u b) x (T_v + a_v b)); exact up to the base's curvature term.
@@ -134,7 +135,8 @@ def surface(b: np.ndarray, a: np.ndarray) -> np.ndarray:
     )
 
 
-#: Every blend method by its name, in the order the paper and DESIGN.md list them.
+#: Every blend method by its name, in the order the paper and docs/conventions.md list
+#: them ("Blend methods").
 METHODS: dict[str, BlendFunction] = {
     "average": average,
     "overlay": overlay,
@@ -187,7 +189,8 @@ def blend(
 ) -> np.ndarray:
     """Combine layer ``a`` over ``b`` with ``method``, the layer scaled by ``weight * mask``.
 
-    The weight scales the layer's slopes (DESIGN.md); where it is 0 the base is returned
+    The weight scales the layer's slopes (docs/conventions.md, "Weights"); where it is 0
+    the base is returned
     unchanged, for every method, even those (average, overlay) that alter a flat layer's base.
     Where two steep tilts add up past the horizon the result is raised to it
     (:func:`~facerig.maps.normals.to_hemisphere`), so a composite is always a valid base.

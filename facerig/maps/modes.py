@@ -2,8 +2,8 @@
 
 Each mode is ``mode(base, layer, w) -> result``: arrays of one shape (HxW or HxWxC, linear
 values), ``w`` the layer's weight times its mask (broadcast against them). Weight 0
-returns the base exactly and weight 1 the full effect, for every mode (DESIGN.md,
-"Colour and other channels"). A multiply map is white where it changes nothing.
+returns the base exactly and weight 1 the full effect, for every mode (docs/conventions.md,
+"Colour modes and linear light"). A multiply map is white where it changes nothing.
 """
 
 from __future__ import annotations

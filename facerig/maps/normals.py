@@ -1,7 +1,8 @@
 """Tangent-space normal vectors: encoding, green-channel convention, Z reconstruction,
 slopes, and the weighting of a layer.
 
-Conventions (see DESIGN.md): OpenGL tangent space (+Y up, towards row 0) internally;
+Conventions (docs/conventions.md, "Normal maps"): OpenGL tangent space (+Y up, towards
+row 0) internally;
 files hold ``c = n * 0.5 + 0.5``; decoded arrays are float32, HxWx3, unit length, z > 0.
 A normal ``(x, y, z)`` is the surface ``h(u, v)`` with slopes ``h_u = -x/z``, ``h_v = -y/z``.
 """
