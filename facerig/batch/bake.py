@@ -1,8 +1,9 @@
 """``bake``: a performance's frames as map sequences, one file per frame and channel.
 
-The plan (:mod:`facerig.batch.plan`) checks everything first; the manifest is written
-before the first frame and again, atomically, as frames finish (at most every
-:data:`MANIFEST_EVERY` seconds, and at the end). A frame finished but not yet in the
+The plan (:mod:`facerig.batch.plan`) checks everything first, and a Dask cluster must
+answer before anything is written; the manifest is written before the first frame and
+again, atomically, as frames finish (at most every :data:`MANIFEST_EVERY` seconds, and at
+the end). A frame finished but not yet in the
 manifest when the bake is killed is baked again on ``--resume``: same inputs, same bytes.
 The temporary file a killed worker was writing is removed at the end of the next bake.
 """
@@ -12,15 +13,16 @@ from __future__ import annotations
 import os
 import sys
 import time
-from contextlib import suppress
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
+from contextlib import ExitStack, suppress
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 from facerig.batch.manifest import FrameRecord, Manifest, read_manifest, write_manifest
 from facerig.batch.plan import BakePlan, Chunk, frame_ranges, plan_bake
-from facerig.batch.runners import cores, run_dask, run_local
-from facerig.batch.worker import FrameResult
+from facerig.batch.runners import Runner, cores, dask_runner, run_local
+from facerig.batch.worker import FrameTask
 from facerig.errors import FacerigError, InputError
 from facerig.io.files import remove_stale_temps
 
@@ -85,18 +87,19 @@ def _clear_temporaries(plan: BakePlan) -> None:
         remove_stale_temps(folder)
 
 
-def _results(plan: BakePlan, tasks: list, workers: int, dask: str | None) -> Iterator[FrameResult]:
-    if dask is None:
-        return run_local(plan.spec, plan.encoding, tasks, workers)
-    return run_dask(plan.spec, plan.encoding, tasks, dask, workers)
+def _runner(stack: ExitStack, tasks: Sequence[FrameTask], workers: int,
+            dask: str | None) -> Runner:
+    """What runs the tasks: local processes, or a Dask cluster that has answered."""
+    workers = min(workers, max(1, len(tasks)))
+    if dask is None or not tasks:  # every frame reused: no cluster to ask
+        return partial(run_local, workers=workers)
+    return stack.enter_context(dask_runner(dask, workers))
 
 
 def run_plan(plan: BakePlan, *, workers: int | None = None, dask: str | None = None,
              resume: bool = False, progress: bool = True) -> BakeSummary:
     """Bake a checked plan: frames the previous manifest vouches for are kept (``resume``),
     the rest go to the workers; the manifest follows the frames as they finish."""
-    from tqdm import tqdm
-
     workers = cores() if workers is None else workers
     if workers < 1:
         raise InputError(f"--workers {workers}: expected at least 1")
@@ -110,15 +113,26 @@ def run_plan(plan: BakePlan, *, workers: int | None = None, dask: str | None = N
         if kept is None:
             todo.append(record)
     reused = len(plan.frames) - len(todo)
-    write_manifest(manifest)
     tasks = [plan.task(record) for record in todo]
+    with ExitStack() as stack:  # the cluster answers before the manifest is touched
+        run = _runner(stack, tasks, workers, dask)
+        write_manifest(manifest)
+        return _run_tasks(plan, run, tasks, reused, start, progress)
+
+
+def _run_tasks(plan: BakePlan, run: Runner, tasks: list[FrameTask], reused: int,
+               start: float, progress: bool) -> BakeSummary:
+    """The frames of ``tasks`` through ``run``, the manifest following them."""
+    from tqdm import tqdm
+
+    manifest = plan.manifest
     used: set[str] = set()
     finished: list[float] = []
     bar = tqdm(total=len(plan.frames), initial=reused, unit="frame", desc="bake",
                disable=not progress, file=sys.stderr, dynamic_ncols=True, smoothing=0.1)
     written = time.monotonic()
     try:
-        for result in _results(plan, tasks, min(workers, max(1, len(tasks))), dask):
+        for result in run(plan.spec, plan.encoding, tasks):
             record = manifest.frames[result.frame]
             files = {c: r.beside(manifest.folder) for c, r in result.files.items()}
             manifest.frames[result.frame] = FrameRecord(record.frame, record.weights, files)

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from facerig.errors import FacerigError, InputError
+from facerig.errors import InputError, require
 from facerig.io.files import atomic_target
 
 __all__ = ["BLOCK_FORMATS", "compress", "write_dds"]
@@ -39,12 +39,7 @@ _DDSCAPS_TEXTURE, _DDSCAPS_COMPLEX, _DDSCAPS_MIPMAP = 0x1000, 0x8, 0x400000
 
 
 def _etcpak():
-    try:
-        import etcpak
-    except ImportError as exc:
-        raise FacerigError(f"DDS output needs etcpak ({exc}); install it with "
-                           f"`pip install etcpak`") from exc
-    return etcpak
+    return require("etcpak", "DDS output")
 
 
 def _rgba8(pixels: np.ndarray) -> np.ndarray:

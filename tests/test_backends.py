@@ -1,0 +1,78 @@
+"""Optional backends fail one way: :class:`MissingBackend` (exit 1) names the feature,
+the module and the install command, and only when the feature is used. A backend is made
+absent for real: a child process puts None in ``sys.modules`` for it, so its import fails
+as it would on a machine without it."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from facerig.errors import FacerigError, MissingBackend, require
+from test_bake import write_rig
+
+
+def _absent(modules: tuple[str, ...], code: str) -> subprocess.CompletedProcess:
+    """Run ``code`` in a fresh interpreter in which ``modules`` cannot be imported."""
+    hide = "".join(f"sys.modules[{name!r}] = None; " for name in modules)
+    return subprocess.run([sys.executable, "-c", f"import sys; {hide}{code}"],
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_require_returns_the_module_or_names_feature_module_and_hint() -> None:
+    assert require("json", "reading JSON").__name__ == "json"
+    with pytest.raises(MissingBackend) as caught:
+        require("facerig_no_such_backend", "the frobnicator", hint="pip install frob")
+    error = caught.value
+    assert isinstance(error, FacerigError) and error.exit_code == 1
+    assert str(error).startswith("the frobnicator needs facerig_no_such_backend, which is "
+                                 "not available (No module named 'facerig_no_such_backend')")
+    assert str(error).endswith("install it with `pip install frob`")
+
+
+@pytest.mark.parametrize("module, hint", [
+    ("distributed", "pip install 'facerig[farm]'"),
+    ("etcpak", "pip install etcpak"),
+    ("OpenGL.EGL", "sudo apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 "
+                   "libxrender1"),
+])
+def test_each_backend_has_its_install_hint(module: str, hint: str) -> None:
+    assert MissingBackend("feature", module).hint == hint
+
+
+def test_bake_without_dask_fails_with_the_hint_and_writes_nothing(tmp_path: Path) -> None:
+    rig, keys = write_rig(tmp_path, size=8)
+    out = tmp_path / "out"
+    out.mkdir()
+    argv = [str(rig), str(keys), "-o", str(out / "f.####.png"), "--frames", "1-3", "-q"]
+    done = subprocess.run([sys.executable, "-m", "facerig", "bake", *argv],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    run = _absent(("dask", "distributed"), "from facerig.cli import main; "
+                  f"sys.exit(main(['bake', *{argv!r}, '--dask', 'local']))")
+    assert run.returncode == 1, run.stderr
+    assert run.stderr.strip() == (
+        "facerig ERROR: bake: bake --dask needs distributed, which is not available (import "
+        "of distributed halted; None in sys.modules); install it with "
+        "`pip install 'facerig[farm]'`")
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_dds_without_etcpak_fails_when_written_not_when_imported(tmp_path: Path) -> None:
+    run = _absent(("etcpak",), "import numpy as np; from facerig.gamekit import dds; "
+                  "print('imported'); dds.compress(np.zeros((4, 4, 3)), 'bc1')")
+    assert run.stdout == "imported\n"
+    assert "facerig.errors.MissingBackend: DDS output needs etcpak, which is not available" \
+           in run.stderr
+    assert run.stderr.rstrip().endswith("install it with `pip install etcpak`")
+
+
+def test_the_cli_imports_no_optional_backend() -> None:
+    run = _absent((), "import facerig.cli; facerig.cli.build_parser(); "
+                  "print(sorted(m for m in ('dask', 'distributed', 'etcpak', 'pyrender', "
+                  "'OpenGL') if m in sys.modules))")
+    assert run.stdout == "[]\n", run.stderr
