@@ -22,7 +22,16 @@ COMMAND_GROUPS = (maps, paper, rig, batch, review, demo, gamekit)
 
 class _Parser(argparse.ArgumentParser):
     """Argument errors read as every other error, ``facerig ERROR: <verb>: ...`` (exit 2),
-    with the usage line after it."""
+    with the usage line after it: the verb's, for an argument the verb does not know too
+    (argparse leaves those to the top level, whose usage says nothing of the verb)."""
+
+    def parse_known_args(self, args: Sequence[str] | None = None,
+                         namespace: argparse.Namespace | None = None
+                         ) -> tuple[argparse.Namespace, list[str]]:
+        namespace, extras = super().parse_known_args(args, namespace)
+        if extras and " " in self.prog:  # a verb's parser
+            self.error(f"unrecognized arguments: {' '.join(extras)}")
+        return namespace, extras
 
     def error(self, message: str) -> None:
         verb = self.prog.split()[-1] if " " in self.prog else "usage"
