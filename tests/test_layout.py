@@ -22,11 +22,12 @@ ALLOWED: dict[str, set[str]] = {
     "curves": {"errors", "maps", "io"},
     "rig": {"errors", "maps", "io", "curves"},
     "engine": {"errors", "maps", "io", "curves", "rig"},
+    "gl": {"errors"},
     "batch": BELOW_ENGINE,
-    "review": BELOW_ENGINE,
-    "gamekit": BELOW_ENGINE,
-    "paper": BELOW_ENGINE | {"batch", "review", "gamekit"},
-    "demo": BELOW_ENGINE | {"batch", "review", "gamekit", "paper"},
+    "review": BELOW_ENGINE | {"gl"},
+    "gamekit": BELOW_ENGINE | {"gl"},
+    "paper": BELOW_ENGINE | {"gl", "batch", "review", "gamekit"},
+    "demo": BELOW_ENGINE | {"gl", "batch", "review", "gamekit", "paper"},
 }
 HEAVY = ("trimesh", "pyrender", "matplotlib", "OpenImageIO", "numba", "dask", "distributed",
          "scipy", "imageio_ffmpeg")
@@ -70,19 +71,23 @@ def _stage(module: str) -> str:
     return parts[1] if len(parts) > 1 else ""
 
 
+def _wrong_imports(name: str, path: Path, modules: dict[str, Path]) -> list[str]:
+    """The imports of module ``name`` (at ``path``) that its stage may not make."""
+    stage = _stage(name)
+    if stage in ("", "__main__", "cli"):
+        return []
+    wrong = []
+    for target, _ in _imports(path, name):
+        other = _stage(target)
+        if other and other != stage and f"facerig.{other}" in modules \
+                and other not in ALLOWED[stage] or other == "cli":
+            wrong.append(f"{name} imports {target}")
+    return wrong
+
+
 def test_each_stage_imports_only_what_its_docstring_allows():
     modules = _modules()
-    wrong = []
-    for name, path in modules.items():
-        stage = _stage(name)
-        if stage in ("", "__main__", "cli"):
-            continue
-        for target, _ in _imports(path, name):
-            other = _stage(target)
-            if other and other != stage and other in modules and other not in ALLOWED[stage] \
-                    or other == "cli":
-                wrong.append(f"{name} imports {target}")
-    assert wrong == []
+    assert [w for name, path in modules.items() for w in _wrong_imports(name, path, modules)] == []
 
 
 def test_nothing_outside_the_cli_imports_it():
@@ -118,19 +123,22 @@ def test_no_module_level_import_cycles():
 
 def test_every_stage_says_what_it_may_import():
     for stage in ALLOWED:
-        init = PACKAGE / stage / "__init__.py"
         if stage == "errors":
             continue
-        doc = ast.get_docstring(ast.parse(init.read_text(encoding="utf-8"))) or ""
-        assert "May import" in doc, f"facerig/{stage}/__init__.py does not say what it may import"
+        module = PACKAGE / f"{stage}.py"
+        path = module if module.exists() else PACKAGE / stage / "__init__.py"
+        doc = ast.get_docstring(ast.parse(path.read_text(encoding="utf-8"))) or ""
+        assert "May import" in doc, f"{path.relative_to(PACKAGE.parent)} does not say what it may import"
 
 
 def test_the_rules_catch_a_wrong_import(tmp_path):
     """The checker itself: a module of maps importing the rig is found."""
     bad = tmp_path / "bad.py"
-    bad.write_text("from facerig.rig import load_rig\n")
-    stage_imports = {_stage(t) for t, _ in _imports(bad, "facerig.maps.bad")}
-    assert "rig" in stage_imports and "rig" not in ALLOWED["maps"]
+    bad.write_text("from facerig.rig import load_rig\nfrom facerig.gl import GLContext\n")
+    assert _wrong_imports("facerig.maps.bad", bad, _modules()) == [
+        "facerig.maps.bad imports facerig.rig", "facerig.maps.bad imports facerig.rig.load_rig",
+        "facerig.maps.bad imports facerig.gl", "facerig.maps.bad imports facerig.gl.GLContext"]
+    assert _wrong_imports("facerig.review.bad", bad, _modules()) == []
 
 
 def test_startup_loads_no_heavy_library():

@@ -8,7 +8,7 @@ import trimesh
 
 from facerig.errors import InputError
 from facerig.maps.normals import FLAT, normalize
-from facerig.review.render import BACKGROUND, render_views
+from facerig.review.stills import BACKGROUND, render_views
 
 SIZE = 96
 

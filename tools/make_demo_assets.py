@@ -28,8 +28,8 @@ from facerig.errors import InputError
 from facerig.io.files import ensure_folder, write_text
 from facerig.io.images import read_image, write_image
 from facerig.io.mapfiles import read_mask, read_normals, write_normals
-from facerig.review.render import render_views
-from facerig.review.shading import diffuse, encoded_rgb
+from facerig.review.stills import render_views
+from facerig.review.mapviews import diffuse, encoded_rgb
 from facerig.paper.testmaps import uv_grid
 
 __all__ = ["write_assets", "preview", "main"]

@@ -18,7 +18,7 @@ from facerig.io.sequences import parse_sequence
 from facerig.paper.run import run_compare, write_test_maps
 from facerig.paper.testmaps import make_test_maps
 from facerig.review.contactsheet import Card, contact_sheet
-from facerig.review.shading import diffuse
+from facerig.review.mapviews import diffuse
 from facerig.rig import Rig, load_rig
 from facerig.review.plots import plot_weights
 from facerig.rig.tables import write_weights_csv
@@ -46,7 +46,7 @@ def pose_sheet(rig: Rig, poses: dict[str, np.ndarray], *, tile: int = 256) -> np
     normal maps' size gets the lit map alone."""
     import trimesh
 
-    from facerig.review.render import render_views
+    from facerig.review.stills import render_views
 
     mesh = trimesh.load(BUNDLED_HEAD, process=False)
     albedo = read_image(rig.base["albedo"].path)[..., :3] if "albedo" in rig.base else None

@@ -1,6 +1,6 @@
 """Run a generated GLSL snippet on a full-screen quad, headless, and read back its output.
 
-The context is a pyrender OffscreenRenderer's (EGL); the snippet's entry point is called
+The context is one of :mod:`facerig.gl` (EGL), closed alone; the snippet's entry point is called
 with ``uv`` at each texel centre of a float framebuffer the size of the textures, which
 are sampled nearest, so every pixel read back is the snippet evaluated at one texel.
 This is how the tests hold the run-time shader to the offline frame.
@@ -9,12 +9,12 @@ This is how the tests hold the run-time shader to the offline frame.
 from __future__ import annotations
 
 import ctypes
-import os
 from collections.abc import Mapping
 
 import numpy as np
 
 from facerig.errors import FacerigError, InputError
+from facerig.gl import GLContext, link_program
 
 __all__ = ["run_glsl"]
 
@@ -32,16 +32,6 @@ void main() {{
     facerig_out = vec4({entry}(uv), 1.0);
 }}
 """
-
-
-def _compile(gl, kind, source: str):
-    shader = gl.glCreateShader(kind)
-    gl.glShaderSource(shader, source)
-    gl.glCompileShader(shader)
-    if not gl.glGetShaderiv(shader, gl.GL_COMPILE_STATUS):
-        log = gl.glGetShaderInfoLog(shader)
-        raise InputError(f"GLSL does not compile: {log.decode(errors='replace')}")
-    return shader
 
 
 def _texture(gl, unit: int, pixels: np.ndarray) -> int:
@@ -68,26 +58,14 @@ def run_glsl(snippet: str, entry: str, textures: Mapping[str, np.ndarray],
     ``textures`` maps sampler uniforms to HxWxC arrays (values as sampled, row 0 first),
     all of one size; ``uniforms`` maps float uniforms to values.
     """
-    os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
-    try:
-        import pyrender
-        from OpenGL import GL as gl
-    except (ImportError, OSError) as exc:
-        raise FacerigError(f"headless OpenGL is not available ({exc})") from exc
     shapes = {array.shape[:2] for array in textures.values()}
     if len(shapes) != 1:
         raise InputError(f"textures differ in size: {sorted(shapes)}")
     height, width = shapes.pop()
-    renderer = pyrender.OffscreenRenderer(width, height)
-    try:
-        program = gl.glCreateProgram()
-        for kind, source in ((gl.GL_VERTEX_SHADER, _VERTEX),
-                             (gl.GL_FRAGMENT_SHADER, _FRAGMENT.format(snippet=snippet,
-                                                                      entry=entry))):
-            gl.glAttachShader(program, _compile(gl, kind, source))
-        gl.glLinkProgram(program)
-        if not gl.glGetProgramiv(program, gl.GL_LINK_STATUS):
-            raise InputError(f"GLSL does not link: {gl.glGetProgramInfoLog(program).decode()}")
+    with GLContext() as context:
+        gl = context.gl
+        program = link_program(gl, _VERTEX, _FRAGMENT.format(snippet=snippet, entry=entry),
+                               error=InputError)
         gl.glUseProgram(program)
         for unit, (name, pixels) in enumerate(textures.items()):
             _texture(gl, unit, pixels)
@@ -116,5 +94,3 @@ def run_glsl(snippet: str, entry: str, textures: Mapping[str, np.ndarray],
                         out.ctypes.data_as(ctypes.c_void_p))
         gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, 0)
         return out[..., :3]
-    finally:
-        renderer.delete()

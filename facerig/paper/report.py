@@ -12,7 +12,7 @@ from facerig.paper.compare import Result
 from facerig.review.contactsheet import Card, contact_sheet
 from facerig.io.files import ensure_folder, write_text
 from facerig.io.images import write_image
-from facerig.review.shading import diffuse, encoded_rgb, heatmap
+from facerig.review.mapviews import diffuse, encoded_rgb, heatmap
 from facerig.paper.testmaps import TestMaps
 
 __all__ = [

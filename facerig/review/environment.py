@@ -32,7 +32,7 @@ import numpy as np
 
 from facerig.errors import InputError
 from facerig.io.images import read_image
-from facerig.review.lights import yaw_rotation
+from facerig.review.framing import yaw_rotation
 
 __all__ = [
     "ENVIRONMENT_SUFFIXES", "Environment", "check_environment", "directions",

@@ -1,4 +1,5 @@
-"""Where an orthographic review camera looks and how much it sees, from a mesh's bounds."""
+"""Where an orthographic review camera looks and how much it sees, from a mesh's bounds,
+and the turn about the vertical axis that every turntable, light and environment shares."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ import numpy as np
 
 from facerig.errors import InputError
 
-__all__ = ["FRAMES", "Framing", "frame_mesh", "sphere_framing"]
+__all__ = ["FRAMES", "Framing", "frame_mesh", "sphere_framing", "yaw_rotation"]
 
 #: ``head``: the whole mesh at any yaw; ``face``: the upper front of a head's bounds, where
 #: a head's face lies (chin to hairline is about a third to nine tenths of its height).
@@ -16,6 +17,13 @@ FRAMES = ("face", "head")
 
 _FACE_CENTRE = 0.6  # of the height, from the bottom
 _FACE_HALF = 0.3  # of the height
+
+
+def yaw_rotation(yaw_deg: float) -> np.ndarray:
+    """Rotation by ``yaw_deg`` about +Y, right-handed: +Z turns towards +X."""
+    yaw = np.radians(yaw_deg)
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
 
 
 @dataclass(frozen=True)

@@ -9,26 +9,18 @@ viewer.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-if TYPE_CHECKING:
-    from facerig.review.environment import Environment
+from facerig.review.environment import Environment
+from facerig.review.framing import yaw_rotation
 
 __all__ = ["Light", "LightRig", "STUDIO", "MAX_LIGHTS", "FIXED_TO", "single_light",
-           "environment_rig", "yaw_rotation"]
+           "environment_rig"]
 
 MAX_LIGHTS = 4
 #: What a rig's lights stay fixed to while a turntable turns the head.
 FIXED_TO = ("camera", "head")
-
-
-def yaw_rotation(yaw_deg: float) -> np.ndarray:
-    """Rotation by ``yaw_deg`` about +Y, right-handed: +Z turns towards +X."""
-    yaw = np.radians(yaw_deg)
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
 
 
 @dataclass(frozen=True)

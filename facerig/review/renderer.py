@@ -13,13 +13,13 @@ import ctypes
 import numpy as np
 
 from facerig.errors import FacerigError, InputError
-from facerig.review.framing import Framing
-from facerig.review.glcontext import GLContext
-from facerig.review.lights import MAX_LIGHTS, STUDIO, LightRig, yaw_rotation
-from facerig.review.shaders import FRAGMENT, MODES, VERTEX
+from facerig.gl import GLContext, link_program
+from facerig.review.framing import Framing, yaw_rotation
+from facerig.review.glsl import FRAGMENT, MODES, VERTEX
+from facerig.review.lights import MAX_LIGHTS, STUDIO, LightRig
 from facerig.review.tangents import SurfaceMesh
 
-__all__ = ["BACKGROUND", "MAX_SIZE", "VIEWS", "Renderer", "yaw_rotation"]
+__all__ = ["BACKGROUND", "MAX_SIZE", "VIEWS", "Renderer"]
 
 BACKGROUND = (0.12, 0.12, 0.12)
 MAX_SIZE = 8192
@@ -27,32 +27,6 @@ MAX_SIZE = 8192
 VIEWS = ("shaded", "normals", "wireframe")
 _EDGE_COLOUR = (0.95, 0.75, 0.2, 0.4)  # drawn blended over the surface
 _FLOATS_PER_VERTEX = 12  # position 3, normal 3, tangent 4, uv 2
-
-
-def _gl():
-    import OpenGL.GL as gl  # imported after the context's platform is chosen
-
-    return gl
-
-
-def _compile(gl, vertex: str, fragment: str) -> int:
-    shaders = []
-    for source, kind in ((vertex, gl.GL_VERTEX_SHADER), (fragment, gl.GL_FRAGMENT_SHADER)):
-        shader = gl.glCreateShader(kind)
-        gl.glShaderSource(shader, source)
-        gl.glCompileShader(shader)
-        if not gl.glGetShaderiv(shader, gl.GL_COMPILE_STATUS):
-            raise FacerigError(f"shader does not compile: {gl.glGetShaderInfoLog(shader)!r}")
-        shaders.append(shader)
-    program = gl.glCreateProgram()
-    for shader in shaders:
-        gl.glAttachShader(program, shader)
-    gl.glLinkProgram(program)
-    if not gl.glGetProgramiv(program, gl.GL_LINK_STATUS):
-        raise FacerigError(f"shaders do not link: {gl.glGetProgramInfoLog(program)!r}")
-    for shader in shaders:
-        gl.glDeleteShader(shader)
-    return program
 
 
 def _check_size(size: int | tuple[int, int]) -> tuple[int, int]:
@@ -94,8 +68,8 @@ class Renderer:
         self.background = background
         self.samples = int(samples)  # multisampling: 4 doubles the cost of 0 on a CPU
         self._context = GLContext()
-        gl = self._gl = _gl()
-        self._program = _compile(gl, VERTEX, FRAGMENT)
+        gl = self._gl = self._context.gl
+        self._program = link_program(gl, VERTEX, FRAGMENT)
         self._count = int(mesh.faces.size)
         self._buffers, self._vao = self._upload_mesh(mesh)
         self._textures = {name: self._new_texture() for name in ("normal", "albedo")}

@@ -1,4 +1,5 @@
-"""Looking at normal maps: a diffuse render under a raking light, and error heat maps."""
+"""Pictures of flat maps, no mesh and no GL: a normal map's diffuse shading under a raking
+light, its encoded colours, and heat maps of angular error."""
 
 from __future__ import annotations
 
