@@ -3,6 +3,7 @@ file systems (a small tmpfs for the full disk, where the suite runs as root)."""
 
 from __future__ import annotations
 
+import hashlib
 import os
 import subprocess
 import sys
@@ -16,6 +17,7 @@ from facerig.io.files import (
     atomic_target,
     ensure_folder,
     read_bytes,
+    sha256_file,
     staged,
     write_text,
 )
@@ -165,3 +167,11 @@ def test_the_atomic_target_is_refused_plainly(tmp_path):
     with pytest.raises(InputError, match="it is a folder"):
         with atomic_target(tmp_path / "d"):
             pass
+
+
+def test_sha256_file_reads_in_blocks_and_names_a_file_it_cannot_read(tmp_path):
+    data = os.urandom((1 << 20) * 2 + 17)  # two whole blocks and a part
+    (tmp_path / "a.bin").write_bytes(data)
+    assert sha256_file(tmp_path / "a.bin") == hashlib.sha256(data).hexdigest()
+    with pytest.raises(InputError, match=r"missing\.bin: cannot be read to hash it \(No such"):
+        sha256_file(tmp_path / "missing.bin")

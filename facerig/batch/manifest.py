@@ -23,7 +23,6 @@ frame, so the bake does not hash again at its end.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 from collections.abc import Mapping
@@ -31,7 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from facerig.errors import InputError
-from facerig.io.files import write_text
+from facerig.io.files import sha256_file, write_text
 
 __all__ = [
     "MANIFEST_KIND",
@@ -39,7 +38,6 @@ __all__ = [
     "FileRecord",
     "FrameRecord",
     "Manifest",
-    "sha256_file",
     "check_unchanged",
     "record_file",
     "read_manifest",
@@ -50,19 +48,6 @@ MANIFEST_KIND = "facerig bake manifest"
 #: The fields that say what a frame is made of; a resume trusts frames where all are equal.
 SOURCE_KEYS = ("version", "rig_sha256", "inputs", "settings")
 _FORMAT = 1
-_BLOCK = 1 << 20
-
-
-def sha256_file(path: str | os.PathLike) -> str:
-    """The hex sha256 of a file's bytes, read in blocks."""
-    digest = hashlib.sha256()
-    try:
-        with open(path, "rb") as handle:
-            while block := handle.read(_BLOCK):
-                digest.update(block)
-    except OSError as exc:
-        raise InputError(f"{path}: cannot be read to hash it ({exc.strerror})") from None
-    return digest.hexdigest()
 
 
 def check_unchanged(hashes: Mapping[str, str]) -> None:

@@ -19,13 +19,13 @@ from pathlib import Path
 import numpy as np
 
 from facerig import __version__
-from facerig.batch.manifest import FrameRecord, Manifest, sha256_file
+from facerig.batch.manifest import FrameRecord, Manifest
 from facerig.batch.outputs import Encoding, check_encoding
 from facerig.batch.worker import FrameTask, StackSpec
 from facerig.curves.curve import Curve
 from facerig.curves.timing import parse_frame_range
 from facerig.errors import InputError
-from facerig.io.files import check_readable, check_writable, ensure_folder
+from facerig.io.files import check_readable, check_writable, ensure_folder, sha256_file
 from facerig.io.sequences import SequencePath, parse_sequence
 from facerig.rig import Problem, Rig, RigError, load_rig
 from facerig.rig.weights import curve_frames, load_curves, rig_weights

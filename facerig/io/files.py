@@ -1,5 +1,5 @@
 """Files at the edges: readable checks that tell a missing file from an unreadable one,
-bounded reads, output folders, and atomic writes.
+bounded reads, hashes of a file's bytes, output folders, and atomic writes.
 
 A file on disk is whole or absent: every write goes to a temporary file beside its
 target, is flushed to the disk and checked, then moved into place with ``os.replace``.
@@ -34,6 +34,7 @@ __all__ = [
     "ensure_folder",
     "read_bytes",
     "remove_stale_temps",
+    "sha256_file",
     "staged",
     "unstaged",
     "write_error",
@@ -42,6 +43,7 @@ __all__ = [
 
 #: The largest text input read (rigs, keyframes, takes, configs): no real one comes near.
 TEXT_LIMIT = 256 * 2**20
+_HASH_BLOCK = 1 << 20
 #: Free space under which a written file is read back before it replaces anything: a
 #: writer that ignores a full disk (some image writers do) leaves it truncated, and then
 #: the disk is, necessarily, nearly full.
@@ -291,6 +293,18 @@ def read_bytes(path: str | os.PathLike, what: str | None = None, *,
         raise InputError(f"{path}: larger than the {limit // 2**20} MiB limit for "
                          f"{what or 'this kind of file'}; no real one comes near it")
     return data
+
+
+def sha256_file(path: str | os.PathLike) -> str:
+    """The hex sha256 of a file's bytes, read in blocks (a bake's manifest records them)."""
+    digest = hashlib.sha256()
+    try:
+        with open(path, "rb") as handle:
+            while block := handle.read(_HASH_BLOCK):
+                digest.update(block)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot be read to hash it ({exc.strerror})") from None
+    return digest.hexdigest()
 
 
 def ensure_folder(path: str | os.PathLike) -> Path:
