@@ -26,7 +26,7 @@ __all__ = [
     "CHANNELS",
     "DATA_CHANNELS",
     "DEFAULT_EXR_COMPRESSION",
-    "Encoding",
+    "FrameFormat",
     "parse_channels",
     "check_encoding",
     "frame_pixels",
@@ -40,7 +40,7 @@ DATA_CHANNELS = ("normal", "roughness", "cavity")
 
 
 @dataclass(frozen=True)
-class Encoding:
+class FrameFormat:
     """What every file of a bake is written as: the file type's depth and codec, the
     normals' convention. ``bits`` and ``compression`` are resolved (never None for EXR)."""
 
@@ -61,16 +61,16 @@ def parse_channels(text: str | Sequence[str]) -> tuple[str, ...]:
 
 
 def check_encoding(path: Path, channels: Sequence[str], *, bits: str | None,
-                   compression: str | None, convention: str) -> Encoding:
+                   compression: str | None, convention: str) -> FrameFormat:
     """The encoding of a sequence whose frames are like ``path``: a depth its format holds
     and a codec it knows, lossless wherever a data channel is written."""
     depth = resolve_bits(path, bits)
     data = [channel for channel in channels if channel in DATA_CHANNELS]
     compression = check_compression(path, compression, depth.name, data)
-    return Encoding(path.suffix.lower(), depth.name, compression, convention)
+    return FrameFormat(path.suffix.lower(), depth.name, compression, convention)
 
 
-def frame_pixels(channel: str, array: np.ndarray, encoding: Encoding) -> tuple[np.ndarray, str]:
+def frame_pixels(channel: str, array: np.ndarray, encoding: FrameFormat) -> tuple[np.ndarray, str]:
     """The pixels a file of ``channel`` holds for the engine's ``array``, and their colour
     space: encoded normals and linear data as ``Raw``, albedo sRGB-encoded as ``sRGB``."""
     if channel == "normal":
@@ -81,7 +81,7 @@ def frame_pixels(channel: str, array: np.ndarray, encoding: Encoding) -> tuple[n
 
 
 def write_frame(outputs: Mapping[str, Path], frame: Mapping[str, np.ndarray],
-                encoding: Encoding) -> None:
+                encoding: FrameFormat) -> None:
     """Write each channel of one composited frame to its file, each atomically."""
     for channel, path in outputs.items():
         pixels, colorspace = frame_pixels(channel, frame[channel], encoding)

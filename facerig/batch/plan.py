@@ -20,7 +20,7 @@ import numpy as np
 
 from facerig import __version__
 from facerig.batch.manifest import FrameRecord, Manifest
-from facerig.batch.outputs import Encoding, check_encoding
+from facerig.batch.outputs import FrameFormat, check_encoding
 from facerig.batch.worker import FrameTask, StackSpec
 from facerig.curves.curve import Curve
 from facerig.curves.timing import parse_frame_range
@@ -53,7 +53,7 @@ class BakePlan:
     rig: Rig
     sequence: SequencePath
     channels: tuple[str, ...]
-    encoding: Encoding
+    encoding: FrameFormat
     frames: list[FrameRecord]
     outputs: dict[int, dict[str, Path]]
     manifest: Manifest

@@ -20,7 +20,7 @@ from dataclasses import replace
 from functools import partial
 from typing import TYPE_CHECKING
 
-from facerig.batch.outputs import Encoding
+from facerig.batch.outputs import FrameFormat
 from facerig.batch.worker import FrameResult, FrameTask, StackSpec, run_frame
 from facerig.errors import FacerigError, InputError, require
 
@@ -35,7 +35,7 @@ CONNECT_TIMEOUT = 5
 
 #: Runs a bake's frame tasks (a stack's spec, the encoding, the tasks), yielding each
 #: frame as it finishes.
-Runner = Callable[[StackSpec, Encoding, Sequence[FrameTask]], Iterator[FrameResult]]
+Runner = Callable[[StackSpec, FrameFormat, Sequence[FrameTask]], Iterator[FrameResult]]
 
 def cores() -> int:
     """The cores this process may run on."""
@@ -49,7 +49,7 @@ def _threads(workers: int) -> int:
     return max(1, cores() // workers)
 
 
-def run_local(spec: StackSpec, encoding: Encoding, tasks: Sequence[FrameTask],
+def run_local(spec: StackSpec, encoding: FrameFormat, tasks: Sequence[FrameTask],
               workers: int) -> Iterator[FrameResult]:
     """Frames in this process (one worker) or in ``workers`` spawned processes, each
     building its stack once. A worker that dies ends the bake (``--resume`` goes on)."""
@@ -106,7 +106,7 @@ def dask_runner(address: str, workers: int) -> Iterator[Runner]:
         yield partial(_run_on_client, client, threads)
 
 
-def _run_on_client(client: Client, threads: int | None, spec: StackSpec, encoding: Encoding,
+def _run_on_client(client: Client, threads: int | None, spec: StackSpec, encoding: FrameFormat,
                    tasks: Sequence[FrameTask]) -> Iterator[FrameResult]:
     from distributed import as_completed
     from distributed.scheduler import KilledWorker

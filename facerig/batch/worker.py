@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from facerig.batch.manifest import FileRecord, check_unchanged, record_file
-from facerig.batch.outputs import Encoding, write_frame
+from facerig.batch.outputs import FrameFormat, write_frame
 from facerig.errors import FacerigError, InputError
 
 if TYPE_CHECKING:
@@ -90,7 +90,7 @@ def _stack(spec: StackSpec) -> tuple[Compositor, threading.Lock]:
         return _stacks[key]
 
 
-def run_frame(spec: StackSpec, encoding: Encoding, task: FrameTask) -> FrameResult:
+def run_frame(spec: StackSpec, encoding: FrameFormat, task: FrameTask) -> FrameResult:
     """Composite one frame and write each channel's file atomically.
 
     Errors come back as plain :class:`InputError` / :class:`FacerigError` with the
