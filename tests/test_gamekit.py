@@ -24,7 +24,8 @@ from facerig.engine import LayerStack, composite
 from facerig.errors import InputError
 from facerig.gamekit import dds, plan_prepare, preset_names, run_prepare, settings
 from facerig.gamekit.masks import unpack_mask
-from facerig.gamekit.presets import preset_fields
+from facerig.gamekit.config import load_config
+from facerig.gamekit.presets import NAME_TEMPLATES
 from facerig.gamekit.texture import quantise, resize_normals, toksvig_roughness
 from facerig.io.images import read_image, write_image
 from facerig.io.mapfiles import read_mask, write_normals
@@ -114,11 +115,15 @@ def test_every_preset_loads_and_unreal_is_directx_with_metahuman_groups():
     assert settings("unity").convention == settings("godot").convention == "gl"
 
 
-def test_a_config_field_overrides_the_preset_and_names_merge_key_by_key():
-    s = settings("unreal", {"convention": "gl", "names": {"shader": "X_{rig}"}})
-    assert s.convention == "gl"
+def test_a_config_field_overrides_the_preset_and_names_merge_key_by_key(tmp_path):
+    config = tmp_path / "c.yaml"
+    config.write_text("rig: r.yaml\npreset: unreal\nconvention: gl\nnames: {shader: 'X_{rig}'}\n")
+    loaded, problems = load_config(config)
+    s = loaded.settings
+    assert problems == [] and s.convention == "gl" and s.format == "tga"
     assert s.names["shader"] == "X_{rig}"
-    assert s.names["base_normal"] == preset_fields("unreal")["names"]["base_normal"]
+    assert s.names["base_normal"] == settings("unreal").names["base_normal"] == "T_{rig}_N"
+    assert settings("generic").names["mip"] == NAME_TEMPLATES["mip"][0]
 
 
 def test_the_metahuman_config_checks_clean():
@@ -350,7 +355,9 @@ def test_two_channel_normals_leave_blue_at_zero_and_rebuild(tmp_path):
     ("poses: [frown, grin]\n", "unknown pose 'grin'"),
     ("take: nowhere.anim\n", "nowhere.anim"),
     ("sizee: 32\n", "unknown setting 'sizee'; did you mean 'size'"),
-    ("dds: {mask: bc5}\n", r"dds must be .*mask: bc7, bc3"),
+    ("dds: {mask: bc5}\n", r"prepare.yaml:4:13: dds.mask must be bc7 or bc3, not 'bc5'"),
+    ("dds: {gloss: bc5}\n", r"prepare.yaml:4:7: dds: unknown key 'gloss' .*normal, colour, mask"),
+    ("masks: {m: [brow_L, 3]}\n", r"prepare.yaml:4:12: masks.m must be a list of layer names"),
     ("dds: [normal, gloss]\n", r"dds must be a list of normal, colour, mask, or a mapping"),
 ])
 def test_bad_config_is_refused_and_old_outputs_survive(tmp_path, extra, expected):

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from facerig.io.yamltree import Mark, ProblemsError, TreeReader, compose, mark_of
+from facerig.io.yamltree import (QUOTED, Mark, ProblemsError, TreeReader, compose, describe,
+                                 mark_of)
 
 
 def test_nodes_keep_their_line_and_column():
@@ -79,5 +80,15 @@ def test_a_number_past_float_range_is_a_problem_not_a_crash(text):
     root = compose(f"gain: {text}\n", "r.yaml")
     reader = TreeReader("r.yaml")
     assert reader.number(root.value[0][1], "gain") is None
+    shown = repr(text[:QUOTED]) + ("..." if len(text) > QUOTED else "")  # a long one is cut
     assert [(p.line, p.column, p.message) for p in reader.problems] == [
-        (1, 7, f"gain must be a finite number, not {text!r}")]
+        (1, 7, f"gain must be a finite number, not {shown}")]
+
+
+@pytest.mark.parametrize("text, shown", [
+    ("short", "'short'"),
+    ("x" * 100, "'" + "x" * 40 + "'..."),
+    ("|\n  first line\n  second line\n", "'first line'..."),
+])
+def test_describe_quotes_at_most_the_start_of_one_line(text, shown):
+    assert describe(compose(text, "f.yaml")) == shown

@@ -27,10 +27,15 @@ def _prepare(args: argparse.Namespace) -> None:
 
 
 def _presets(args: argparse.Namespace) -> None:
-    from facerig.gamekit.presets import preset_fields, preset_names
+    from facerig.gamekit.presets import SETTINGS, preset_names, settings
 
     for name in preset_names():
-        print(f"{name:10s} {preset_fields(name).get('description', '')}")
+        print(f"{name:10s} {settings(name).description}")
+    if args.settings:
+        print("\nsettings (a preset's, or a prepare config's over them):")
+        for setting in SETTINGS.values():
+            print(f"  {setting.name:16s} {setting.help}; {setting.expected}"
+                  + ("" if setting.name == "names" else f" (default {setting.shown})"))
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -50,4 +55,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     p = subparsers.add_parser("presets", help="the target presets prepare knows",
                               description="List the presets (facerig/gamekit/presets/*.yaml).")
+    p.add_argument("--settings", action="store_true",
+                   help="also list every setting: what it does, what it must be, its default")
     p.set_defaults(func=_presets)

@@ -2,9 +2,10 @@
 
 Keys: ``rig`` (required), ``preset`` (default ``generic``), ``output`` (a folder, default
 ``prepared/<config name>``), ``take`` (a curve file whose layer weights are exported),
-``poses`` (names, or ``all``), and any preset field, which overrides the preset's.
-Paths are relative to the config's folder. Problems are collected, each placed at its
-line and column, so ``--check`` can report them all.
+``poses`` (names, or ``all``), and any setting of :data:`~facerig.gamekit.presets.SETTINGS`,
+which overrides the preset's. Paths are relative to the config's folder. The file is read
+by :mod:`facerig.io.yamltree` (depth and alias-bomb guards); every problem is placed at
+its line and column and all are returned together, so ``--check`` can list them.
 """
 
 from __future__ import annotations
@@ -12,18 +13,20 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
-import yaml
-from yaml.nodes import MappingNode, ScalarNode
+from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from facerig.errors import InputError, located
-from facerig.gamekit.presets import Settings, preset_fields, preset_names, settings
+from facerig.errors import InputError
+from facerig.gamekit.presets import (Settings, preset_names, read_settings, setting_items,
+                                     unknown_preset)
 from facerig.io.files import read_bytes
+from facerig.io.yamltree import STR, Problem, ProblemsError, TreeReader, compose, describe
 
-__all__ = ["CONFIG_KEYS", "PrepareConfig", "load_config"]
+__all__ = ["CONFIG_KEYS", "CONFIG_LIMIT", "PrepareConfig", "load_config"]
 
 CONFIG_KEYS = ("rig", "preset", "output", "take", "poses")
+#: The largest config read: the bundled ones are a few hundred bytes.
+CONFIG_LIMIT = 2**20
 
 
 @dataclass(frozen=True)
@@ -38,69 +41,61 @@ class PrepareConfig:
     poses: tuple[str, ...] | str
 
 
-def _positions(root: MappingNode) -> dict[str, tuple[int, int]]:
-    return {key.value: (value.start_mark.line + 1, value.start_mark.column + 1)
-            for key, value in root.value if isinstance(key, ScalarNode)}
+class _Reader(TreeReader):
+    """Reads a config's own keys; its settings go to :func:`read_settings`."""
+
+    def path_of(self, node: Node, key: str) -> Path | None:
+        """A path the config names, against its folder (``..`` folded away)."""
+        text = self.string(node, key)
+        if text is None:
+            return None
+        return Path(os.path.normpath(self.path.parent / os.path.expanduser(text)))
+
+    def poses(self, node: Node) -> tuple[str, ...] | str:
+        """``all``, or a list of pose names."""
+        if isinstance(node, ScalarNode) and node.tag == STR and node.value == "all":
+            return "all"
+        if isinstance(node, SequenceNode) and all(
+                isinstance(item, ScalarNode) and item.tag == STR for item in node.value):
+            return tuple(item.value for item in node.value)
+        self.error(node, f"poses must be a list of pose names or 'all', not {describe(node)}")
+        return ()
 
 
-def load_config(path: str | os.PathLike, problems: list[str]) -> PrepareConfig | None:
-    """Read a prepare config; each problem is appended to ``problems`` as
-    ``FILE:LINE:COLUMN: message``. None when it cannot be read as a config at all."""
+def load_config(path: str | os.PathLike) -> tuple[PrepareConfig | None, list[Problem]]:
+    """Read a prepare config: the config (None when it names no usable rig) and every
+    problem found in it, in file order."""
     path = Path(path)
     try:
-        text = read_bytes(path, "prepare config").decode("utf-8")
+        text = read_bytes(path, "prepare config", limit=CONFIG_LIMIT).decode("utf-8")
     except UnicodeDecodeError as exc:
         raise InputError(f"{path}: exists but is not UTF-8 text ({exc.reason})") from None
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark
-        where = located(path, mark.line + 1, mark.column + 1) if mark else str(path)
-        problems.append(f"{where}: not valid YAML: {exc.problem}")
-        return None
-    if not isinstance(root, MappingNode) or not isinstance(data, dict):
-        problems.append(f"{located(path, 1, 1)}: a prepare config must be a mapping "
-                        f"(rig: FILE, preset: NAME, ...)")
-        return None
-    marks = _positions(root)
-
-    def report(key: str, message: str) -> None:
-        problems.append(f"{located(path, *marks.get(key, (1, 1)))}: {message}")
-
-    folder = path.parent
-    if "rig" not in data:
-        problems.append(f"{located(path, 1, 1)}: the config names no rig; add rig: FILE")
-    preset = data.get("preset", "generic")
-    if not isinstance(preset, str) or preset not in preset_names():
-        try:
-            preset_fields(str(preset))
-        except InputError as exc:
-            report("preset", str(exc))
-        preset = "generic"
-    overrides = {k: v for k, v in data.items() if k not in CONFIG_KEYS}
-    found: list[tuple[str, str]] = []
-    checked = settings(preset, overrides, found)
-    for key, message in found:
-        report(key, f"{message} (preset {preset!r})")
-
-    def resolve(key: str) -> Path | None:
-        value = data.get(key)
-        if value is None:
-            return None
-        if not isinstance(value, str) or not value.strip():
-            report(key, f"{key} must be a path, not {value!r}")
-            return None
-        return Path(os.path.normpath(folder / os.path.expanduser(value)))
-
-    poses: Any = data.get("poses", [])
-    if poses != "all":
-        if not isinstance(poses, list) or not all(isinstance(p, str) for p in poses):
-            report("poses", f"poses must be a list of pose names or 'all', not {poses!r}")
-            poses = ()
-        poses = tuple(poses)
-    output = resolve("output") or folder / "prepared" / path.stem
-    rig = resolve("rig")
-    if rig is None:
-        return None
-    return PrepareConfig(path, rig, checked, output, resolve("take"), poses)
+        root = compose(text, path, empty="the config is empty; give rig: FILE, preset: NAME")
+    except ProblemsError as exc:
+        return None, exc.problems
+    reader = _Reader(path)
+    if not isinstance(root, MappingNode):
+        reader.error(root, f"a prepare config must be a mapping (rig: FILE, preset: NAME, "
+                           f"...), not {describe(root)}")
+        return None, reader.problems
+    items = setting_items(reader, root, "a prepare config", CONFIG_KEYS)
+    if "rig" not in items:
+        reader.error(root, "the config names no rig; add rig: FILE")
+    node = {key: value for key, (_, value) in items.items()}
+    preset = "generic"
+    if "preset" in node:
+        name = reader.string(node["preset"], "preset")
+        if name in preset_names():
+            preset = name
+        elif name is not None:
+            reader.error(node["preset"], unknown_preset(name))
+    overrides = {key: item for key, item in items.items() if key not in CONFIG_KEYS}
+    checked = read_settings(preset, reader, overrides)
+    rig = reader.path_of(node["rig"], "rig") if "rig" in node else None
+    output = reader.path_of(node["output"], "output") if "output" in node else None
+    take = reader.path_of(node["take"], "take") if "take" in node else None
+    poses = reader.poses(node["poses"]) if "poses" in node else ()
+    config = None if rig is None else PrepareConfig(
+        path, rig, checked, output or path.parent / "prepared" / path.stem, take, poses)
+    return config, sorted(reader.problems, key=lambda p: (str(p.path), p.line, p.column))

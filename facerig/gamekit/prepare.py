@@ -116,8 +116,8 @@ def _check_size(rig: Rig, s: Settings, problems: list[str]) -> int:
 
 def plan_prepare(path: str | os.PathLike) -> Plan:
     """Check a config and everything it names; one :class:`InputError` lists every problem."""
-    problems: list[str] = []
-    config = load_config(path, problems)
+    config, found = load_config(path)
+    problems = [str(problem) for problem in found]
     rig = layout = None
     size = 0
     files: list[str] = []

@@ -1,25 +1,31 @@
 """Target presets: what an engine expects of its textures, held as data (YAML files).
 
-Each file in ``presets/`` is one preset; ``inherit`` names the preset it starts from, and
-its own fields replace that one's (mappings such as ``names`` are merged key by key). A
-prepare config overrides fields the same way. :func:`settings` checks the merged fields
-and returns a :class:`Settings`; every wrong field is reported, not only the first.
+:data:`SETTINGS` is the one list of settings: each row holds its default, the words that
+say what it must be, and the reader that checks a YAML node against it; help and error
+messages are built from it. Each file in ``presets/`` is one preset; ``inherit`` names
+the preset it starts from, and its own settings replace that one's (``names`` is merged
+template by template). A prepare config lays its settings over the preset's the same
+way. Every file is read by :mod:`facerig.io.yamltree` (placed problems, bomb guards).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import json
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import yaml
+from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from facerig.errors import InputError, did_you_mean
+from facerig.io.files import read_bytes
+from facerig.io.yamltree import FLOAT, INT, STR, ProblemsError, TreeReader, compose, describe
 from facerig.maps.normals import CONVENTIONS
 
-__all__ = ["PRESET_FOLDER", "FORMATS", "DDS_FORMATS", "DDS_KINDS", "SHADER_LANGUAGES", "Settings",
-           "preset_names", "preset_fields", "merge", "settings"]
+__all__ = ["PRESET_FOLDER", "FORMATS", "DDS_FORMATS", "DDS_KINDS", "SHADER_LANGUAGES",
+           "NAME_TEMPLATES", "MASK_PACKINGS", "SETTINGS", "Setting", "Settings",
+           "preset_names", "read_settings", "setting_items", "settings", "unknown_preset"]
 
 PRESET_FOLDER = Path(__file__).with_name("presets")
 #: Image formats a preset may write (8-bit), by their file suffix.
@@ -30,13 +36,217 @@ FORMATS = ("png", "tga")
 DDS_FORMATS = {"normal": ("bc5",), "colour": ("bc1", "bc7"), "mask": ("bc7", "bc3")}
 DDS_KINDS = {kind: formats[0] for kind, formats in DDS_FORMATS.items()}
 SHADER_LANGUAGES = ("glsl", "hlsl", "gdshader")
-#: Templates every preset names, and the fields each may use.
-NAME_FIELDS = {
-    "base_normal": (), "base_albedo": (), "base_roughness": (),
-    "wrinkle_normal": ("group",), "wrinkle_layer": ("group",), "wrinkle_albedo": ("group",),
-    "masks": ("masks",), "manifest": (), "pose_normal": ("pose",), "pose_albedo": ("pose",),
-    "curves": ("take",), "shader": (), "mip": ("name", "level"),
+#: Each file-name template: its default and the fields it may use besides ``{rig}``.
+NAME_TEMPLATES: dict[str, tuple[str, tuple[str, ...]]] = {
+    "base_normal": ("{rig}_base_normal", ()),
+    "base_albedo": ("{rig}_base_albedo", ()),
+    "base_roughness": ("{rig}_base_roughness", ()),
+    "wrinkle_normal": ("{rig}_{group}_normal", ("group",)),
+    "wrinkle_layer": ("{rig}_{group}_layer", ("group",)),
+    "wrinkle_albedo": ("{rig}_{group}_albedo", ("group",)),
+    "masks": ("{rig}_{masks}", ("masks",)),
+    "manifest": ("{rig}_masks.json", ()),
+    "pose_normal": ("{rig}_pose_{pose}_normal", ("pose",)),
+    "pose_albedo": ("{rig}_pose_{pose}_albedo", ("pose",)),
+    "curves": ("{rig}_{take}_curves", ("take",)),
+    "shader": ("{rig}_wrinkles", ()),
+    "mip": ("{name}_mip{level}", ("name", "level")),
 }
+#: The words ``masks`` may take instead of a mapping (see :mod:`facerig.gamekit.layout`).
+MASK_PACKINGS = ("auto", "by_group")
+#: The most a ``size`` may be.
+MAX_SIZE = 16384
+
+Reader = Callable[[TreeReader, Node, str], Any]
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One setting: its default, what it must be, and the reader that checks a node
+    (it returns the value, or None after recording why the node is not one)."""
+
+    name: str
+    default: Any
+    expected: str
+    read: Reader
+    help: str
+
+    @property
+    def shown(self) -> str:
+        """The default as YAML's flow style writes it (``true``, ``null``, ``[glsl]``)."""
+        text = json.dumps(list(self.default) if isinstance(self.default, tuple)
+                          else self.default)
+        return text if text == '""' else text.replace('"', "")
+
+
+def _refuse(reader: TreeReader, node: Node, what: str, expected: str) -> None:
+    reader.error(node, f"{what} must be {expected}, not {describe(node)}")
+
+
+def _scalar(node: Node, *tags: str) -> Any:
+    """A scalar's value when its tag is one of ``tags``, else None."""
+    if isinstance(node, ScalarNode) and node.tag in tags:
+        return TreeReader.value(node)
+    return None
+
+
+def _one_of(options: tuple[Any, ...], expected: str) -> Reader:
+    tags = (STR,) if isinstance(options[0], str) else (INT,)
+
+    def read(reader: TreeReader, node: Node, what: str) -> Any:
+        value = _scalar(node, *tags)
+        if value in options:
+            return value
+        return _refuse(reader, node, what, expected)
+    return read
+
+
+def _flag(reader: TreeReader, node: Node, what: str) -> bool | None:
+    return reader.boolean(node, what)
+
+
+def _text(reader: TreeReader, node: Node, what: str) -> str | None:
+    return reader.string(node, what)
+
+
+def _number(low: float, high: float, expected: str, *, open_low: bool = False) -> Reader:
+    def read(reader: TreeReader, node: Node, what: str) -> float | None:
+        value = _scalar(node, INT, FLOAT)
+        if value is not None and (low < value if open_low else low <= value) and value <= high:
+            return float(value)
+        return _refuse(reader, node, what, expected)
+    return read
+
+
+def _size(reader: TreeReader, node: Node, what: str) -> int | None:
+    if isinstance(node, ScalarNode) and node.tag == "tag:yaml.org,2002:null":
+        return None
+    value = _scalar(node, INT)
+    if value is not None and 1 <= value <= MAX_SIZE:
+        return value
+    return _refuse(reader, node, what, SETTINGS["size"].expected)
+
+
+def _names(node: Node) -> tuple[str, ...] | None:
+    """A list of names (possibly empty), or None."""
+    if isinstance(node, SequenceNode) and all(
+            isinstance(item, ScalarNode) and item.tag == STR for item in node.value):
+        return tuple(item.value for item in node.value)
+    return None
+
+
+def _shaders(reader: TreeReader, node: Node, what: str) -> tuple[str, ...] | None:
+    names = _names(node)
+    if names is not None and set(names) <= set(SHADER_LANGUAGES):
+        return names
+    return _refuse(reader, node, what, SETTINGS["shaders"].expected)
+
+
+def _dds(reader: TreeReader, node: Node, what: str) -> dict[str, str] | None:
+    """Kinds each in its default block format, or a mapping kind -> block format; a wrong
+    entry of a mapping is placed at itself."""
+    kinds = _names(node)
+    if kinds is not None and set(kinds) <= set(DDS_KINDS):
+        return {kind: DDS_KINDS[kind] for kind in kinds}
+    if not isinstance(node, MappingNode):
+        return _refuse(reader, node, what, SETTINGS["dds"].expected)
+    formats = {}
+    for kind, (key, value) in (reader.mapping(node, what, tuple(DDS_FORMATS)) or {}).items():
+        fmt = _one_of(DDS_FORMATS[kind], _ored(DDS_FORMATS[kind]))(reader, value, f"{what}.{kind}")
+        if fmt is not None:
+            formats[kind] = fmt
+    return formats if len(formats) == len(node.value) else None
+
+
+def _assignment(*words: str) -> Reader:
+    """One of ``words``, or a mapping NAME: [layer, ...]; a wrong list is placed at itself."""
+    expected = " or ".join(map(repr, words)) + " or a mapping NAME: [layer, ...]"
+
+    def read(reader: TreeReader, node: Node, what: str) -> Any:
+        word = _scalar(node, STR)
+        if word in words:
+            return word
+        if not isinstance(node, MappingNode):
+            return _refuse(reader, node, what, expected)
+        found = {}
+        for name, (_, value) in (reader.mapping(node, what, ()) or {}).items():
+            layers = _names(value)
+            if layers is None:
+                _refuse(reader, value, f"{what}.{name}", "a list of layer names")
+            else:
+                found[name] = layers
+        return found if len(found) == len(node.value) else None
+    return read
+
+
+def _ored(options: tuple[Any, ...]) -> str:
+    return " or ".join(map(str, options))
+
+
+def _templates(reader: TreeReader, node: Node, what: str) -> dict[str, str]:
+    """The templates a ``names`` mapping writes, each checked (a wrong one is left out)."""
+    found: dict[str, str] = {}
+    for key, (key_node, value) in (reader.mapping(node, what, ()) or {}).items():
+        if key not in NAME_TEMPLATES:
+            reader.error(key_node, f"{what}: unknown template {key!r}"
+                                   f"{did_you_mean(key, NAME_TEMPLATES)} "
+                                   f"(templates: {', '.join(NAME_TEMPLATES)})")
+            continue
+        template = reader.string(value, f"{what}.{key}")
+        if template is None:
+            continue
+        sample = {field: "x" for field in ("rig", *NAME_TEMPLATES[key][1])}
+        try:
+            template.format(**sample)
+        except (KeyError, IndexError, ValueError):
+            allowed = ", ".join("{" + x + "}" for x in sample)
+            reader.error(value, f"{what}.{key} must be a template using {allowed}, not "
+                                f"{describe(value)}")
+            continue
+        found[key] = template
+    return found
+
+
+_CHOICES = "; ".join(f"{kind}: {', '.join(formats)}" for kind, formats in DDS_FORMATS.items())
+#: Every setting, in the order help lists them.
+SETTINGS: dict[str, Setting] = {s.name: s for s in (
+    Setting("description", "", "a line of text", _text, "what the preset is for"),
+    Setting("convention", "gl", _ored(CONVENTIONS), _one_of(CONVENTIONS, _ored(CONVENTIONS)),
+            "normal maps' green: gl (+Y up: Godot, Unity) or dx (Unreal)"),
+    Setting("format", "png", _ored(FORMATS), _one_of(FORMATS, _ored(FORMATS)),
+            "the image files written"),
+    Setting("bits", 8, "8 or 16", _one_of((8, 16), "8 or 16"),
+            "bits per channel of the images (masks are always 8)"),
+    Setting("dither", True, "true or false", _flag, "dither 8-bit normals and colour"),
+    Setting("power_of_two", False, "true or false", _flag,
+            "refuse maps whose sides are not powers of two"),
+    Setting("size", None, f"null or a size 1..{MAX_SIZE}", _size,
+            "null keeps the rig's size; a number resizes (it must divide it)"),
+    Setting("mips", False, "true or false", _flag, "write every mip level"),
+    Setting("toksvig", False, "true or false", _flag,
+            "write a base roughness map widened per mip by Toksvig"),
+    Setting("roughness", 0.5, "a number 0..1", _number(0, 1, "a number 0..1"),
+            "the base roughness where the rig has no roughness map (Toksvig only)"),
+    Setting("normal_channels", 3, "2 or 3", _one_of((2, 3), "2 or 3"),
+            "2: X and Y only, blue written 0 (BC5-ready)"),
+    Setting("dds", {}, f"a list of {', '.join(DDS_KINDS)}, or a mapping of them to block "
+                       f"formats ({_CHOICES})", _dds,
+            "kinds also written as DDS, each in its default block format or the one named"),
+    Setting("groups", "by_map", "'by_map' or a mapping NAME: [layer, ...]",
+            _assignment("by_map"), "the layers each wrinkle map serves: by_map makes one "
+                                   "group per normal map"),
+    Setting("masks", "auto", " or ".join(map(repr, MASK_PACKINGS)) +
+            " or a mapping NAME: [layer, ...]", _assignment(*MASK_PACKINGS),
+            "the RGBA textures masks pack into, four each: auto in stack order, by_group "
+            "per group (a mask that layers of several groups share in a texture of its own)"),
+    Setting("fps", 30.0, "a rate 0..1000", _number(0, 1000, "a rate 0..1000", open_low=True),
+            "the frame rate of the curve tables"),
+    Setting("shaders", ("glsl",), f"a list of {', '.join(SHADER_LANGUAGES)}", _shaders,
+            "the shader snippets written"),
+    Setting("names", {k: default for k, (default, _) in NAME_TEMPLATES.items()},
+            "a mapping of templates", _templates,
+            "file-name templates, merged template by template: " + ", ".join(NAME_TEMPLATES)),
+)}
 
 
 @dataclass(frozen=True)
@@ -72,146 +282,83 @@ def preset_names() -> list[str]:
     return sorted(path.stem for path in PRESET_FOLDER.glob("*.yaml"))
 
 
-def _read_preset(name: str) -> dict[str, Any]:
-    names = preset_names()
-    if name not in names:
-        raise InputError(f"unknown preset {name!r}; presets: {', '.join(names)}"
-                         f"{did_you_mean(name, names)}")
-    path = PRESET_FOLDER / f"{name}.yaml"
-    data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
-    if not isinstance(data, dict):
-        raise InputError(f"{path}: a preset must be a mapping of fields")
-    return data
+def setting_items(reader: TreeReader, root: Node, what: str,
+           extra: tuple[str, ...]) -> dict[str, tuple[Node, Node]]:
+    """The items of a file's top mapping that are settings or ``extra`` keys, by key; any
+    other key is a problem that names the closest setting."""
+    items = reader.mapping(root, what, ()) or {}
+    known = (*extra, *SETTINGS)
+    for key, (key_node, _) in list(items.items()):
+        if key not in known:
+            reader.error(key_node, f"unknown setting {key!r}{did_you_mean(key, known)} "
+                                   f"(settings: {', '.join(SETTINGS)})")
+            del items[key]
+    return items
 
 
-def merge(base: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
-    """``base`` with ``overrides`` laid over it; ``names`` is merged key by key."""
-    out = dict(base)
-    for key, value in overrides.items():
-        if key == "names" and isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
-            out[key] = {**out[key], **value}
-        else:
-            out[key] = value
-    return out
-
-
-def preset_fields(name: str) -> dict[str, Any]:
-    """The fields of preset ``name``, its ``inherit`` chain resolved (a cycle is refused)."""
+def _preset_layers(name: str) -> list[tuple[TreeReader, dict[str, tuple[Node, Node]]]]:
+    """The settings written in preset ``name`` and in each it inherits, nearest first, each
+    with the reader of its file; a cycle or an unknown parent is raised at once."""
+    layers = []
     chain = [name]
-    data = _read_preset(name)
-    layers = [data]
-    while "inherit" in data:
-        parent = str(data["inherit"])
+    while True:
+        path = PRESET_FOLDER / f"{name}.yaml"
+        reader = TreeReader(path)
+        text = read_bytes(path, "preset").decode("utf-8")
+        items = setting_items(reader, compose(text, path), f"preset {name!r}", ("inherit",))
+        layers.append((reader, items))
+        if "inherit" not in items:
+            return layers
+        node = items.pop("inherit")[1]
+        parent = reader.string(node, "inherit")
         if parent in chain:
-            raise InputError(f"preset {name!r} inherits itself: {' -> '.join([*chain, parent])}")
+            reader.error(node, f"preset {chain[0]!r} inherits itself: "
+                               f"{' -> '.join([*chain, parent])}")
+        elif parent is not None and parent not in preset_names():
+            reader.error(node, f"inherit: {unknown_preset(parent)}")
+        reader.raise_problems()
         chain.append(parent)
-        data = _read_preset(parent)
-        layers.append(data)
-    fields: dict[str, Any] = {}
-    for layer in reversed(layers):
-        fields = merge(fields, layer)
-    fields.pop("inherit", None)
-    return fields
+        name = parent
 
 
-Problems = list[tuple[str, str]]  # (setting, message)
+def unknown_preset(name: object) -> str:
+    """Why ``name`` is no preset, with every preset's name."""
+    names = preset_names()
+    return (f"unknown preset {name!r}; presets: {', '.join(names)}"
+            f"{did_you_mean(str(name), names)}")
 
 
-def _layout(value: Any, what: str, problems: Problems, keyword: str):
-    if value == keyword:
-        return keyword
-    if not isinstance(value, Mapping) or not all(
-        isinstance(v, list) and all(isinstance(x, str) for x in v) for v in value.values()
-    ):
-        problems.append((what, f"{what} must be {keyword!r} or a mapping NAME: [layer, ...], "
-                               f"not {value!r}"))
-        return keyword
-    return {str(k): tuple(v) for k, v in value.items()}
+def read_settings(preset: str, reader: TreeReader | None = None,
+                  overrides: Mapping[str, tuple[Node, Node]] | None = None) -> Settings:
+    """Preset ``preset`` with ``overrides`` (a config's setting nodes, read by ``reader``)
+    laid over it, checked. Problems in the config are recorded in ``reader``, those of the
+    preset files added to them; without a reader, any problem is raised.
 
-
-def _check(fields: Mapping[str, Any], key: str, ok: bool, expected: str,
-           problems: Problems) -> None:
-    if not ok:
-        problems.append((key, f"{key} must be {expected}, not {fields.get(key)!r}"))
-
-
-def settings(preset: str, overrides: Mapping[str, Any] | None = None,
-             problems: Problems | None = None) -> Settings:
-    """The preset's fields with ``overrides`` over them, checked.
-
-    Problems are appended to ``problems`` as ``(setting, message)`` when given (checking
-    goes on); else the first raises :class:`InputError`.
+    A setting written wrong takes its default, so the checks further on still run.
     """
-    collected: Problems = [] if problems is None else problems
-    start = len(collected)
-    base = preset_fields(preset)
-    fields = merge(base, overrides or {})
-    for key in fields:
-        if key not in base and key != "description":
-            collected.append((key, f"unknown setting {key!r}{did_you_mean(key, base)}"))
-    f = fields
-    is_bool = {k: isinstance(f.get(k), bool) for k in ("dither", "power_of_two", "mips", "toksvig")}
-    for key, ok in is_bool.items():
-        _check(f, key, ok, "true or false", collected)
-    _check(f, "convention", f.get("convention") in CONVENTIONS, " or ".join(CONVENTIONS), collected)
-    _check(f, "format", f.get("format") in FORMATS, " or ".join(FORMATS), collected)
-    _check(f, "bits", f.get("bits") in (8, 16), "8 or 16", collected)
-    size = f.get("size")
-    _check(f, "size", size is None or (isinstance(size, int) and not isinstance(size, bool)
-                                       and 1 <= size <= 16384), "null or a size 1..16384",
-           collected)
-    rough = f.get("roughness")
-    _check(f, "roughness", isinstance(rough, (int, float)) and 0 <= rough <= 1,
-           "a number 0..1", collected)
-    _check(f, "normal_channels", f.get("normal_channels") in (2, 3), "2 or 3", collected)
-    fps = f.get("fps")
-    _check(f, "fps", isinstance(fps, (int, float)) and 0 < fps <= 1000, "a rate 0..1000",
-           collected)
-    dds = f.get("dds") or []
-    if isinstance(dds, list):  # kinds, each in its default block format
-        dds = {kind: DDS_KINDS.get(kind) for kind in dds}
-    choices = "; ".join(f"{kind}: {', '.join(formats)}" for kind, formats in DDS_FORMATS.items())
-    dds_ok = isinstance(dds, Mapping) and all(fmt in DDS_FORMATS.get(kind, ())
-                                              for kind, fmt in dds.items())
-    _check(f, "dds", dds_ok,
-           f"a list of {', '.join(DDS_KINDS)}, or a mapping of them to block formats ({choices})",
-           collected)
-    shaders = f.get("shaders") or []
-    _check(f, "shaders", isinstance(shaders, list) and set(shaders) <= set(SHADER_LANGUAGES),
-           f"a list of {', '.join(SHADER_LANGUAGES)}", collected)
-    names = f.get("names")
-    if not isinstance(names, Mapping):
-        collected.append(("names", f"names must be a mapping of templates, not {names!r}"))
-        names = base["names"]
-    for key, template in names.items():
-        if key not in NAME_FIELDS:
-            collected.append(("names", f"names: unknown template {key!r}"
-                                       f"{did_you_mean(key, NAME_FIELDS)}"))
-            continue
-        sample = {field: "x" for field in ("rig", *NAME_FIELDS[key])}
-        try:
-            str(template).format(**sample)
-        except (KeyError, IndexError, ValueError) as exc:
-            allowed = ", ".join("{" + x + "}" for x in sample)
-            collected.append(("names", f"names: {key} template {template!r} is not valid "
-                                       f"({exc}); it may use {allowed}"))
-    groups = _layout(f.get("groups"), "groups", collected, "by_map")
-    masks = _layout(f.get("masks"), "masks", collected, "auto")
-    if problems is None and len(collected) > start:
-        raise InputError(f"preset {preset!r}: {collected[start][1]}")
-    return Settings(
-        preset=preset, description=str(f.get("description", "")),
-        convention=f["convention"] if f.get("convention") in CONVENTIONS else "gl",
-        format=f["format"] if f.get("format") in FORMATS else "png",
-        bits=f["bits"] if f.get("bits") in (8, 16) else 8,
-        dither=bool(f.get("dither")), power_of_two=bool(f.get("power_of_two")),
-        size=size if isinstance(size, int) else None, mips=bool(f.get("mips")),
-        toksvig=bool(f.get("toksvig")),
-        roughness=float(rough) if isinstance(rough, (int, float)) else 0.5,
-        normal_channels=f["normal_channels"] if f.get("normal_channels") in (2, 3) else 3,
-        dds=dict(dds) if dds_ok else {},
-        groups=groups, masks=masks,
-        fps=float(fps) if isinstance(fps, (int, float)) else 30.0,
-        shaders=tuple(shaders) if isinstance(shaders, list) else (),
-        names={k: str(v) for k, v in names.items() if k in NAME_FIELDS},
-    )
+    layers = _preset_layers(preset)
+    if overrides:
+        layers.insert(0, (reader or TreeReader("<overrides>"), dict(overrides)))
+    values: dict[str, Any] = {}
+    for name, setting in SETTINGS.items():
+        found = [setting.read(r, items[name][1], name) for r, items in layers if name in items]
+        if name == "names":  # merged template by template, the nearest layer winning
+            values[name] = {**setting.default}
+            for templates in reversed(found):
+                values[name].update(templates)
+        else:
+            values[name] = setting.default if not found or found[0] is None else found[0]
+    problems = [p for r, _ in layers if r is not reader for p in r.problems]
+    if reader is None:
+        if problems:
+            raise ProblemsError(problems)
+    else:
+        reader.problems += problems
+    return Settings(preset=preset, **values)
+
+
+def settings(preset: str = "generic") -> Settings:
+    """A preset's settings as its files give them; an unknown name is refused."""
+    if preset not in preset_names():
+        raise InputError(unknown_preset(preset))
+    return read_settings(preset)

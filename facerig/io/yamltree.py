@@ -21,9 +21,16 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 from facerig.errors import InputError, did_you_mean, located
 
 __all__ = [
+    "BOOL",
+    "FLOAT",
+    "INT",
+    "MAX_DEPTH",
+    "MAX_NODES",
     "Mark",
     "Problem",
     "ProblemsError",
+    "QUOTED",
+    "STR",
     "TreeReader",
     "compose",
     "describe",
@@ -79,10 +86,17 @@ class ProblemsError(InputError):
         super().__init__(text)
 
 
+#: The most of a scalar's text a message quotes: a file that is no YAML (a PNG, a log)
+#: composes as one long scalar, and a message quotes only the start of its first line.
+QUOTED = 40
+
+
 def describe(node: Node) -> str:
-    """How a message shows a node it did not expect: a scalar's text, or its kind."""
+    """How a message shows a node it did not expect: a scalar's text (its first line, at
+    most :data:`QUOTED` characters, ``...`` marking the cut), or its kind."""
     if isinstance(node, ScalarNode):
-        return repr(node.value)
+        first = node.value.split("\n", 1)[0][:QUOTED]
+        return repr(first) + ("..." if first != node.value else "")
     return "a list" if isinstance(node, SequenceNode) else "a mapping"
 
 
