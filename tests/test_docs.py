@@ -1,0 +1,111 @@
+"""The manual builds with warnings as errors, and the README's links into it resolve.
+
+``mkdocs build --strict`` fails on a broken link or anchor, a page left out of the
+navigation, a cross-reference to an object that no longer exists and an API page naming
+a module that is gone, so a rename that the manual does not follow fails here.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+from urllib.parse import unquote
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+README = ROOT / "README.md"
+DOCS = ROOT / "docs"
+
+#: ``[text](target)`` links and ``![alt](target)`` images, outside code.
+_LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)\)")
+_FENCE = re.compile(r"^```.*?^```", re.MULTILINE | re.DOTALL)
+_CODE = re.compile(r"`[^`\n]*`")
+_HEADING = re.compile(r"^#{1,6} +(.+?) *$", re.MULTILINE)
+
+
+def _mkdocs() -> list[str]:
+    pytest.importorskip("mkdocs", reason="the documentation tools come with the test extra")
+    pytest.importorskip("mkdocstrings_handlers.python")
+    return [sys.executable, "-m", "mkdocs"]
+
+
+def _slug(heading: str) -> str:
+    """The anchor MkDocs gives a heading (Python-Markdown's toc slugify)."""
+    text = _CODE.sub(lambda m: m.group(0)[1:-1], heading)
+    text = re.sub(r"\[([^\]]*)\]\([^)]*\)", r"\1", text)
+    text = re.sub(r"[^\w\s-]", "", text).strip().lower()
+    return re.sub(r"[-\s]+", "-", text)
+
+
+def _anchors(page: Path) -> set[str]:
+    text = _FENCE.sub("", page.read_text(encoding="utf-8"))
+    return {_slug(h) for h in _HEADING.findall(text)}
+
+
+def _links(markdown: str) -> list[str]:
+    text = _FENCE.sub("", markdown)
+    text = _CODE.sub("", text)
+    return _LINK.findall(text)
+
+
+def test_manual_builds_strict(tmp_path):
+    site = tmp_path / "site"
+    result = subprocess.run(
+        [*_mkdocs(), "build", "--strict", "--config-file", str(ROOT / "mkdocs.yml"),
+         "--site-dir", str(site)],
+        cwd=ROOT, capture_output=True, text=True, timeout=300,
+    )
+    assert result.returncode == 0, result.stderr[-4000:]
+    for page in ("index.html", "conventions.html", "api/engine.html"):
+        assert (site / page).is_file(), page
+    # the API reference is generated from the docstrings, not left empty
+    assert 'id="facerig.engine.LayerStack"' in (site / "api" / "engine.html").read_text()
+
+
+def test_readme_links_resolve():
+    text = README.read_text(encoding="utf-8")
+    broken = []
+    into_docs = 0
+    for target in _links(text):
+        if re.match(r"^[a-z]+:", target):  # http:, https:, mailto:
+            continue
+        path, _, anchor = target.partition("#")
+        if not path:
+            if anchor and _slug(unquote(anchor)) not in _anchors(README):
+                broken.append(target)
+            continue
+        file = (ROOT / unquote(path)).resolve()
+        if not file.exists():
+            broken.append(target)
+            continue
+        if file.is_relative_to(DOCS):
+            into_docs += 1
+        if anchor and file.suffix == ".md" and anchor not in _anchors(file):
+            broken.append(target)
+    assert not broken, f"README links that do not resolve: {broken}"
+    assert into_docs, "the README links into no page of the manual"
+
+
+@pytest.mark.parametrize("heading", ["`facerig blend`", "Curve semantics (Maya's)",
+                                     "`facerig testmaps`, `facerig compare`, `facerig demo`",
+                                     "Game assets: `facerig prepare`", "Two commands"])
+def test_slug_is_the_one_mkdocs_makes(heading):
+    toc = pytest.importorskip("markdown.extensions.toc")
+    rendered = heading.replace("`", "")
+    assert _slug(heading) == toc.slugify(rendered, "-")
+
+
+@pytest.mark.skipif(shutil.which("git") is None, reason="needs git")
+def test_images_the_readme_shows_are_tracked():
+    """A picture the README shows must be in the repository, not only on this disk."""
+    shown = [t for t in _links(README.read_text(encoding="utf-8"))
+             if t.startswith("docs/") and t.rsplit(".", 1)[-1] in ("png", "gif", "jpg")]
+    listed = subprocess.run(["git", "ls-files", "--", *shown], cwd=ROOT, capture_output=True,
+                            text=True)
+    if listed.returncode != 0:
+        pytest.skip("not a git checkout")
+    assert sorted(listed.stdout.split()) == sorted(set(shown))
