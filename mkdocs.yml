@@ -63,6 +63,7 @@ nav:
       - facerig.curves: api/curves.md
       - facerig.rig: api/rig.md
       - facerig.engine: api/engine.md
+      - facerig.gl: api/gl.md
       - facerig.batch: api/batch.md
       - facerig.review: api/review.md
       - facerig.gamekit: api/gamekit.md

@@ -66,6 +66,19 @@ def test_manual_builds_strict(tmp_path):
     assert 'id="facerig.engine.LayerStack"' in (site / "api" / "engine.html").read_text()
 
 
+def test_every_stage_has_an_api_page():
+    """Each subpackage (and top-level module) of facerig has its page, and no page names
+    one that is gone: a stage added or renamed shows in the API reference."""
+    package = ROOT / "facerig"
+    stages = {p.stem for p in package.glob("*.py") if not p.name.startswith("_")}
+    stages |= {p.name for p in package.iterdir() if (p / "__init__.py").is_file()}
+    pages = {p.stem: p.read_text(encoding="utf-8") for p in (DOCS / "api").glob("*.md")}
+    pages.pop("index", None)
+    assert set(pages) == stages
+    for name, text in pages.items():
+        assert f"::: facerig.{name}" in text, name
+
+
 def test_readme_links_resolve():
     text = README.read_text(encoding="utf-8")
     broken = []
