@@ -79,6 +79,39 @@ def test_every_stage_has_an_api_page():
         assert f"::: facerig.{name}" in text, name
 
 
+#: A dotted name of facerig in the text (``facerig.maps.blend.blend_stack``), and the names
+#: a Python example imports (``from facerig.engine import Compositor, LayerStack``).
+_DOTTED = re.compile(r"\bfacerig(?:\.[A-Za-z_]\w*)+")
+_FROM = re.compile(r"^from (facerig[\w.]*) import ([\w, ]+)", re.MULTILINE)
+
+
+def _named_in_text() -> set[tuple[str, str]]:
+    found = set()
+    for page in [README, *sorted(DOCS.rglob("*.md"))]:
+        text = page.read_text(encoding="utf-8")
+        where = page.relative_to(ROOT).as_posix()
+        found |= {(m.group(0), where) for m in _DOTTED.finditer(text)}
+        for m in _FROM.finditer(text):
+            found |= {(f"{m.group(1)}.{n.strip()}", where) for n in m.group(2).split(",")}
+    return found
+
+
+def test_every_object_the_manual_names_exists():
+    """A module, function or class the README or a page names in its text or in an
+    example (not only in an API cross-reference) exists under that name."""
+    griffe = pytest.importorskip("griffe")
+    package = griffe.load("facerig", search_paths=[str(ROOT)], allow_inspection=False)
+    missing = []
+    for name, where in sorted(_named_in_text()):
+        node = package
+        try:
+            for part in name.split(".")[1:]:
+                node = node.members[part]
+        except (KeyError, griffe.AliasResolutionError, griffe.CyclicAliasError):
+            missing.append(f"{where}: {name}")
+    assert not missing, "names that facerig no longer has:\n" + "\n".join(missing)
+
+
 def test_readme_links_resolve():
     text = README.read_text(encoding="utf-8")
     broken = []
