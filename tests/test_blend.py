@@ -212,7 +212,7 @@ def test_steep_pairs_stay_above_the_horizon(method):
     # result to the horizon, keeping its direction across the surface.
     s, c = math.sin(math.radians(80)), math.cos(math.radians(80))
     b = a = texel((s, 0, c))
-    raw = fb.METHODS[method](b, a)
+    raw = fb.METHODS[method].function(b, a)
     assert raw[0, 0, 2] <= 0
     out = fb.blend(b, a, method)
     assert out[0, 0, 2] == pytest.approx(1e-3, rel=1e-3)
@@ -300,7 +300,7 @@ def _shortest_arc(to: np.ndarray) -> np.ndarray:
 @given(data=st.data())
 def test_rnm_rotates_the_layer_by_the_shortest_arc_from_u_to_the_base(data, normal_arrays):
     b, a = _pair(data, normal_arrays, 0.1)
-    out = fb.METHODS["rnm"](b, a)  # the formula itself, before blend() lifts it to the horizon
+    out = fb.METHODS["rnm"].function(b, a)  # the formula, before blend() lifts it to the horizon
     for index in np.ndindex(*b.shape[:2]):
         rotation = _shortest_arc(b[index].astype(np.float64))
         np.testing.assert_allclose(rotation @ [0, 0, 1], b[index], atol=1e-6)

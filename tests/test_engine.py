@@ -13,14 +13,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from facerig.engine import Compositor, LayerStack, StackLayer, composite
-from facerig.engine.composite import (FUSED_METHODS, active_layers, fused_colour, fused_normals,
+from facerig.engine.composite import (active_layers, fused_colour, fused_normals,
                                       reference_colour, reference_normals)
 from facerig.engine.detail import contrast_kept, detail_kept
 from facerig.engine.regions import TILE, region_of
 from facerig.errors import InputError
 from facerig.io.images import read_image, write_image
 from facerig.io.mapfiles import read_mask, read_normals, write_normals
-from facerig.maps.blend import blend_stack, method_names
+from facerig.maps.blend import METHODS, blend_stack, method_names
 from facerig.maps.colour import linear_to_srgb, srgb_to_linear
 from facerig.maps.modes import MODES, mode_stack
 from facerig.maps.normals import from_heights, normalize
@@ -79,7 +79,7 @@ def test_composite_equals_the_reference_fold(method, seed, height, width, count,
 
 
 @settings(max_examples=30, deadline=None)
-@given(method=st.sampled_from(FUSED_METHODS), seed=st.integers(0, 2**32 - 1))
+@given(method=st.sampled_from(METHODS.having("kernel")), seed=st.integers(0, 2**32 - 1))
 def test_fused_kernel_equals_the_numpy_path(method, seed):
     rng = np.random.default_rng(seed)
     shape = (int(rng.integers(1, 3 * TILE)), int(rng.integers(1, 3 * TILE)))
@@ -89,13 +89,6 @@ def test_fused_kernel_equals_the_numpy_path(method, seed):
     active = active_layers(stack, {"1": 0.8, "2": float(rng.uniform(-1, 1)), "3": 1.0})
     np.testing.assert_allclose(fused_normals(stack, active), reference_normals(stack, active),
                                atol=1e-5, rtol=0)
-
-
-def test_the_kernel_runs_the_methods_the_engine_sends_it():
-    from facerig.engine.kernels import METHOD_CODES
-
-    assert set(METHOD_CODES) == set(FUSED_METHODS)
-    assert set(FUSED_METHODS) | {"overlay", "photoshop"} == set(method_names())
 
 
 def test_steep_tilts_are_laid_on_the_horizon_by_both_paths():
@@ -209,12 +202,6 @@ def test_fused_colour_equals_the_mode_fold(seed, height, width, count, kind, lev
         if weights[i] != 0:
             reached |= True if masks[i] is None else masks[i] > 0
     np.testing.assert_array_equal(got[~reached], base[~reached])
-
-
-def test_the_colour_kernel_runs_every_mode():
-    from facerig.engine.colour_kernel import MODE_CODES
-
-    assert set(MODE_CODES) == set(MODES)
 
 
 def test_a_colour_map_of_another_size_is_refused():

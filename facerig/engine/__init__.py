@@ -7,6 +7,7 @@ imported only when a frame is first composited, never on ``facerig --help``.
 """
 
 from facerig.engine.composite import Compositor, composite
-from facerig.engine.stack import LayerStack, StackLayer
+from facerig.engine.layers import StackLayer
+from facerig.engine.stack import LayerStack
 
 __all__ = ["LayerStack", "StackLayer", "composite", "Compositor"]

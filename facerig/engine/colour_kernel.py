@@ -22,10 +22,7 @@ from facerig.engine.kernels import (_INLINE, _ONE, _OPTIONS, _copy_tile, _layer_
                                     _overlap, _tile_box)
 from facerig.engine.regions import TILE
 
-__all__ = ["MODE_CODES", "fused_colour"]
-
-#: Every mode of :data:`facerig.maps.modes.MODES`, by the code the kernel takes.
-MODE_CODES = {"multiply": 0, "lerp": 1, "overlay": 2, "add": 3}
+__all__ = ["fused_colour"]
 
 _TWO = np.float32(2.0)
 _HALF = np.float32(0.5)
@@ -33,8 +30,8 @@ _HALF = np.float32(0.5)
 
 @njit(**_INLINE)
 def _mode(code, b, a, w):
-    """Base ``b`` with layer value ``a`` applied by mode ``code`` at weight ``w``, each as
-    :mod:`facerig.maps.modes` writes it."""
+    """Base ``b`` with layer value ``a`` applied at weight ``w`` by the mode whose
+    ``kernel`` is ``code`` in :data:`facerig.maps.modes.MODES`, as its function writes it."""
     if code == 0:  # multiply
         return b * (_ONE + w * (a - _ONE))
     if code == 1:  # lerp
@@ -54,7 +51,7 @@ def _apply_row(code, out, layer, w):
 
 @njit(**_OPTIONS)
 def _tile(n, flat, base, height, width, channels, grid_cols, tiles, starts, order, boxes,
-          weights, modes, values, offsets, kinds, mask_offsets, m8, m16, m32, tables,
+          weights, modes, values, offsets, mask_dtypes, mask_offsets, m8, m16, m32, tables,
           table_offsets):
     """Tile ``tiles[n]`` of ``base`` composited into ``flat`` (both HxWxC flattened)."""
     _copy_tile(tiles[n], flat, base, height, width, channels, grid_cols)
@@ -68,7 +65,7 @@ def _tile(n, flat, base, height, width, channels, grid_cols, tiles, starts, orde
         size = count * channels
         for i in range(i0, i1):
             at = (i - box_r) * box_w + j0 - box_c  # the piece's first texel in the box
-            _layer_weights(w, kinds[layer], mask_offsets[layer] + at, count,
+            _layer_weights(w, mask_dtypes[layer], mask_offsets[layer] + at, count,
                            weights[layer], m8, m16, m32, tables, table_offsets[layer])
             for j in range(count):
                 for c in range(channels):
@@ -81,19 +78,20 @@ def _tile(n, flat, base, height, width, channels, grid_cols, tiles, starts, orde
 
 @njit(parallel=True, **_OPTIONS)
 def fused_colour(out, base, height, width, channels, grid_cols, tiles, idle, starts, order,
-                 boxes, weights, modes, values, offsets, kinds, mask_offsets, m8, m16, m32,
-                 tables, table_offsets):
+                 boxes, weights, modes, values, offsets, mask_dtypes, mask_offsets, m8, m16,
+                 m32, tables, table_offsets):
     """The frame into ``out``: ``base`` (both HxWxC flattened, C = ``channels``) with the
     listed tiles composited, the tiles ``idle`` copied as they are.
 
-    The schedule (``tiles``, ``starts``, ``order``), ``boxes``, ``weights`` and masks are
-    :func:`facerig.engine.kernels.fused_normals`'s. Layer ``l`` applies by mode
-    ``modes[l]`` (:data:`MODE_CODES`) its map ``values[offsets[l]:offsets[l + 1]]``, its
-    box's texels in order, C values each.
+    ``grid_cols`` to ``weights`` are a :class:`~facerig.engine.packed.Schedule` and
+    ``mask_dtypes`` to ``table_offsets`` a :class:`~facerig.engine.packed.MaskArrays`, as
+    :func:`facerig.engine.kernels.fused_normals` takes them. Layer ``l`` applies by the
+    mode whose kernel code is ``modes[l]`` (:data:`facerig.maps.modes.MODES`) its map
+    ``values[offsets[l]:offsets[l + 1]]``, its box's texels in order, C values each.
     """
     for n in prange(tiles.size):
         _tile(n, out, base, height, width, channels, grid_cols, tiles, starts, order, boxes,
-              weights, modes, values, offsets, kinds, mask_offsets, m8, m16, m32, tables,
+              weights, modes, values, offsets, mask_dtypes, mask_offsets, m8, m16, m32, tables,
               table_offsets)
     for n in prange(idle.size):
         _copy_tile(idle[n], out, base, height, width, channels, grid_cols)

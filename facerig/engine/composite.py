@@ -4,10 +4,10 @@ Normals: the rig's method over the stack, each layer over the composite beneath 
 by its weight times its mask (:func:`facerig.maps.blend.blend_stack` is the reference).
 Colour (albedo in linear light, roughness, cavity): each layer's map applied by its mode
 under the same mask and weight. A layer whose weight is 0 is skipped, and no layer touches
-a texel outside its region. ``compound``, ``rnm``, ``surface`` and the other methods
-without rounding run in one fused, tiled, parallel kernel (:mod:`facerig.engine.kernels`);
-``overlay`` and ``photoshop`` run the reference maths on each layer's box. Every colour
-mode runs in the fused colour kernel (:mod:`facerig.engine.colour_kernel`);
+a texel outside its region. A method whose record in :data:`facerig.maps.blend.METHODS`
+holds a kernel code runs in one fused, tiled, parallel kernel (:mod:`facerig.engine.kernels`);
+the others (those that round encoded values) run the reference maths on each layer's box.
+Every colour mode runs in the fused colour kernel (:mod:`facerig.engine.colour_kernel`);
 :func:`reference_colour` is the same maths in numpy on each layer's box.
 """
 
@@ -19,14 +19,12 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from facerig.errors import InputError
-from facerig.maps.blend import blend
-from facerig.maps.modes import apply_mode, resolve_mode
-from facerig.engine.stack import LayerStack, StackLayer
+from facerig.maps.blend import METHODS, blend
+from facerig.maps.modes import MODES, apply_mode, resolve_mode
+from facerig.engine.layers import StackLayer
+from facerig.engine.stack import LayerStack
 
-__all__ = ["composite", "Compositor", "active_layers", "FUSED_METHODS"]
-
-#: The methods the fused kernel runs (kept here so importing the engine needs no numba).
-FUSED_METHODS = ("average", "udn", "compound", "whiteout", "derivative", "rnm", "surface")
+__all__ = ["composite", "Compositor", "active_layers"]
 
 Active = list[tuple[StackLayer, float]]
 
@@ -50,17 +48,14 @@ def active_layers(stack: LayerStack, weights: Mapping[str, float]) -> Active:
 
 
 def fused_normals(stack: LayerStack, active: Active) -> np.ndarray:
-    """The normals by the fused kernel (the stack's method must be in ``METHOD_CODES``)."""
-    from facerig.engine.kernels import METHOD_CODES, fused_normals as kernel
+    """The normals by the fused kernel (the stack's method must have a kernel code)."""
+    from facerig.engine.kernels import fused_normals as kernel
 
     packed = stack.packed
     base = np.ascontiguousarray(stack.base["normal"])
     out = np.empty_like(base)  # the kernel writes every texel: the base's, or the composite
-    tiles, idle, starts, order, weights = packed.schedule(active)
-    kernel(out, base, METHOD_CODES[stack.method], packed.grid[1], tiles, idle, starts, order,
-           packed.boxes, weights, packed.planes, packed.offsets, packed.kinds,
-           packed.mask_offsets, packed.m8, packed.m16, packed.m32, packed.tables,
-           packed.table_offsets)
+    kernel(out, base, METHODS[stack.method].kernel, *packed.schedule(active), packed.planes,
+           packed.offsets, *packed.masks)
     return out
 
 
@@ -76,7 +71,7 @@ def reference_normals(stack: LayerStack, active: Active) -> np.ndarray:
 
 def fused_colour(stack: LayerStack, kind: str, active: Active) -> np.ndarray:
     """The ``kind`` channel by the fused colour kernel (see :func:`reference_colour`)."""
-    from facerig.engine.colour_kernel import MODE_CODES, fused_colour as kernel
+    from facerig.engine.colour_kernel import fused_colour as kernel
 
     packed = stack.packed
     base = np.ascontiguousarray(stack.base[kind], dtype=np.float32)
@@ -84,17 +79,15 @@ def fused_colour(stack: LayerStack, kind: str, active: Active) -> np.ndarray:
         if kind in layer.maps and layer.maps[kind].shape[2:] != base.shape[2:]:
             raise InputError(f"layer {layer.name!r} {kind} map has shape "
                              f"{layer.maps[kind].shape} but the base's is {base.shape}")
-    modes = np.array([MODE_CODES[resolve_mode(layer.mode(kind))] if kind in layer.maps else -1
-                      for layer in stack.layers], dtype=np.int64)
+    modes = np.array([MODES[resolve_mode(layer.mode(kind))].kernel if kind in layer.maps
+                      else -1 for layer in stack.layers], dtype=np.int64)
     values, offsets = packed.colour_maps(kind)
     out = np.empty_like(base)  # the kernel writes every texel: the base's, or the composite
-    tiles, idle, starts, order, weights = packed.schedule(
-        [(layer, weight) for layer, weight in active if kind in layer.maps])
+    schedule = packed.schedule([(layer, weight) for layer, weight in active
+                                if kind in layer.maps])
     height, width = stack.shape
     kernel(out.reshape(-1), base.reshape(-1), height, width, math.prod(base.shape[2:]),
-           packed.grid[1], tiles, idle, starts, order, packed.boxes, weights, modes, values,
-           offsets, packed.kinds, packed.mask_offsets, packed.m8, packed.m16, packed.m32,
-           packed.tables, packed.table_offsets)
+           *schedule, modes, values, offsets, *packed.masks)
     return out
 
 
@@ -129,7 +122,7 @@ def composite(stack: LayerStack, weights: Mapping[str, float], *,
     for kind in kinds:
         if kind != "normal":
             out[kind] = fused_colour(stack, kind, active)
-        elif stack.method in FUSED_METHODS:
+        elif METHODS[stack.method].kernel is not None:
             out[kind] = fused_normals(stack, active)
         else:
             out[kind] = reference_normals(stack, active)

@@ -23,11 +23,7 @@ from numba import njit, prange
 from facerig.engine.regions import TILE
 from facerig.maps.normals import Z_FLOOR
 
-__all__ = ["METHOD_CODES", "fused_normals"]
-
-#: The methods the kernel runs, by the code it takes; the others run the numpy reference.
-METHOD_CODES = {"average": 0, "udn": 1, "compound": 2, "whiteout": 3, "derivative": 4,
-                "rnm": 5, "surface": 6}
+__all__ = ["fused_normals"]
 
 _ONE = np.float32(1.0)
 _ZERO = np.float32(0.0)
@@ -41,7 +37,8 @@ _FAST = False
 _OPTIONS = dict(cache=True, fastmath=_FAST, error_model="numpy")
 _INLINE = dict(inline="always", **_OPTIONS)
 
-# Each method: the unnormalised result for base b and weighted layer a (blend.METHODS).
+# Each method: the unnormalised result for base b and weighted layer a (its ``function`` in
+# facerig.maps.blend.METHODS).
 
 
 @njit(**_INLINE)
@@ -118,16 +115,16 @@ def _hemisphere(sx, sy, sz, w):
 
 
 @njit(**_INLINE)
-def _layer_weights(w, kind, start, count, weight, m8, m16, m32, tables, table):
-    """Fill ``w[:count]`` with the layer's weight times its mask from code ``start`` on
-    (codes looked up in ``tables`` from ``table`` on)."""
-    if kind == 0:
+def _layer_weights(w, dtype, start, count, weight, m8, m16, m32, tables, table):
+    """Fill ``w[:count]`` with the layer's weight times its mask of dtype code ``dtype``
+    from code ``start`` on (codes looked up in ``tables`` from ``table`` on)."""
+    if dtype == 0:
         for j in range(count):
             w[j] = weight
-    elif kind == 1:
+    elif dtype == 1:
         for j in range(count):
             w[j] = tables[table + m8[start + j]] * weight
-    elif kind == 2:
+    elif dtype == 2:
         for j in range(count):
             w[j] = tables[table + m16[start + j]] * weight
     else:
@@ -156,20 +153,21 @@ def _store(sx, sy, sz, w, j, bx, by, bz, combined):
 
 @njit(**_INLINE)
 def _method(code, bx, by, bz, ax, ay, az):
-    """The unnormalised result of method ``code`` (see :data:`METHOD_CODES`)."""
-    if code == 0:
+    """The unnormalised result of the method whose ``kernel`` is ``code`` in
+    :data:`facerig.maps.blend.METHODS` (a test holds each code to its method's function)."""
+    if code == 0:  # average
         return _average(bx, by, bz, ax, ay, az)
-    if code == 1:
+    if code == 1:  # udn
         return _udn(bx, by, bz, ax, ay, az)
-    if code == 2:
+    if code == 2:  # compound
         return _compound(bx, by, bz, ax, ay, az)
-    if code == 3:
+    if code == 3:  # whiteout
         return _whiteout(bx, by, bz, ax, ay, az)
-    if code == 4:
+    if code == 4:  # derivative
         return _derivative(bx, by, bz, ax, ay, az)
-    if code == 5:
+    if code == 5:  # rnm
         return _rnm(bx, by, bz, ax, ay, az)
-    return _surface(bx, by, bz, ax, ay, az)
+    return _surface(bx, by, bz, ax, ay, az)  # 6
 
 
 @njit(**_INLINE)
@@ -211,7 +209,7 @@ def _copy_tile(tile, flat, base, height, width, channels, grid_cols):
 
 @njit(**_OPTIONS)
 def _tile(n, flat, base, height, width, code, grid_cols, tiles, starts, order, boxes, weights,
-          planes, offsets, kinds, mask_offsets, m8, m16, m32, tables, table_offsets):
+          planes, offsets, mask_dtypes, mask_offsets, m8, m16, m32, tables, table_offsets):
     """Tile ``tiles[n]`` of ``base`` composited into ``flat`` (both HxWx3 flattened)."""
     r0, c0, th, tw = _tile_box(tiles[n], height, width, grid_cols)
     sx = np.empty((TILE, TILE), np.float32)  # the tile as x, y, z planes
@@ -229,11 +227,11 @@ def _tile(n, flat, base, height, width, code, grid_cols, tiles, starts, order, b
         box_r, box_c, box_h, box_w, i0, i1, j0, j1 = _overlap(boxes, layer, r0, c0, th, tw)
         size = box_h * box_w
         count = j1 - j0
-        raw = kinds[layer] == 0 and weights[layer] == _ONE
+        raw = mask_dtypes[layer] == 0 and weights[layer] == _ONE
         cj, sj = j0 - box_c, j0 - c0  # the piece's first column in the box, in the tile
         for i in range(i0, i1):
             at = (i - box_r) * box_w + cj  # the row's first texel in the box
-            _layer_weights(w, kinds[layer], mask_offsets[layer] + at, count,
+            _layer_weights(w, mask_dtypes[layer], mask_offsets[layer] + at, count,
                            weights[layer], m8, m16, m32, tables, table_offsets[layer])
             # 1-D contiguous views (row first, then columns), so the loops vectorise
             src = offsets[layer] + at
@@ -251,21 +249,22 @@ def _tile(n, flat, base, height, width, code, grid_cols, tiles, starts, order, b
 
 @njit(parallel=True, **_OPTIONS)
 def fused_normals(out, base, code, grid_cols, tiles, idle, starts, order, boxes, weights, planes,
-                  offsets, kinds, mask_offsets, m8, m16, m32, tables, table_offsets):
-    """The frame into ``out`` (HxWx3): ``base`` (HxWx3) with the listed tiles composited,
-    the tiles ``idle`` copied as they are (together, every tile of the map).
+                  offsets, mask_dtypes, mask_offsets, m8, m16, m32, tables, table_offsets):
+    """The frame into ``out`` (HxWx3): ``base`` (HxWx3) with the listed tiles composited by
+    the method whose kernel code is ``code``, the tiles ``idle`` copied as they are
+    (together, every tile of the map).
 
-    Tile ``tiles[n]`` (numbered row-major on a grid ``grid_cols`` wide) has the active
-    layers ``order[starts[n]:starts[n+1]]``, in stack order. Per layer ``l``: ``boxes[l]`` =
-    (row, col, height, width) of its region; ``planes[offsets[l]:]`` its normals as x, y, z
-    planes of the box; ``kinds[l]`` its mask (0 none, 1 uint8 codes in ``m8``, 2 uint16 in
-    ``m16``, 3 float32 in ``m32``) from ``mask_offsets[l]``, codes looked up in
-    ``tables[table_offsets[l]:]``.
+    ``grid_cols`` to ``weights`` are a :class:`~facerig.engine.packed.Schedule` and
+    ``mask_dtypes`` to ``table_offsets`` a :class:`~facerig.engine.packed.MaskArrays`, which
+    say what each holds. Tile ``tiles[n]`` (numbered row-major on a grid ``grid_cols``
+    wide) has the active layers ``order[starts[n]:starts[n+1]]``, in stack order; layer
+    ``l``'s normals are x, y, z planes of its box from ``planes[offsets[l]]`` on.
     """
     height, width = out.shape[0], out.shape[1]
     flat, source = out.reshape(-1), base.reshape(-1)
     for n in prange(tiles.size):
         _tile(n, flat, source, height, width, code, grid_cols, tiles, starts, order, boxes,
-              weights, planes, offsets, kinds, mask_offsets, m8, m16, m32, tables, table_offsets)
+              weights, planes, offsets, mask_dtypes, mask_offsets, m8, m16, m32, tables,
+              table_offsets)
     for n in prange(idle.size):
         _copy_tile(idle[n], flat, source, height, width, 3, grid_cols)

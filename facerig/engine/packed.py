@@ -11,27 +11,61 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import replace
-from typing import TYPE_CHECKING
+from typing import NamedTuple
 
 import numpy as np
 
 from facerig.errors import InputError
+from facerig.engine.layers import StackLayer
 from facerig.engine.regions import tile_grid
 
-if TYPE_CHECKING:
-    from facerig.engine.stack import StackLayer
+__all__ = ["Schedule", "MaskArrays", "PackedLayers", "pack_layers"]
 
-__all__ = ["PackedLayers", "pack_layers"]
+#: The code of each mask's dtype, as the kernels take it (0: the layer has no mask).
+_DTYPE_CODES = {None: 0, np.dtype(np.uint8): 1, np.dtype(np.uint16): 2, np.dtype(np.float32): 3}
+#: The dtype of each code's buffer.
+_CODE_DTYPES = {code: dtype for dtype, code in _DTYPE_CODES.items() if dtype is not None}
 
-_MASK_KINDS = {None: 0, np.dtype(np.uint8): 1, np.dtype(np.uint16): 2, np.dtype(np.float32): 3}
+
+class Schedule(NamedTuple):
+    """One frame's work, the arguments both fused kernels take in this order after their
+    own leading ones: the tile grid's width, the tiles some active layer occupies, the
+    others (``idle``), and for the ``n``-th of ``tiles`` the layers
+    ``order[starts[n]:starts[n+1]]`` in stack order; every layer's box (row, col, height,
+    width) and its weight this frame (0 unless active)."""
+
+    grid_cols: int
+    tiles: np.ndarray
+    idle: np.ndarray
+    starts: np.ndarray
+    order: np.ndarray
+    boxes: np.ndarray
+    weights: np.ndarray
+
+
+class MaskArrays(NamedTuple):
+    """The layers' masks, the arguments both fused kernels end with, in this order: per
+    layer the code of its mask's dtype (0 none, 1 uint8 codes in ``m8``, 2 uint16 in
+    ``m16``, 3 float32 in ``m32``) and where its codes start there, and the tables the
+    integer codes are looked up in, each layer's from ``table_offsets[l]`` on."""
+
+    dtypes: np.ndarray
+    offsets: np.ndarray
+    m8: np.ndarray
+    m16: np.ndarray
+    m32: np.ndarray
+    tables: np.ndarray
+    table_offsets: np.ndarray
 
 
 class PackedLayers:
     """The arrays :func:`facerig.engine.kernels.fused_normals` and
     :func:`facerig.engine.colour_kernel.fused_colour` read, for a stack's layers.
 
-    ``colour[kind]`` is ``(values, offsets)``: layer ``l``'s ``kind`` map, float32 as the
-    layer holds it (hxw or hxwxC), is ``values[offsets[l]:offsets[l + 1]]`` (empty: none).
+    ``planes[offsets[l]:offsets[l + 1]]`` holds layer ``l``'s normals as x, y, z planes of
+    its box; ``masks`` every layer's mask (:class:`MaskArrays`). ``colour[kind]`` is
+    ``(values, offsets)``: layer ``l``'s ``kind`` map, float32 as the layer holds it (hxw
+    or hxwxC), is ``values[offsets[l]:offsets[l + 1]]`` (empty: none).
     """
 
     def __init__(self, layers: Sequence[StackLayer], shape: tuple[int, int],
@@ -43,14 +77,14 @@ class PackedLayers:
         self.index = {layer.name: i for i, layer in enumerate(layers)}
         self.boxes = np.array([[l.region.rows.start, l.region.cols.start, *l.region.shape]
                                for l in layers], dtype=np.int64).reshape(count, 4)
-        self.kinds = np.array([_MASK_KINDS[None if l.region.codes is None
-                                           else l.region.codes.dtype] for l in layers],
-                              dtype=np.int64)
+        mask_dtypes = np.array([_DTYPE_CODES[None if l.region.codes is None
+                                             else l.region.codes.dtype] for l in layers],
+                               dtype=np.int64)
         self.tiles = np.array([l.region.tiles.ravel() for l in layers], dtype=bool).reshape(
             count, self.grid[0] * self.grid[1])
         self.planes, self.offsets = planes, offsets
-        self.m8, self.m16, self.m32 = masks[1], masks[2], masks[3]
-        self.mask_offsets, self.tables, self.table_offsets = mask_offsets, tables, table_offsets
+        self.masks = MaskArrays(mask_dtypes, mask_offsets, masks[1], masks[2], masks[3], tables,
+                                table_offsets)
         self.colour = colour
         self._no_colour = (np.zeros(1, np.float32), np.zeros(count + 1, np.int64))
 
@@ -58,11 +92,8 @@ class PackedLayers:
         """``(values, offsets)`` of the layers' ``kind`` maps (see the class)."""
         return self.colour.get(kind, self._no_colour)
 
-    def schedule(self, active: Sequence[tuple[StackLayer, float]]
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """``(tiles, idle, starts, order, weights)``: the tiles some active layer occupies,
-        the others, and for the ``n``-th of ``tiles`` the layers ``order[starts[n]:starts[n+1]]``,
-        in order."""
+    def schedule(self, active: Sequence[tuple[StackLayer, float]]) -> Schedule:
+        """The :class:`Schedule` of a frame whose active layers and weights are ``active``."""
         weights = np.zeros(len(self.index), dtype=np.float32)
         chosen = np.array([self.index[layer.name] for layer, _ in active], dtype=np.int64)
         for layer, weight in active:
@@ -73,7 +104,8 @@ class PackedLayers:
         np.cumsum(counts, out=starts[1:])
         idle = np.ones(self.tiles.shape[1], dtype=bool)
         idle[tiles] = False
-        return tiles.astype(np.int64), np.flatnonzero(idle), starts, chosen[which], weights
+        return Schedule(self.grid[1], tiles.astype(np.int64), np.flatnonzero(idle), starts,
+                        chosen[which], self.boxes, weights)
 
 
 def _colour_offsets(layers: Sequence[StackLayer], kind: str) -> np.ndarray:
@@ -96,18 +128,18 @@ def pack_layers(layers: Sequence[StackLayer], shape: tuple[int, int]
     sizes = [l.region.shape[0] * l.region.shape[1] if "normal" in l.maps else 0 for l in layers]
     offsets = np.cumsum([0, *(3 * s for s in sizes)], dtype=np.int64)
     planes = np.empty(int(offsets[-1]), dtype=np.float32)
-    by_kind: dict[int, list[np.ndarray]] = {1: [], 2: [], 3: []}
-    fill = {1: 0, 2: 0, 3: 0}
+    by_code: dict[int, list[np.ndarray]] = {code: [] for code in _CODE_DTYPES}
+    fill = dict.fromkeys(_CODE_DTYPES, 0)
     mask_offsets = np.zeros(len(layers), dtype=np.int64)
     tables, table_offsets = [np.zeros(1, np.float32)], np.zeros(len(layers), dtype=np.int64)
     table_fill = 1
     for i, layer in enumerate(layers):
         codes = layer.region.codes
         if codes is not None:
-            kind = _MASK_KINDS[codes.dtype]
-            mask_offsets[i] = fill[kind]
-            fill[kind] += codes.size
-            by_kind[kind].append(codes)
+            code = _DTYPE_CODES[codes.dtype]
+            mask_offsets[i] = fill[code]
+            fill[code] += codes.size
+            by_code[code].append(codes)
             if layer.region.table is not None:
                 table_offsets[i] = table_fill
                 tables.append(layer.region.table)
@@ -117,9 +149,8 @@ def pack_layers(layers: Sequence[StackLayer], shape: tuple[int, int]
     for kind in kinds:
         ends = _colour_offsets(layers, kind)
         colour[kind] = np.empty(max(1, int(ends[-1])), dtype=np.float32), ends
-    dtypes = {1: np.uint8, 2: np.uint16, 3: np.float32}
-    masks = {kind: np.concatenate([c.ravel() for c in parts]) if parts else np.zeros(1, dtypes[kind])
-             for kind, parts in by_kind.items()}
+    masks = {code: np.concatenate([c.ravel() for c in parts]) if parts
+             else np.zeros(1, _CODE_DTYPES[code]) for code, parts in by_code.items()}
     packed_layers = []
     for i, layer in enumerate(layers):
         maps = dict(layer.maps)
@@ -135,9 +166,9 @@ def pack_layers(layers: Sequence[StackLayer], shape: tuple[int, int]
                 view[...] = maps[kind]
                 maps[kind] = view
         if region.codes is not None:
-            kind = _MASK_KINDS[region.codes.dtype]
             start = mask_offsets[i]
-            codes = masks[kind][start:start + region.codes.size].reshape(region.codes.shape)
+            codes = masks[_DTYPE_CODES[region.codes.dtype]][start:start + region.codes.size]
+            codes = codes.reshape(region.codes.shape)
             region = replace(region, codes=codes)
         packed_layers.append(replace(layer, maps=maps, region=region))
     packed = PackedLayers(packed_layers, shape, planes, offsets, masks, mask_offsets,

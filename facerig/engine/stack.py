@@ -12,7 +12,6 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -24,33 +23,15 @@ from facerig.maps.channels import channel_list
 from facerig.maps.blend import resolve
 from facerig.maps.colour import srgb_to_linear
 from facerig.maps.modes import DEFAULT_MODE, MODES
+from facerig.engine.layers import StackLayer
 from facerig.engine.packed import pack_layers
-from facerig.engine.regions import Region, region_of
+from facerig.engine.regions import region_of
 from facerig.rig import MAP_KINDS, Asset, Layer, Problem, Rig, RigError
 
-__all__ = ["StackLayer", "LayerStack"]
+__all__ = ["LayerStack"]
 
 #: The channels besides normals a rig may name; each layer applies them by its mode.
 COLOUR_KINDS = tuple(kind for kind in MAP_KINDS if kind != "normal")
-
-
-@dataclass(frozen=True, eq=False)
-class StackLayer:
-    """One layer of the stack: its name, region, maps cropped to the region, and modes.
-
-    ``maps`` holds, per channel, the map inside ``region``'s box: ``normal`` unit OpenGL
-    normals (float32 hxwx3), ``albedo`` linear light (hxwx3), ``roughness``/``cavity`` hxw.
-    ``modes`` says how each colour map applies (see :mod:`facerig.maps.modes`).
-    """
-
-    name: str
-    region: Region
-    maps: dict[str, np.ndarray]
-    modes: dict[str, str] = field(default_factory=dict)
-
-    def mode(self, kind: str) -> str:
-        """How this layer's ``kind`` map applies; multiply unless it names a mode."""
-        return self.modes.get(kind, DEFAULT_MODE)
 
 
 def _size(shape: tuple[int, ...]) -> str:

@@ -8,8 +8,10 @@ weight 0 changing nothing and composites laid on the horizon where they dip belo
 holds the layer's normal and
 colour wherever its mask is above 0. Colour follows each layer's mode in linear light.
 
-The method bodies are written once, in the subset of GLSL that HLSL shares once ``vec``
-is spelt ``float``; Godot's shading language is GLSL's.
+The method bodies and mode expressions are the ``shader`` forms of
+:data:`facerig.maps.blend.METHODS` and :data:`facerig.maps.modes.MODES`, written once in the
+subset of GLSL that HLSL shares once ``vec`` is spelt ``float``; Godot's shading language
+is GLSL's. A method without a shader form is refused, naming those with one.
 """
 
 from __future__ import annotations
@@ -18,42 +20,12 @@ import re
 from dataclasses import dataclass
 
 from facerig.errors import InputError
-from facerig.maps.blend import resolve
+from facerig.maps.blend import METHODS
 from facerig.maps.channels import CHANNEL_NAMES
+from facerig.maps.modes import MODES
 from facerig.maps.normals import Z_FLOOR
 
-__all__ = ["METHOD_BODIES", "SUFFIXES", "ShaderLayer", "ShaderPlan", "shader_source",
-           "identifier"]
-
-#: Each blend method as a function body of (b, a), in GLSL that HLSL shares.
-METHOD_BODIES: dict[str, str] = {
-    "average": "return normalize(b + a);",
-    "overlay": ("vec3 eb = b * 0.5 + 0.5; vec3 ea = a * 0.5 + 0.5;\n"
-                "    vec3 lo = 2.0 * eb * ea; vec3 hi = 1.0 - 2.0 * (1.0 - eb) * (1.0 - ea);\n"
-                "    return normalize((lo + step(0.5, eb) * (hi - lo)) * 2.0 - 1.0);"),
-    "photoshop": ("vec3 b8 = floor(b * 127.5 + 128.0); vec3 a8 = floor(a * 127.5 + 128.0);\n"
-                  "    vec3 m = clamp(b8 + a8 - vec3(128.0, 128.0, 255.0), 0.0, 255.0);\n"
-                  "    return normalize(m / 127.5 - 1.0);"),
-    "udn": "return normalize(vec3(b.xy + a.xy, b.z));",
-    "compound": "return normalize(b + a - vec3(0.0, 0.0, 1.0));",
-    "whiteout": "return normalize(vec3(b.xy + a.xy, b.z * a.z));",
-    "derivative": "return normalize(vec3(b.xy / b.z + a.xy / a.z, 1.0));",
-    "rnm": ("vec3 t = b + vec3(0.0, 0.0, 1.0); vec3 u = a * vec3(-1.0, -1.0, 1.0);\n"
-            "    return normalize(t * (dot(t, u) / t.z) - u);"),
-    "surface": ("vec2 hb = -b.xy / b.z; vec2 ha = -a.xy / a.z;\n"
-                "    vec3 pu = vec3(1.0 + ha.x * b.x, ha.x * b.y, hb.x + ha.x * b.z);\n"
-                "    vec3 pv = vec3(ha.y * b.x, 1.0 + ha.y * b.y, hb.y + ha.y * b.z);\n"
-                "    return normalize(cross(pu, pv));"),
-}
-
-#: How each colour mode applies a layer ``l`` over ``c`` at weight ``w`` (maps.modes).
-MODE_BODIES: dict[str, str] = {
-    "multiply": "c * (1.0 + w * ({l} - 1.0))",
-    "lerp": "c + w * ({l} - c)",
-    "add": "c + w * {l}",
-    "overlay": ("c + w * (2.0 * c * {l} + step(0.5, c) * (1.0 - 2.0 * (1.0 - c) * (1.0 - {l})"
-                " - 2.0 * c * {l}) - c)"),
-}
+__all__ = ["SUFFIXES", "ShaderLayer", "ShaderPlan", "shader_source", "identifier"]
 
 SUFFIXES = {"glsl": ".glsl", "hlsl": ".hlsl", "gdshader": ".gdshader"}
 
@@ -89,7 +61,8 @@ def identifier(name: str) -> str:
     return text if re.match(r"[A-Za-z_]", text) else f"_{text}"
 
 
-def _functions(plan: ShaderPlan) -> str:
+def _functions(plan: ShaderPlan, method: str) -> str:
+    """The shared functions, ``method`` the body of the rig's method."""
     flip = "    n.y = -n.y;\n" if plan.convention == "dx" else ""
     z = ("    n.z = sqrt(max(0.0, 1.0 - dot(n.xy, n.xy)));\n" if plan.two_channel
          else "    n.z = t.z * 2.0 - 1.0;\n")
@@ -109,7 +82,7 @@ vec3 facerig_output(vec3 n) {{
 
 // The rig's method: {plan.method}.
 vec3 facerig_method(vec3 b, vec3 a) {{
-    {METHOD_BODIES[plan.method]}
+    {method}
 }}
 
 // A layer over b at weight w: its slopes scaled by w, the composite kept facing out.
@@ -160,7 +133,7 @@ def _body(plan: ShaderPlan, sample) -> str:
         for layer in plan.layers:
             if layer.albedo_mode is None:
                 continue
-            body = MODE_BODIES[layer.albedo_mode].format(l=f"c_{identifier(layer.group)}")
+            body = MODES[layer.albedo_mode].shader.format(l=f"c_{identifier(layer.group)}")
             lines.append(f"    {{ float w = {_mask_terms(layer)}; c = {body}; }}")
         lines += ["    return c;", "}"]
     return "\n".join(lines) + "\n"
@@ -195,9 +168,12 @@ def shader_source(language: str, plan: ShaderPlan) -> str:
     """The snippet for ``language`` (glsl, hlsl, gdshader)."""
     if language not in SUFFIXES:
         raise InputError(f"unknown shader language {language!r}; languages: {', '.join(SUFFIXES)}")
-    resolve(plan.method)
+    method = METHODS[METHODS.resolve(plan.method)]
+    if method.shader is None:
+        raise InputError(f"blend method {method.name!r} has no shader form; methods with one: "
+                         f"{', '.join(METHODS.having('shader'))}")
     textures, weights = _uniform_names(plan)
-    functions = _functions(plan)
+    functions = _functions(plan, method.shader)
     if language == "glsl":
         uniforms = [f"uniform sampler2D {t};" for t in textures]
         uniforms += [f"uniform float {w};" for w in weights]

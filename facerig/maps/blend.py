@@ -2,7 +2,9 @@
 
 Every method takes ``b`` (the composite beneath) and ``a`` (the layer), both decoded unit
 OpenGL normals of shape HxWx3, and returns the combined unit normals. The first line of
-each docstring names the method's source; ``facerig methods`` prints it.
+each docstring names the method's source; ``facerig methods`` prints it. :data:`METHODS`
+holds one :class:`BlendMethod` per method: the numpy function beside the fused kernel's
+code and the shader body, the one list every stage reads.
 
 References
 ----------
@@ -17,13 +19,16 @@ partial derivative and reoriented normal mapping (RNM).
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import KW_ONLY, dataclass
 
 import numpy as np
 
 from facerig.errors import InputError
 from facerig.maps.normals import dot, encode, normalize, slopes, to_hemisphere, weighted
+from facerig.maps.registry import Registry, form
 
-__all__ = ["METHODS", "ALIASES", "method_names", "describe", "resolve", "blend", "blend_stack"]
+__all__ = ["BlendMethod", "METHODS", "ALIASES", "method_names", "describe", "resolve", "blend",
+           "blend_stack"]
 
 BlendFunction = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
@@ -115,11 +120,11 @@ def rnm(b: np.ndarray, a: np.ndarray) -> np.ndarray:
 
 
 def surface(b: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """The layer's height displaced along the base surface's normal (docs/conventions.md,
-    "Blend methods").
+    """The layer's height displaced along the base surface's normal (docs/conventions.md).
 
-    With T_u = (1, 0, h_u), T_v = (0, 1, h_v) from b's slopes and a_u, a_v from a's:
-    normalize((T_u + a_u b) x (T_v + a_v b)); exact up to the base's curvature term.
+    As its "Blend methods" writes it: with T_u = (1, 0, h_u), T_v = (0, 1, h_v) from b's
+    slopes and a_u, a_v from a's: normalize((T_u + a_u b) x (T_v + a_v b)); exact up to
+    the base's curvature term.
     """
     h_u, h_v = slopes(b)
     a_u, a_v = slopes(a)
@@ -135,22 +140,61 @@ def surface(b: np.ndarray, a: np.ndarray) -> np.ndarray:
     )
 
 
-#: Every blend method by its name, in the order the paper and docs/conventions.md list
-#: them ("Blend methods").
-METHODS: dict[str, BlendFunction] = {
-    "average": average,
-    "overlay": overlay,
-    "photoshop": photoshop,
-    "udn": udn,
-    "compound": compound,
-    "whiteout": whiteout,
-    "derivative": derivative,
-    "rnm": rnm,
-    "surface": surface,
-}
+@dataclass(frozen=True)
+class BlendMethod:
+    """One blend method in every form the stages read (a form it lacks is None).
 
-#: Other names a method is known by.
-ALIASES: dict[str, str] = {"udk": "udn"}
+    ``function`` is the numpy reference, the first line of its docstring the method's
+    source; ``kernel`` the code :func:`facerig.engine.kernels.fused_normals` runs it by
+    (None: the engine runs the reference); ``shader`` its body as a GLSL function of
+    ``(vec3 b, vec3 a)``, in the subset HLSL shares once ``vec`` is spelt ``float``
+    (:mod:`facerig.gamekit.shader`).
+    """
+
+    name: str
+    function: BlendFunction = form()
+    _: KW_ONLY
+    aliases: tuple[str, ...] = ()
+    kernel: int | None = form(default=None)
+    shader: str | None = form(default=None)
+
+    @property
+    def source(self) -> str:
+        """Who uses the method, or where it comes from: its docstring's first line."""
+        return (self.function.__doc__ or "").strip().splitlines()[0]
+
+
+#: Every blend method by its name, in the order the paper and docs/conventions.md list them.
+METHODS: Registry[BlendMethod] = Registry("blend method", "methods", [
+    BlendMethod("average", average, kernel=0, shader="return normalize(b + a);"),
+    BlendMethod("overlay", overlay, shader=(
+        "vec3 eb = b * 0.5 + 0.5; vec3 ea = a * 0.5 + 0.5;\n"
+        "    vec3 lo = 2.0 * eb * ea; vec3 hi = 1.0 - 2.0 * (1.0 - eb) * (1.0 - ea);\n"
+        "    return normalize((lo + step(0.5, eb) * (hi - lo)) * 2.0 - 1.0);")),
+    BlendMethod("photoshop", photoshop, shader=(
+        "vec3 b8 = floor(b * 127.5 + 128.0); vec3 a8 = floor(a * 127.5 + 128.0);\n"
+        "    vec3 m = clamp(b8 + a8 - vec3(128.0, 128.0, 255.0), 0.0, 255.0);\n"
+        "    return normalize(m / 127.5 - 1.0);")),
+    BlendMethod("udn", udn, aliases=("udk",), kernel=1,
+                shader="return normalize(vec3(b.xy + a.xy, b.z));"),
+    BlendMethod("compound", compound, kernel=2,
+                shader="return normalize(b + a - vec3(0.0, 0.0, 1.0));"),
+    BlendMethod("whiteout", whiteout, kernel=3,
+                shader="return normalize(vec3(b.xy + a.xy, b.z * a.z));"),
+    BlendMethod("derivative", derivative, kernel=4,
+                shader="return normalize(vec3(b.xy / b.z + a.xy / a.z, 1.0));"),
+    BlendMethod("rnm", rnm, kernel=5, shader=(
+        "vec3 t = b + vec3(0.0, 0.0, 1.0); vec3 u = a * vec3(-1.0, -1.0, 1.0);\n"
+        "    return normalize(t * (dot(t, u) / t.z) - u);")),
+    BlendMethod("surface", surface, kernel=6, shader=(
+        "vec2 hb = -b.xy / b.z; vec2 ha = -a.xy / a.z;\n"
+        "    vec3 pu = vec3(1.0 + ha.x * b.x, ha.x * b.y, hb.x + ha.x * b.z);\n"
+        "    vec3 pv = vec3(ha.y * b.x, 1.0 + ha.y * b.y, hb.y + ha.y * b.z);\n"
+        "    return normalize(cross(pu, pv));")),
+])
+
+#: Other names a method is known by, each to its canonical name.
+ALIASES: dict[str, str] = METHODS.aliases
 
 
 def method_names() -> list[str]:
@@ -160,18 +204,12 @@ def method_names() -> list[str]:
 
 def describe(name: str) -> str:
     """The one-line source of a method (its docstring's first line)."""
-    doc = METHODS[resolve(name)].__doc__ or ""
-    return doc.strip().splitlines()[0]
+    return METHODS[resolve(name)].source
 
 
 def resolve(name: str) -> str:
     """The canonical name of a method or alias; the error lists every valid name."""
-    key = name.strip().lower()
-    key = ALIASES.get(key, key)
-    if key not in METHODS:
-        valid = ", ".join([*METHODS, *ALIASES])
-        raise InputError(f"unknown blend method {name!r}; valid methods: {valid}")
-    return key
+    return METHODS.resolve(name)
 
 
 def _check_normals(name: str, n: np.ndarray) -> None:
@@ -195,7 +233,7 @@ def blend(
     Where two steep tilts add up past the horizon the result is raised to it
     (:func:`~facerig.maps.normals.to_hemisphere`), so a composite is always a valid base.
     """
-    function = METHODS[resolve(method)]
+    function = METHODS[resolve(method)].function
     b = np.asarray(b, dtype=np.float32)
     a = np.asarray(a, dtype=np.float32)
     _check_normals("base", b)

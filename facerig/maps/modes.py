@@ -9,12 +9,14 @@ returns the base exactly and weight 1 the full effect, for every mode (docs/conv
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import KW_ONLY, dataclass
 
 import numpy as np
 
 from facerig.errors import InputError
+from facerig.maps.registry import Registry, form
 
-__all__ = ["MODES", "DEFAULT_MODE", "apply_mode", "resolve_mode", "mode_stack"]
+__all__ = ["ColourMode", "MODES", "DEFAULT_MODE", "apply_mode", "resolve_mode", "mode_stack"]
 
 ModeFunction = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 
@@ -40,23 +42,45 @@ def overlay(base: np.ndarray, layer: np.ndarray, w: np.ndarray) -> np.ndarray:
     return base + w * (mixed - base)
 
 
+@dataclass(frozen=True)
+class ColourMode:
+    """One colour mode in every form the stages read (each mode has every form).
+
+    ``function`` is the numpy reference; ``kernel`` the code
+    :func:`facerig.engine.colour_kernel.fused_colour` runs it by (it runs every mode);
+    ``shader`` the new value as a GLSL (and HLSL) expression of ``c`` (beneath), ``w``
+    (weight times mask) and ``{l}`` (the layer's value, filled in by
+    :mod:`facerig.gamekit.shader`).
+    """
+
+    name: str
+    function: ModeFunction = form()
+    _: KW_ONLY
+    aliases: tuple[str, ...] = ()
+    kernel: int = form()
+    shader: str = form()
+
+
 #: Every mode by name; a layer that names none multiplies.
-MODES: dict[str, ModeFunction] = {"multiply": multiply, "lerp": lerp, "overlay": overlay,
-                                  "add": add}
+MODES: Registry[ColourMode] = Registry("layer mode", "modes", [
+    ColourMode("multiply", multiply, kernel=0, shader="c * (1.0 + w * ({l} - 1.0))"),
+    ColourMode("lerp", lerp, kernel=1, shader="c + w * ({l} - c)"),
+    ColourMode("overlay", overlay, kernel=2, shader=(
+        "c + w * (2.0 * c * {l} + step(0.5, c) * (1.0 - 2.0 * (1.0 - c) * (1.0 - {l})"
+        " - 2.0 * c * {l}) - c)")),
+    ColourMode("add", add, kernel=3, shader="c + w * {l}"),
+])
 DEFAULT_MODE = "multiply"
 
 
 def resolve_mode(name: str) -> str:
     """The mode's name as the registry holds it; the error lists every valid one."""
-    key = str(name).strip().lower()
-    if key not in MODES:
-        raise InputError(f"unknown layer mode {name!r}; valid modes: {', '.join(MODES)}")
-    return key
+    return MODES.resolve(name)
 
 
 def apply_mode(mode: str, base: np.ndarray, layer: np.ndarray, w: np.ndarray) -> np.ndarray:
     """``base`` with ``layer`` applied by ``mode`` at weight ``w`` (float32 out)."""
-    return MODES[resolve_mode(mode)](base, layer, w).astype(np.float32, copy=False)
+    return MODES[resolve_mode(mode)].function(base, layer, w).astype(np.float32, copy=False)
 
 
 def mode_stack(

@@ -22,7 +22,7 @@ from facerig.curves.names import canonical_input, standard_range
 from facerig.errors import InputError, did_you_mean
 from facerig.io.files import read_bytes
 from facerig.io.yamltree import Mark, Problem, compose, describe, mark_of
-from facerig.maps.blend import resolve
+from facerig.maps.blend import METHODS
 from facerig.maps.channels import channel_value, parse_mask_spec
 from facerig.maps.modes import MODES
 from facerig.maps.normals import CONVENTIONS
@@ -51,9 +51,9 @@ class _Parser(ExpressionReader):
         text = self.string(node, what)
         if text is None:
             return None
-        return Asset(self.resolve(text), mark_of(node))
+        return Asset(self.rig_path(text), mark_of(node))
 
-    def resolve(self, text: str) -> Path:
+    def rig_path(self, text: str) -> Path:
         """A path named in the rig, against the rig's folder (``..`` folded away)."""
         return Path(os.path.normpath(self.folder / os.path.expanduser(text)))
 
@@ -177,7 +177,7 @@ class _Parser(ExpressionReader):
             mark = mark_of(node)
             if channel is not None and node.style is None:  # plain scalar: point at the channel
                 mark = Mark(mark.line, mark.column + text.rindex(":") + 1)
-            return Mask(Asset(self.resolve(path), mark_of(node)),
+            return Mask(Asset(self.rig_path(path), mark_of(node)),
                         channel and channel_value(channel), mark)
         items = self.mapping(node, f"{what} mask", _MASK_KEYS, required=("file",))
         if not items or "file" not in items:
@@ -235,7 +235,7 @@ class _Parser(ExpressionReader):
         method = "compound"
         if "method" in node:
             try:
-                method = resolve(self.string(node["method"], "method") or method)
+                method = METHODS.resolve(self.string(node["method"], "method") or method)
             except InputError as exc:
                 self.error(node["method"], str(exc))
         convention = "gl"
