@@ -112,6 +112,20 @@ def test_every_object_the_manual_names_exists():
     assert not missing, "names that facerig no longer has:\n" + "\n".join(missing)
 
 
+#: A repository path written in code (``tests/test_layout.py``, ``maps/head.obj``); one with
+#: a pattern in it (``maps/layers/<layer>_normal.png``, ``####``) is a template, not a path.
+_PATH = re.compile(r"`((?:facerig|tests|tools|configs|maps|docs)/[^`\s]*)`")
+
+
+def test_every_file_the_manual_names_exists():
+    missing = []
+    for page in [README, *sorted(DOCS.rglob("*.md"))]:
+        for path in _PATH.findall(page.read_text(encoding="utf-8")):
+            if not any(c in path for c in "{}<>*#") and not (ROOT / path).exists():
+                missing.append(f"{page.relative_to(ROOT).as_posix()}: {path}")
+    assert not missing, "files the manual names that are not there:\n" + "\n".join(missing)
+
+
 def test_readme_links_resolve():
     text = README.read_text(encoding="utf-8")
     broken = []
