@@ -1,6 +1,9 @@
 site_name: facerig
 site_description: Expression-driven facial wrinkle animation
 docs_dir: docs
+# the API reference's griffe extension is not a page
+exclude_docs: |
+  *.py
 # The manual builds into a temporary folder (tests/test_docs.py) or wherever -d points.
 site_dir: build/site
 use_directory_urls: false
@@ -26,6 +29,8 @@ plugins:
         python:
           paths: [.]
           options:
+            extensions:
+              - docs/sphinx_roles.py:SphinxRoles
             docstring_style: numpy
             show_submodules: true
             show_source: false
