@@ -25,7 +25,13 @@ from facerig.batch.worker import FrameTask, StackSpec
 from facerig.curves.curve import Curve
 from facerig.curves.timing import parse_frame_range
 from facerig.errors import InputError
-from facerig.io.files import check_readable, check_writable, ensure_folder, sha256_file
+from facerig.io.files import (
+    check_readable,
+    check_writable,
+    ensure_folder,
+    inputs_kept,
+    sha256_file,
+)
 from facerig.io.sequences import SequencePath, parse_sequence
 from facerig.rig import Problem, Rig, RigError, load_rig
 from facerig.rig.weights import curve_frames, load_curves, rig_weights
@@ -185,22 +191,27 @@ def plan_bake(
     """Check a bake and decide its frames and files; nothing is written but the output
     folders ``mkdir`` allows. Errors come in the order a user fixes them: the template and
     encoding, the rig, its files (every missing one at once), the curves and range, the
-    outputs."""
+    outputs (none may be a file the bake reads)."""
     sequence = parse_sequence(template)
     channels = tuple(channels)
     if len(channels) > 1 and not sequence.has_channel:
         raise InputError(f"{template}: names one sequence but {len(channels)} channels are "
                          f"baked; put {{channel}} in it (e.g. face_{{channel}}.####.exr)")
-    rig = load_rig(rig_path)
-    encoding = check_encoding(sequence.path(0, channels[0]), channels, bits=bits,
-                              compression=compression, convention=rig.convention)
-    inputs = _check_files(rig, channels)
-    notes: list[str] = []
-    numbers, weights = _weights(rig, Path(curves_path), fps, frames, chunk, notes)
+    with inputs_kept() as read:  # the rig, its maps and the curves, as they are read
+        rig = load_rig(rig_path)
+        encoding = check_encoding(sequence.path(0, channels[0]), channels, bits=bits,
+                                  compression=compression, convention=rig.convention)
+        inputs = _check_files(rig, channels)
+        notes: list[str] = []
+        numbers, weights = _weights(rig, Path(curves_path), fps, frames, chunk, notes)
     outputs = {int(f): {c: sequence.path(int(f), c).absolute() for c in channels}
                for f in numbers}
     name = ".manifest.json" if chunk is None else f".chunk{chunk.index}.manifest.json"
     manifest_path = Path(manifest) if manifest is not None else sequence.beside(name)
+    for frame, files in outputs.items():
+        for channel, path in files.items():
+            read.refuse(path, f"-o {template}: frame {frame}'s {channel} file {path}")
+    read.refuse(manifest_path, f"the manifest {manifest_path}")
     _check_outputs([p for files in outputs.values() for p in files.values()]
                    + [manifest_path.absolute()], mkdir)
 

@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from facerig import __version__
 from facerig.cli import batch, demo, gamekit, maps, paper, review, rig
 from facerig.errors import FacerigError
-from facerig.io.files import staged
+from facerig.io.files import inputs_kept, staged
 
 __all__ = ["main", "build_parser"]
 
@@ -78,7 +78,7 @@ def _run(argv: Sequence[str] | None) -> int:
     outputs = staged() if is_staged else contextlib.nullcontext()
     previous = signal.signal(signal.SIGTERM, _terminate)
     try:
-        with outputs:
+        with outputs, inputs_kept():  # no verb writes over a file it reads
             args.func(args)
     except FacerigError as exc:
         print(f"facerig ERROR: {args.verb}: {exc}", file=sys.stderr)

@@ -7,6 +7,7 @@ import argparse
 import math
 
 from facerig.errors import InputError
+from facerig.io.files import note_input
 from facerig.maps.blend import ALIASES, describe, method_names, resolve
 from facerig.maps.channels import parse_mask_spec
 from facerig.maps.normals import CONVENTIONS, ENCODINGS
@@ -77,6 +78,11 @@ def _blend(args: argparse.Namespace) -> None:
     masks = []
     for spec in _split_list(args.masks, len(args.layers), "masks") or [""] * len(args.layers):
         masks.append(None if spec.lower() in ("", "none", "-") else MaskFile(*parse_mask_spec(spec)))
+    note_input(args.base, "the base map")  # the roles an output over one of them names
+    for number, (layer, mask) in enumerate(zip(args.layers, masks), 1):
+        note_input(layer, f"the map of layer {number}")
+        if mask is not None:
+            note_input(mask.path, f"the mask of layer {number}")
     fold_files(args.base, args.layers, args.output, method=resolve(args.method),
                weights=_parse_weights(args.weights, len(args.layers)), masks=masks,
                convention=args.convention, encoding=args.encoding, repair=args.repair,

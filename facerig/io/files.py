@@ -1,5 +1,6 @@
 """Files at the edges: readable checks that tell a missing file from an unreadable one,
-bounded reads, hashes of a file's bytes, output folders, and atomic writes.
+bounded reads, hashes of a file's bytes, output folders, atomic writes, and the rule that
+no command writes over a file it reads.
 
 A file on disk is whole or absent: every write goes to a temporary file beside its
 target, is flushed to the disk and checked, then moved into place with ``os.replace``.
@@ -7,6 +8,11 @@ Inside :func:`staged`, a verb's writes land together only when all of them are c
 so a failed or interrupted run leaves every earlier output as it was. Temporary names are
 short and say which host and process made them, so a later run removes the ones a killed
 process (SIGKILL) left behind.
+
+Inside :func:`inputs_kept`, every file read through :func:`check_readable` (every reader
+of facerig goes through it), or named with :func:`note_input` (a rig's maps, when the rig
+is loaded), is an input, and an atomic write whose target is one of them (the same path
+once links are resolved, or the same file) is refused, naming both, before it begins.
 """
 
 from __future__ import annotations
@@ -28,10 +34,13 @@ from facerig.errors import FacerigError, InputError
 
 __all__ = [
     "TEXT_LIMIT",
+    "InputFiles",
     "atomic_target",
     "check_readable",
     "check_writable",
     "ensure_folder",
+    "inputs_kept",
+    "note_input",
     "read_bytes",
     "remove_stale_temps",
     "sha256_file",
@@ -79,6 +88,83 @@ class _Stage:
 
 
 _STAGE: contextvars.ContextVar[_Stage | None] = contextvars.ContextVar("stage", default=None)
+
+
+class InputFiles:
+    """The files a command reads, each with its role, which none of its outputs may
+    replace. A file is known by its resolved path and, while it exists, by its device and
+    inode (a hard link, or another spelling on a case-blind disk, is the same file)."""
+
+    def __init__(self) -> None:
+        self._roles: dict[str, tuple[Path, str | None]] = {}  # resolved path -> given, role
+        self._ids: dict[tuple[int, int], str] = {}
+        self._written: set[str] = set()
+
+    @staticmethod
+    def _identity(path: Path) -> tuple[str, tuple[int, int] | None]:
+        try:
+            stat = path.stat()
+        except OSError:
+            return os.path.realpath(path), None
+        return os.path.realpath(path), (stat.st_dev, stat.st_ino)
+
+    def add(self, path: str | os.PathLike, role: str | None = None) -> None:
+        """Record ``path`` as read, as ``role`` (``"the base normal map of rig.yaml"``);
+        a role given later replaces none given. A file this command wrote, read back, is
+        not an input."""
+        path = Path(path)
+        if path.name.startswith(_TEMP):
+            return
+        resolved, identity = self._identity(path)
+        if resolved in self._written:
+            return
+        if resolved not in self._roles or self._roles[resolved][1] is None:
+            self._roles[resolved] = (path, role)
+        if identity is not None:
+            self._ids.setdefault(identity, resolved)
+
+    def refuse(self, target: str | os.PathLike, label: str | None = None) -> None:
+        """Refuse to write ``target`` (named as ``label`` where given) over an input, with
+        an :class:`~facerig.errors.InputError` (exit 2) naming both and the input's role."""
+        resolved, identity = self._identity(Path(target))
+        found = self._roles.get(resolved) or self._roles.get(self._ids.get(identity, ""))
+        if found is not None:
+            path, role = found
+            raise InputError(f"{label or target}: would write over {path}"
+                             f"{f' ({role})' if role else ''}, which this command reads; "
+                             f"nothing was written: choose another output")
+
+    def wrote(self, target: Path) -> None:
+        """Record ``target`` as this command's output."""
+        self._written.add(os.path.realpath(target))
+
+
+_INPUTS: contextvars.ContextVar[InputFiles | None] = contextvars.ContextVar("inputs",
+                                                                          default=None)
+
+
+@contextmanager
+def inputs_kept() -> Iterator[InputFiles]:
+    """Within, every file read is an input no atomic write may replace (see the module's
+    docstring). A block inside another joins it."""
+    inputs = _INPUTS.get()
+    if inputs is not None:
+        yield inputs
+        return
+    inputs = InputFiles()
+    token = _INPUTS.set(inputs)
+    try:
+        yield inputs
+    finally:
+        _INPUTS.reset(token)
+
+
+def note_input(path: str | os.PathLike, role: str | None) -> None:
+    """Record ``path`` as an input of the running command, as ``role``, inside
+    :func:`inputs_kept` (outside it, nothing is kept)."""
+    inputs = _INPUTS.get()
+    if inputs is not None:
+        inputs.add(path, role)
 
 
 @contextmanager
@@ -205,6 +291,10 @@ def atomic_target(path: str | os.PathLike,
         raise InputError(f"{path}: cannot write, folder {folder} does not exist")
     if path.is_dir():
         raise InputError(f"{path}: cannot write, it is a folder")
+    inputs = _INPUTS.get()
+    if inputs is not None:
+        inputs.refuse(path)
+        inputs.wrote(path)
     _remove_stale_temps_once(folder)
     tmp: Path | None = None
     try:
@@ -265,7 +355,8 @@ def check_writable(folder: str | os.PathLike, what: str = "output folder") -> No
 
 
 def check_readable(path: str | os.PathLike, what: str | None = None) -> Path:
-    """Refuse a path that is missing, a folder or unreadable, telling those cases apart.
+    """Refuse a path that is missing, a folder or unreadable, telling those cases apart;
+    inside :func:`inputs_kept`, the path is an input from then on.
 
     ``what`` names the kind of file in the messages (``"curve file does not exist"``).
     """
@@ -276,6 +367,7 @@ def check_readable(path: str | os.PathLike, what: str | None = None) -> Path:
         raise InputError(f"{path}: is a folder, not {'a ' + what if what else 'a file'}")
     if not os.access(path, os.R_OK):
         raise InputError(f"{path}: exists but cannot be read (permission denied)")
+    note_input(path, f"the {what}" if what else None)
     return path
 
 

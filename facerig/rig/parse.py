@@ -20,7 +20,7 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from facerig.curves.names import canonical_input, standard_range
 from facerig.errors import InputError, did_you_mean
-from facerig.io.files import read_bytes
+from facerig.io.files import note_input, read_bytes
 from facerig.io.yamltree import Mark, Problem, compose, describe, mark_of
 from facerig.maps.blend import METHODS
 from facerig.maps.channels import channel_value, parse_mask_spec
@@ -328,5 +328,8 @@ def load_rig(path: str | os.PathLike, *, check: Check | None = None) -> Rig:
         text = read_bytes(path, "rig file", limit=RIG_LIMIT).decode("utf-8")
     except UnicodeDecodeError as exc:
         raise InputError(f"{path}: exists but is not UTF-8 text ({exc.reason})") from None
-    return parse_rig(text, path, check=check)
+    rig = parse_rig(text, path, check=check)
+    for what, _, asset in rig.assets():  # no output of the command may replace them
+        note_input(asset.path, f"the {what} map of {path}")
+    return rig
 
