@@ -126,6 +126,26 @@ def test_every_file_the_manual_names_exists():
     assert not missing, "files the manual names that are not there:\n" + "\n".join(missing)
 
 
+#: A citation of a section of the conventions in the code: ``docs/conventions.md, "Weights"``
+#: or ``docs/conventions.md ("Normal maps", "Blend methods")``, over line breaks.
+_CITATION = re.compile(r'docs/conventions\.md[^"\n]{0,12}?((?:"[^"]+"(?:,\s*)?)+)')
+
+
+def test_sections_the_code_cites_exist():
+    sections = {_slug(h) for h in _HEADING.findall((DOCS / "conventions.md").read_text())}
+    missing = []
+    for folder in ("facerig", "tests", "tools"):
+        for path in sorted((ROOT / folder).rglob("*.py")):
+            # one line of text: comment and docstring line breaks removed
+            text = re.sub(r"\n\s*(?:#:?\s*)?", " ", path.read_text(encoding="utf-8"))
+            for cited in _CITATION.findall(text):
+                missing += [f"{path.relative_to(ROOT)}: {name!r}"
+                            for name in re.findall(r'"([^"]+)"', cited)
+                            if _slug(name) not in sections]
+    assert not missing, "sections of docs/conventions.md that do not exist:\n" + \
+        "\n".join(missing)
+
+
 def test_readme_links_resolve():
     text = README.read_text(encoding="utf-8")
     broken = []
