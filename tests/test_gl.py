@@ -11,7 +11,8 @@ from facerig.review.framing import Framing
 from facerig.review.renderer import Renderer
 from facerig.review.tangents import tangent_mesh
 
-_SNIPPET = "uniform sampler2D facerig_in; vec3 twice(vec2 uv) { return 2.0 * texture(facerig_in, uv).rgb; }"
+_SNIPPET = ("uniform sampler2D facerig_in;\n"
+            "vec3 twice(vec2 uv) { return 2.0 * texture(facerig_in, uv).rgb; }")
 
 
 def _square():

@@ -12,6 +12,7 @@ from facerig.errors import InputError
 from facerig.io.bundled import BUNDLED_RIG, BUNDLED_TAKE
 from facerig.io.images import read_image
 from facerig.maps.colour import srgb_to_linear
+from facerig.review.frames import FixedSource, Shot
 from facerig.review.meshes import load_mesh
 from facerig.review.tangents import tangent_mesh
 from facerig.review.turntable import render_turntable
@@ -47,8 +48,9 @@ def centre_colour(image: np.ndarray) -> np.ndarray:
 def test_four_frames_turn_the_box_right_handed_about_up(tmp_path):
     mesh, texture = coloured_box()
     flat = np.broadcast_to(np.array([0, 0, 1], np.float32), (4, 4, 3)).copy()
-    result = render_turntable(tmp_path / "box.####.png", mesh=mesh, normal=flat,
-                              albedo=srgb_to_linear(texture), count=4, size=SIZE, frame="head")
+    result = render_turntable(tmp_path / "box.####.png",
+                              FixedSource(flat, srgb_to_linear(texture), count=4), mesh=mesh,
+                              shot=Shot(size=SIZE, frame="head"))
     frames = [read_image(path)[..., :3] for path in result.frames]
     assert [p.name for p in result.frames] == [f"box.000{i}.png" for i in range(1, 5)]
     assert result.yaws == (0, 90, 180, 270)
@@ -69,8 +71,9 @@ def test_the_movie_gif_and_sheet_hold_the_sequence(tmp_path):
 
     mesh, texture = coloured_box()
     flat = np.broadcast_to(np.array([0, 0, 1], np.float32), (4, 4, 3)).copy()
-    result = render_turntable(tmp_path / "t.####.png", mesh=mesh, normal=flat,
-                              albedo=srgb_to_linear(texture), count=5, size=SIZE, fps=10)
+    result = render_turntable(tmp_path / "t.####.png",
+                              FixedSource(flat, srgb_to_linear(texture), count=5), mesh=mesh,
+                              shot=Shot(size=SIZE), fps=10)
     reader = imageio_ffmpeg.read_frames(str(result.mp4))
     meta = next(reader)
     assert tuple(meta["size"]) == (SIZE, SIZE) and meta["fps"] == 10
@@ -142,8 +145,9 @@ def test_meshes_keep_their_uvs_through_each_format(tmp_path, suffix):
 def test_a_swing_sways_to_each_side_and_back(tmp_path):
     mesh, texture = coloured_box()
     flat = np.broadcast_to(np.array([0, 0, 1], np.float32), (4, 4, 3)).copy()
-    result = render_turntable(tmp_path / "s.####.png", mesh=mesh, normal=flat,
-                              albedo=srgb_to_linear(texture), count=4, swing=30, size=32)
+    result = render_turntable(tmp_path / "s.####.png",
+                              FixedSource(flat, srgb_to_linear(texture), count=4), mesh=mesh,
+                              shot=Shot(size=32, swing=30))
     np.testing.assert_allclose(result.yaws, [0, 30, 0, -30], atol=1e-9)
     frames = [read_image(path) for path in result.frames]
     np.testing.assert_array_equal(frames[0], frames[2])  # the same yaw, the same picture
@@ -151,3 +155,64 @@ def test_a_swing_sways_to_each_side_and_back(tmp_path):
     # at -30, beside the front (blue)
     left, right = frames[1][16, 4:28, :3], frames[3][16, 4:28, :3]
     assert left[:, 1].max() > 0.4 and right[:, 0].max() > 0.4
+
+
+def _old_outputs(folder):
+    """A turntable already in ``folder``: what a refused run must leave as it is."""
+    folder.mkdir()
+    for name in ("t.0001.png", "t.mp4", "t.gif", "t.sheet.png"):
+        (folder / name).write_bytes(b"old " + name.encode())
+    return {p.name: p.read_bytes() for p in folder.iterdir()}
+
+
+@pytest.mark.parametrize("record", ["v nan nan nan", "v 0 inf 0", "vt nan 0.5"])
+def test_a_mesh_with_a_value_not_finite_is_refused_naming_its_line(tmp_path, capsys, record):
+    """A NaN vertex drew blank frames over the old ones and exited 0."""
+    ball = trimesh.creation.icosphere(subdivisions=1)
+    ball.visual = trimesh.visual.TextureVisuals(uv=ball.vertices[:, :2] * 0.4 + 0.5)
+    path = tmp_path / "ball.obj"
+    ball.export(path)
+    lines = path.read_text().splitlines()
+    where = next(i for i, line in enumerate(lines) if line.startswith(record.split()[0] + " "))
+    lines[where + 2] = record
+    path.write_text("\n".join(lines) + "\n")
+    normal = tmp_path / "n.png"
+    Image.fromarray(np.full((4, 4, 3), (128, 128, 255), np.uint8)).save(normal)
+    before = _old_outputs(tmp_path / "out")
+    code = main(["turntable", str(path), "--maps", str(normal), "--count", "2", "--size", "16",
+                 "-o", str(tmp_path / "out" / "t.####.png"), "--quiet"])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert f"{path}:{where + 3}: " in err and "not finite" in err, err
+    assert {p.name: p.read_bytes() for p in (tmp_path / "out").iterdir()} == before
+
+
+@pytest.mark.parametrize("argv, named", [
+    (["--yaw", "nan"], "argument --yaw: expected a finite number of degrees, not 'nan'"),
+    (["--yaw", "inf"], "argument --yaw: expected a finite number of degrees, not 'inf'"),
+    (["--yaw=-inf"], "argument --yaw: expected a finite number of degrees, not '-inf'"),
+    (["--swing", "nan"], "argument --swing: expected a finite number of degrees, not 'nan'"),
+    (["--count=-3"], "argument --count: expected at least 1 frame, not '-3'"),
+    (["--count", "0"], "argument --count: expected at least 1 frame, not '0'"),
+])
+def test_an_argument_that_draws_nothing_is_refused_naming_it(tmp_path, capsys, argv, named):
+    """NaN or infinite degrees drew blank frames over the old ones and exited 0; a negative
+    count of a take's frames ended in numpy's traceback (exit 1)."""
+    before = _old_outputs(tmp_path / "out")
+    with pytest.raises(SystemExit) as caught:
+        main(["turntable", "--rig", str(BUNDLED_RIG), "--curves", str(BUNDLED_TAKE), *argv,
+              "--size", "16", "-o", str(tmp_path / "out" / "t.####.png"), "--quiet"])
+    assert caught.value.code == 2
+    assert capsys.readouterr().err.startswith(f"facerig ERROR: turntable: {named}\n")
+    assert {p.name: p.read_bytes() for p in (tmp_path / "out").iterdir()} == before
+
+
+def test_the_library_refuses_what_the_cli_refuses():
+    for options in ({"turn": float("nan")}, {"swing": float("inf")}):
+        with pytest.raises(InputError, match="expected a finite number of degrees"):
+            Shot(**options)
+    with pytest.raises(InputError, match="a count of -3 frames: expected at least 1"):
+        from facerig.review.frames import pick_frames
+        pick_frames(np.arange(10), -3)
+    with pytest.raises(InputError, match="a turntable of 0 frames"):
+        FixedSource(np.zeros((1, 1, 3)), count=0)

@@ -3,11 +3,35 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
 __all__ = ["register"]
 
 _VIEWS = {"wireframe": "wireframe", "normals": "normals"}
+
+
+def _degrees(text: str) -> float:
+    """A finite number of degrees: NaN and infinity would draw blank frames."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of degrees, not {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number of degrees, not {text!r}")
+    return value
+
+
+def _frame_count(text: str) -> int:
+    """A whole number of frames, at least 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number of frames, not {text!r}") \
+            from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected at least 1 frame, not {text!r}")
+    return value
 
 
 def _progress(args: argparse.Namespace):
@@ -20,19 +44,24 @@ def _methods(text: str | None) -> list[str]:
     return [name.strip() for name in text.split(",") if name.strip()] if text else []
 
 
+def _lighting(args: argparse.Namespace):
+    from facerig.review.jobs import Lighting
+
+    return Lighting(args.env, args.env_rotate, args.lights_fixed_to)
+
+
 def _turntable(args: argparse.Namespace) -> None:
     from facerig.curves.timing import parse_fps
+    from facerig.review.frames import Shot
     from facerig.review.jobs import run_turntable
 
     view = next((name for name in _VIEWS if getattr(args, name)), "shaded")
+    shot = Shot(size=args.size, frame=args.frame, view=view, turn=args.yaw, swing=args.swing)
     result = run_turntable(
         args.output, mesh=args.mesh, rig=args.rig, curves=args.curves, frames=args.frames,
-        maps=args.maps or (), convention=args.convention, count=args.count, turn=args.yaw,
-        swing=args.swing,
-        size=args.size, frame=args.frame, methods=_methods(args.compare), split=args.split,
-        view=view, fps=parse_fps(args.fps), environment=args.env,
-        environment_rotate=args.env_rotate, lights_fixed_to=args.lights_fixed_to,
-        progress=_progress(args))
+        maps=args.maps or (), convention=args.convention, count=args.count,
+        fps=parse_fps(args.fps), methods=_methods(args.compare), split=args.split, shot=shot,
+        lighting=_lighting(args), progress=_progress(args))
     if not args.quiet:
         print(f"{result.pattern} ({len(result.frames)} frames)")
         print("\n".join(str(p) for p in (result.mp4, result.gif, result.sheet)))
@@ -40,15 +69,15 @@ def _turntable(args: argparse.Namespace) -> None:
 
 def _review(args: argparse.Namespace) -> None:
     from facerig.curves.timing import parse_fps
+    from facerig.review.frames import Shot
     from facerig.review.jobs import run_review
 
     kwargs = {"methods": _methods(args.compare)} if args.compare else {}
     review = run_review(
         args.output, rig=args.rig, curves=args.curves, mesh=args.mesh, frames=args.frames,
-        count=args.count, size=args.size, frame=args.frame, bake_frame=args.bake_frame,
-        fps=parse_fps(args.fps), swing=args.swing, environment=args.env,
-        environment_rotate=args.env_rotate, lights_fixed_to=args.lights_fixed_to,
-        progress=_progress(args), **kwargs)
+        count=args.count, bake_frame=args.bake_frame, fps=parse_fps(args.fps),
+        shot=Shot(size=args.size, frame=args.frame, swing=args.swing),
+        lighting=_lighting(args), progress=_progress(args), **kwargs)
     if not args.quiet:
         print(review.index)
 
@@ -61,7 +90,7 @@ def _light_options(p: argparse.ArgumentParser) -> None:
                             "instead of the key/fill/rim rig: +Y up, the map's centre behind "
                             "the camera (lighting the face at yaw 0), its right half on the "
                             "camera's left")
-    light.add_argument("--env-rotate", type=float, default=0.0, metavar="DEG",
+    light.add_argument("--env-rotate", type=_degrees, default=0.0, metavar="DEG",
                        help="turn the environment DEG degrees about +Y, right-handed (90 moves "
                             "the map's centre to the camera's right)")
     light.add_argument("--lights-fixed-to", choices=("camera", "head"), default="camera",
@@ -74,7 +103,7 @@ def _shared(p: argparse.ArgumentParser, count_help: str) -> None:
                    help="OBJ, glTF/GLB or PLY with UVs (default: the bundled head)")
     p.add_argument("--frames", metavar="RANGE",
                    help="take frames, e.g. 1001-1240 or 1-100x2 (default: the curves' span)")
-    p.add_argument("--count", type=int, metavar="N", help=count_help)
+    p.add_argument("--count", type=_frame_count, metavar="N", help=count_help)
     p.add_argument("--fps", default="24", metavar="F", help="frame rate (default 24)")
     p.add_argument("--size", type=int, default=512, metavar="PX",
                    help="render size of each view, square (default 512)")
@@ -105,9 +134,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="green of the --maps normal map: gl (+Y up) or dx (default gl)")
     p.add_argument("-o", "--output", required=True, metavar="TEMPLATE",
                    help="PNG sequence, e.g. out/turntable.####.png (####, %%04d, $F4, @@@@)")
-    p.add_argument("--yaw", type=float, default=360.0, metavar="DEG",
+    p.add_argument("--yaw", type=_degrees, default=360.0, metavar="DEG",
                    help="degrees turned over the sequence (default 360; 0 holds still)")
-    p.add_argument("--swing", type=float, metavar="DEG",
+    p.add_argument("--swing", type=_degrees, metavar="DEG",
                    help="instead of turning, sway DEG degrees to each side and back, the face "
                         "always in view")
     p.add_argument("--compare", metavar="M1,M2",
@@ -133,7 +162,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="the page's folder (default out/review)")
     p.add_argument("--compare", metavar="M1,M2",
                    help="methods in the comparison strip (default compound,average,udn,whiteout)")
-    p.add_argument("--swing", type=float, metavar="DEG",
+    p.add_argument("--swing", type=_degrees, metavar="DEG",
                    help="sway the head DEG degrees to each side instead of turning it")
     p.add_argument("--bake-frame", type=int, metavar="F",
                    help="the frame whose maps and method strip are shown (default: where the "

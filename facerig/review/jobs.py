@@ -7,22 +7,23 @@ checked before the first frame is drawn, so bad input leaves no output behind.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable, Sequence
-from dataclasses import replace
-from typing import Any
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from facerig.errors import InputError
 from facerig.maps.blend import resolve
 from facerig.review.environment import load_environment
-from facerig.review.lights import STUDIO, LightRig, environment_rig
+from facerig.review.frames import FixedSource, Shot, Take, TakeSource, pick_frames
+from facerig.review.lights import FIXED_TO, STUDIO, LightRig, environment_rig
 from facerig.review.meshes import load_mesh
 from facerig.review.page import COMPARED_METHODS, Review, write_review
-from facerig.review.turntable import Turntable, check_output, pick_frames, render_turntable
+from facerig.review.turntable import Turntable, check_output, render_turntable
 
-__all__ = ["DEFAULT_COUNT", "run_turntable", "run_review"]
+__all__ = ["DEFAULT_COUNT", "Lighting", "run_turntable", "run_review"]
 
 #: Turntable frames when neither a count nor a frame range is given: one turn in 2 s at 24 fps.
 DEFAULT_COUNT = 48
@@ -30,10 +31,33 @@ DEFAULT_COUNT = 48
 Path_ = str | os.PathLike
 
 
-def _stack_and_table(rig_path: Path_, curves_path: Path_, frames: str | None,
-                     count: int | None, fps: float):
+@dataclass(frozen=True)
+class Lighting:
+    """The lights as the command line gives them: the studio rig, or a lat-long HDR
+    ``environment`` file turned ``rotate`` degrees about +Y; fixed to the camera or the head."""
+
+    environment: Path_ | None = None
+    rotate: float = 0.0
+    fixed_to: str = "camera"
+
+    def rig(self) -> LightRig:
+        """The studio rig, or the environment file's light alone, fixed to ``fixed_to``."""
+        if not math.isfinite(self.rotate):
+            raise InputError(f"--env-rotate {self.rotate}: expected a finite number of degrees")
+        if self.fixed_to not in FIXED_TO:
+            raise InputError(f"--lights-fixed-to {self.fixed_to!r}: expected one of "
+                             f"{', '.join(FIXED_TO)}")
+        if self.environment is None:
+            if self.rotate:
+                raise InputError("--env-rotate turns an environment: give one with --env FILE")
+            return replace(STUDIO, fixed_to=self.fixed_to)
+        return environment_rig(load_environment(self.environment, rotate=self.rotate),
+                               fixed_to=self.fixed_to)
+
+
+def _take(rig_path: Path_, curves_path: Path_, frames: str | None, count: int | None,
+          fps: float) -> Take:
     from facerig.curves.timing import parse_frame_range
-    from facerig.engine import LayerStack
     from facerig.rig import load_rig
     from facerig.rig.weights import curve_frames, load_curves, rig_weights
 
@@ -42,8 +66,7 @@ def _stack_and_table(rig_path: Path_, curves_path: Path_, frames: str | None,
     curves = load_curves(curves_path, fps)
     span = parse_frame_range(frames) if frames else curve_frames(curves, fps, source=source)
     table = rig_weights(rig, curves, fps, frames=pick_frames(span, count), source=source)
-    channels = ("normal", "albedo") if "albedo" in rig.base else ("normal",)
-    return LayerStack.from_rig(rig, channels=channels), table
+    return Take.from_rig(rig, table, source, fps)
 
 
 def _fixed_maps(paths: Sequence[Path_], convention: str) -> tuple[np.ndarray, np.ndarray | None]:
@@ -64,17 +87,6 @@ def _fixed_maps(paths: Sequence[Path_], convention: str) -> tuple[np.ndarray, np
     return normal, albedo
 
 
-def _lights(environment: Path_ | None, rotate: float, fixed_to: str) -> LightRig:
-    """The studio rig, or the environment file's light alone, fixed to ``fixed_to``."""
-    if not np.isfinite(rotate):
-        raise InputError(f"--env-rotate {rotate}: expected a finite number of degrees")
-    if environment is None:
-        if rotate:
-            raise InputError("--env-rotate turns an environment: give one with --env FILE")
-        return replace(STUDIO, fixed_to=fixed_to)
-    return environment_rig(load_environment(environment, rotate=rotate), fixed_to=fixed_to)
-
-
 def run_turntable(
     output: Path_,
     *,
@@ -88,18 +100,17 @@ def run_turntable(
     fps: float = 24.0,
     methods: Sequence[str] = (),
     split: bool = False,
-    environment: Path_ | None = None,
-    environment_rotate: float = 0.0,
-    lights_fixed_to: str = "camera",
-    **options: Any,
+    shot: Shot = Shot(),
+    lighting: Lighting = Lighting(),
+    progress: Callable[[str], None] | None = None,
 ) -> Turntable:
     """A turntable of a rig driven by curves (``count`` frames spread over ``frames`` or
-    the curves' span), or of fixed ``maps`` (normal, optional albedo) over ``count`` frames,
-    under the studio lights or a lat-long HDR ``environment`` turned ``environment_rotate``
-    degrees about +Y, fixed to the camera or the head. ``options`` (turn, size, frame, view,
-    progress) are :func:`render_turntable`'s."""
+    the curves' span; every blend method of ``methods`` side by side, or neutral beside
+    the expression with ``split``), or of fixed ``maps`` (normal, optional albedo) over
+    ``count`` frames; shot as ``shot`` says, lit as ``lighting`` says. Every input is read
+    and checked before the first frame is drawn."""
     check_output(output)
-    options["lights"] = _lights(environment, environment_rotate, lights_fixed_to)
+    lights = lighting.rig()
     if bool(maps) == bool(rig or curves):
         raise InputError("give --rig and --curves, or --maps NORMAL [ALBEDO], not both")
     if (rig is None) != (curves is None):
@@ -110,14 +121,14 @@ def run_turntable(
     surface = load_mesh(mesh)
     if maps:
         normal, albedo = _fixed_maps(maps, convention)
-        return render_turntable(output, mesh=surface, normal=normal, albedo=albedo,
-                                count=DEFAULT_COUNT if count is None else count, fps=fps,
-                                **options)
-    if count is None and not frames:
-        count = DEFAULT_COUNT
-    stack, table = _stack_and_table(rig, curves, frames, count, fps)
-    return render_turntable(output, mesh=surface, stack=stack, table=table, methods=methods,
-                            split=split, fps=fps, **options)
+        source = FixedSource(normal, albedo, count=DEFAULT_COUNT if count is None else count)
+    else:
+        if count is None and not frames:
+            count = DEFAULT_COUNT
+        source = TakeSource(_take(rig, curves, frames, count, fps), methods=methods,
+                            split=split)
+    return render_turntable(output, source, mesh=surface, shot=shot, lights=lights, fps=fps,
+                            progress=progress)
 
 
 def run_review(
@@ -128,25 +139,19 @@ def run_review(
     mesh: Path_ | None = None,
     frames: str | None = None,
     count: int = DEFAULT_COUNT,
-    size: int = 512,
-    frame: str = "face",
     methods: Sequence[str] = COMPARED_METHODS,
     bake_frame: int | None = None,
     fps: float = 24.0,
-    swing: float | None = None,
-    environment: Path_ | None = None,
-    environment_rotate: float = 0.0,
-    lights_fixed_to: str = "camera",
+    shot: Shot = Shot(),
+    lighting: Lighting = Lighting(),
     progress: Callable[[str], None] | None = None,
 ) -> Review:
     """The review page of a take (every frame of ``frames``, or the curves' span) in
-    ``folder``, lit as :func:`run_turntable` lights it."""
-    lights = _lights(environment, environment_rotate, lights_fixed_to)
+    ``folder``: ``count`` turntable frames shot as ``shot`` says, lit as :func:`run_turntable`
+    lights them."""
+    lights = lighting.rig()
     methods = [resolve(name) for name in methods]
     surface = load_mesh(mesh)
-    stack, table = _stack_and_table(rig, curves, frames, None, fps)
-    return write_review(folder, rig=stack.rig, table=table, take=str(curves), stack=stack,
-                          mesh=surface, count=count, size=size, frame=frame, methods=methods,
-                          bake_frame=bake_frame, fps=fps, swing=swing, lights=lights,
-                          progress=progress)
-
+    return write_review(folder, _take(rig, curves, frames, None, fps), mesh=surface, shot=shot,
+                        lights=lights, count=count, methods=methods, bake_frame=bake_frame,
+                        progress=progress)

@@ -11,7 +11,7 @@ import html
 import os
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from urllib.parse import quote
 
@@ -23,10 +23,11 @@ from facerig.io.files import ensure_folder, write_text
 from facerig.io.images import write_image
 from facerig.io.mapfiles import write_normals
 from facerig.maps.colour import linear_to_srgb
+from facerig.review.frames import Shot, Take, TakeSource, pick_frames
+from facerig.review.lights import STUDIO, LightRig
 from facerig.review.meshes import load_mesh
 from facerig.review.tangents import SurfaceMesh
-from facerig.review.lights import STUDIO, LightRig
-from facerig.review.turntable import Turntable, compare_strip, pick_frames, render_turntable
+from facerig.review.turntable import Turntable, compare_strip, render_turntable
 
 __all__ = ["COMPARED_METHODS", "Review", "peak_frame", "table_rows", "write_review"]
 
@@ -138,51 +139,43 @@ def _page(title: str, links: dict[str, str], turntable: Turntable, bake: int, ru
 
 def write_review(
     folder: str | os.PathLike,
+    take: Take,
     *,
-    rig,
-    table,
-    take: str = "",
-    stack=None,
     mesh: SurfaceMesh | None = None,
-    turntable: Turntable | None = None,
+    shot: Shot = Shot(),
+    lights: LightRig = STUDIO,
     count: int = 48,
-    size: int = 512,
-    frame: str = "face",
     methods: Sequence[str] = COMPARED_METHODS,
     bake_frame: int | None = None,
-    fps: float = 24.0,
-    swing: float | None = None,
-    lights: LightRig = STUDIO,
+    turntable: Turntable | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> Review:
-    """Write the review of ``table`` (a ``WeightTable`` of ``rig`` over a take, every frame)
+    """Write the review of ``take`` (its weight table holding every frame of the take)
     into ``folder``: ``index.html`` beside its pictures.
 
-    ``turntable`` reuses one already rendered inside ``folder``; otherwise
-    ``count`` frames spread over the take are rendered at ``size``. ``bake_frame`` (default:
-    the frame where the weights peak) is the frame the method strip and baked maps show;
-    ``swing`` sways the head instead of turning it and ``lights`` light it (see
-    :func:`render_turntable`).
+    ``turntable`` reuses one already rendered inside ``folder``; otherwise ``count`` frames
+    spread over the take are rendered as ``shot`` shoots them under ``lights`` (see
+    :func:`~facerig.review.turntable.render_turntable`). ``bake_frame`` (default: the frame
+    where the weights peak) is the frame the method strip (at most 384 px a panel) and the
+    baked maps show.
     """
-    from facerig.engine import LayerStack, composite
+    from facerig.engine import composite
     from facerig.review.plots import plot_weights
 
     started = time.perf_counter()
+    rig, table, stack = take.rig, take.table, take.stack
     frames = [int(f) for f in table.frames]
     bake = peak_frame(table) if bake_frame is None else int(bake_frame)
     if bake not in frames:
         raise InputError(f"frame {bake} is not in the take's frames {frames[0]}..{frames[-1]}")
     folder = ensure_folder(folder)
-    if stack is None:
-        channels = ("normal", "albedo") if "albedo" in rig.base else ("normal",)
-        stack = LayerStack.from_rig(rig, channels=channels)
     mesh = load_mesh() if mesh is None else mesh
-    title = f"{Path(take).name or 'take'} through {rig.name}"
+    title = f"{Path(take.name).name or 'take'} through {rig.name}"
     if turntable is None:
-        rows = table_rows(table, pick_frames(np.arange(len(frames)), count))
-        turntable = render_turntable(folder / "turntable" / "turntable.####.png", mesh=mesh,
-                                     stack=stack, table=rows, size=size, frame=frame, fps=fps,
-                                     swing=swing, lights=lights, progress=progress)
+        shown = Take(stack, table_rows(table, pick_frames(np.arange(len(frames)), count)))
+        turntable = render_turntable(folder / "turntable" / "turntable.####.png",
+                                     TakeSource(shown), mesh=mesh, shot=shot, lights=lights,
+                                     fps=take.fps, progress=progress)
     _check_inside(folder, turntable)
     plot = plot_weights(folder / "weights.png", table, title=title)
 
@@ -198,10 +191,9 @@ def write_review(
     albedo = write_image(baked / f"albedo.{bake:04d}.png",
                          linear_to_srgb(albedo_map) if albedo_map is not None
                          else np.full((8, 8, 3), 0.5, np.float32), bits=8, colorspace="sRGB")
-    compare = write_image(folder / f"compare.{bake:04d}.png",
-                          compare_strip(stack, weights, methods, mesh=mesh,
-                                        size=min(size, 384), frame=frame, lights=lights),
-                          bits=8, colorspace="sRGB")
+    strip = compare_strip(stack, weights, methods, mesh=mesh,
+                          shot=replace(shot, size=min(shot.size, 384)), lights=lights)
+    compare = write_image(folder / f"compare.{bake:04d}.png", strip, bits=8, colorspace="sRGB")
 
     files = {"mp4": turntable.mp4, "gif": turntable.gif, "sheet": turntable.sheet,
              "plot": plot, "compare": compare, "normal": normal, "albedo": albedo}
@@ -209,10 +201,10 @@ def write_review(
     seconds = turntable.seconds
     run = _rows([
         ("rig", f"{rig.name} ({rig.path})"), ("method", stack.method),
-        ("take", take or "-"), ("fps", f"{fps:g}"),
+        ("take", take.name or "-"), ("fps", f"{take.fps:g}"),
         ("take frames", f"{frames[0]}..{frames[-1]} ({len(frames)})"),
         ("turntable", f"{len(turntable.frames)} frames at {turntable.size} px, "
-                      f"{frame} framing, panels: {', '.join(turntable.panels)}"),
+                      f"{shot.frame} framing, panels: {', '.join(turntable.panels)}"),
         ("layers", ", ".join(layer.name for layer in stack.layers)),
         ("maps", f"{stack.shape[1]}x{stack.shape[0]}, channels {', '.join(stack.channels)}"),
         ("compose", f"{seconds.get('compose', compose):.3f} s per frame (engine)"),
