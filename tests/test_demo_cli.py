@@ -17,8 +17,17 @@ from facerig.io.mapfiles import read_normals
 from facerig.rig import load_rig
 
 
-def test_demo_quick_writes_every_promised_output(tmp_path):
-    assert main(["demo", "-o", str(tmp_path), "--quick", "--quiet"]) == 0
+def test_demo_quick_writes_every_promised_output(tmp_path, capsys):
+    assert main(["demo", "-o", str(tmp_path), "--quick"]) == 0
+    # the summary: the page first, then a line a file or a sequence
+    out = capsys.readouterr().out.splitlines()
+    heading = next(i for i, line in enumerate(out) if line.endswith(f" files in {tmp_path}:"))
+    files = out[heading + 1:]
+    assert files[0] == "  review/index.html"
+    assert "  bake/face_normal.0100-0101.exr  2 files" in files
+    assert "  review/turntable/turntable.0001-0004.png  4 files" in files
+    assert not any(".0100.exr" in line or "turntable.0001.png" in line for line in files)
+    assert len(files) == 30
     for name in ("base", "cross", "truth", "undesired"):
         assert read_image(tmp_path / "testmaps" / f"{name}.png").shape == (64, 64, 3)
     record = json.loads((tmp_path / "compare" / "comparison.json").read_text())
@@ -72,3 +81,13 @@ def test_demo_names_a_missing_rig(tmp_path, capsys):
     assert main(["demo", "-o", str(tmp_path / "out"), "--quick", "--rig", str(missing)]) == 2
     assert f"{missing}" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_the_listing_puts_a_sequence_on_one_line():
+    from facerig.demo.job import listing
+
+    paths = ["o/a.0001.png", "o/x/b_01.exr", "o/a.0003.png", "o/a.0005.png", "o/x/b_02.exr",
+             "o/x/b_07.exr", "o/c.0001.png", "o/c.001.png", "o/page.html"]
+    assert listing("o", paths, first="o/page.html") == [
+        "page.html", "a.0001-0005x2.png  3 files", "x/b_01-07.exr  3 files", "c.0001.png",
+        "c.001.png"]

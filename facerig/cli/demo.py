@@ -14,7 +14,7 @@ def _demo(args: argparse.Namespace) -> None:
     import dataclasses
     import time
 
-    from facerig.demo.job import QUICK, DemoSettings, run_demo
+    from facerig.demo.job import QUICK, DemoSettings, listing, run_demo
     from facerig.paper.report import summary
 
     settings = QUICK if args.quick else DemoSettings()
@@ -25,9 +25,11 @@ def _demo(args: argparse.Namespace) -> None:
                    take_path=Path(args.curves), progress=None if args.quiet else print)
     if not args.quiet:
         print(summary(run.results))
-        print("\n".join(str(p) for p in run.written))
         print(f"open {run.review.index} to review the take "
               f"({time.perf_counter() - start:.0f} s; every file lands when the demo ends)")
+        print(f"{len(run.written)} files in {args.output}:")
+        print("\n".join(f"  {line}" for line in listing(args.output, run.written,
+                                                        first=run.review.index)))
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

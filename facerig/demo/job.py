@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import os
+import re
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,9 +27,12 @@ from facerig.rig.tables import write_weights_csv
 from facerig.rig.weights import WeightTable, load_curves, rig_weights
 
 __all__ = ["DEMO_FPS", "DemoSettings", "QUICK", "DemoRun", "pose_sheet", "run_rig_demo",
-           "run_demo"]
+           "run_demo", "listing"]
 
 DEMO_FPS = 24.0
+
+# A numbered file of a sequence: ``face_normal.0096.exr``, ``turntable_0001.png``.
+_NUMBERED = re.compile(r"(?P<stem>.*[._])(?P<number>\d+)(?P<suffix>\.[^.]+)")
 
 # The face in a head render framed as render_views frames it.
 _HEAD_ROWS = (0.14, 0.74)
@@ -106,6 +111,7 @@ def run_demo(out: Path, *, settings: DemoSettings = DemoSettings(),
     through the rig (weights, plot, every pose), a baked sequence (normal and albedo EXR),
     and the review page with its turntable. Every input is read before anything is written."""
     from facerig.batch import bake
+    from facerig.review.frames import Shot, Take
     from facerig.review.page import write_review
 
     say = progress or (lambda text: None)
@@ -130,9 +136,42 @@ def run_demo(out: Path, *, settings: DemoSettings = DemoSettings(),
                 for frame in baked.frames] + [baked.manifest]
     say(f"review: a {settings.review_frames}-frame turntable at {settings.review_size}² "
         f"and the page")
-    review = write_review(out / "review", rig=rig, table=table, take=take.name,
-                          count=settings.review_frames, size=settings.review_size,
-                          swing=35.0, fps=DEMO_FPS)
+    review = write_review(out / "review", Take.from_rig(rig, table, take.name, DEMO_FPS),
+                          shot=Shot(size=settings.review_size, swing=35.0),
+                          count=settings.review_frames)
     written += list(review.files)
     return DemoRun(written, results, baked, review)
 
+
+
+def _span(numbers: list[int], padding: int) -> str:
+    """``0096-0119``, or ``0001-0009x2`` for a constant step; the ends alone otherwise."""
+    first, last = (f"{n:0{padding}d}" for n in (numbers[0], numbers[-1]))
+    steps = {b - a for a, b in zip(numbers, numbers[1:])}
+    return f"{first}-{last}" + (f"x{steps.pop()}" if len(steps) == 1 and 1 not in steps else "")
+
+
+def listing(root: str | os.PathLike, paths: Sequence[str | os.PathLike], *,
+            first: str | os.PathLike | None = None) -> list[str]:
+    """``paths`` relative to ``root``, one line each, ``first`` at the top; the numbered files
+    of a sequence (one folder, stem, padding and suffix) as one line where the first of them
+    stood: ``bake/face_normal.0096-0119.exr  24 files``."""
+    ordered = sorted(paths, key=lambda p: first is None or Path(p) != Path(first))
+    groups: dict[tuple, list[int]] = {}
+    for path in ordered:
+        name = os.path.relpath(path, root)
+        match = _NUMBERED.fullmatch(os.path.basename(name))
+        key: tuple = (name,)
+        if match:
+            key = (os.path.dirname(name), match["stem"], len(match["number"]), match["suffix"])
+        groups.setdefault(key, []).append(int(match["number"]) if match else 0)
+    lines = []
+    for key, numbers in groups.items():
+        if len(key) == 1 or len(numbers) == 1:
+            lines.append(key[0] if len(key) == 1 else os.path.join(
+                key[0], f"{key[1]}{numbers[0]:0{key[2]}d}{key[3]}"))
+            continue
+        folder, stem, padding, suffix = key
+        lines.append(f"{os.path.join(folder, stem + _span(sorted(numbers), padding) + suffix)}  "
+                     f"{len(numbers)} files")
+    return lines
