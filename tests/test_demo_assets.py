@@ -107,7 +107,8 @@ def masks() -> dict[str, np.ndarray]:
 
 @pytest.fixture(scope="module")
 def packed() -> dict[str, np.ndarray]:
-    return {name: read_image(MAPS / "metahuman" / f"{name}.png")
+    """MetaHuman's 37 single-region masks, by name (``wm1_blink_L``)."""
+    return {name: read_mask(MAPS / "metahuman" / "masks" / f"head_{name}_msk.png")
             for name in layout.METAHUMAN_MASKS}
 
 
@@ -123,8 +124,8 @@ def test_every_file_of_the_contract_is_there_at_its_size_and_depth(
     for wm in ("wm1", "wm2", "wm3"):
         depth[f"metahuman/{wm}_normal.png"] = ("uint16", 3)
         depth[f"metahuman/{wm}_albedo.png"] = ("uint8", 3)
-    for name in ("masks_wm1", "masks_wm2a", "masks_wm2b", "masks_wm3a", "masks_wm3b"):
-        depth[f"metahuman/{name}.png"] = ("uint8", 4)
+    for name in layout.METAHUMAN_MASKS:
+        depth[f"metahuman/masks/head_{name}_msk.png"] = ("uint8", 1)
     for relative, (fmt, channels) in depth.items():
         path = MAPS / relative
         assert disk_format(path) == fmt, relative
@@ -147,8 +148,8 @@ def test_every_mask_lies_inside_the_face_region(
     for name, mask in masks.items():
         assert mask.max() == 1.0 and 0 < mask[(mask > 0) & (mask < 1)].size, name  # soft edges
         assert np.all(region[mask > 0] == 1.0), name
-    for name, channels in packed.items():
-        assert np.all(region[channels.max(axis=-1) > 0] == 1.0), name
+    for name, mask in packed.items():
+        assert mask.max() > 0.9 and np.all(region[mask > 0] == 1.0), name
 
 
 def test_each_layer_is_flat_outside_its_mask_and_creased_inside(
@@ -164,22 +165,20 @@ def test_each_layer_is_flat_outside_its_mask_and_creased_inside(
         assert np.all(albedo[..., 0] >= albedo[..., 2] - STEP8), name  # and warm, not blue
 
 
-def test_metahuman_maps_are_flat_outside_their_packed_masks(packed: dict[str, np.ndarray]) -> None:
-    for wm in ("wm1", "wm2", "wm3"):
+def test_metahuman_maps_are_flat_outside_their_zones_masks(packed: dict[str, np.ndarray]) -> None:
+    for wm, zones in layout.METAHUMAN_ZONES.items():
         covered = np.zeros((SIZE, SIZE), dtype=bool)
-        for name, channels in packed.items():
-            if name.startswith(f"masks_{wm}"):
-                covered |= channels.max(axis=-1) > 0
+        for zone in zones:
+            covered |= packed[layout.metahuman_mask(wm, zone)] > 0
         normal = read_image(MAPS / "metahuman" / f"{wm}_normal.png")
         _flat_outside(normal, covered)
         assert _tilted_texels(normal, 15) > 300, wm
         assert np.all(read_image(MAPS / "metahuman" / f"{wm}_albedo.png")[~covered] == 1.0), wm
 
 
-def test_wm1_is_the_forehead_layer_and_wm2_wm3_hold_the_layers_of_their_regions() -> None:
-    forehead = read_image(MAPS / "layers" / "forehead_raise_normal.png")
-    assert np.abs(read_image(MAPS / "metahuman" / "wm1_normal.png") - forehead).max() <= STEP16
-    for wm, layer in (("wm2", "crows_feet_L"), ("wm2", "brow_furrow"), ("wm3", "nasolabial_R")):
+def test_metahuman_maps_hold_the_layers_of_their_regions() -> None:
+    for wm, layer in (("wm1", "forehead_raise"), ("wm1", "chin"), ("wm2", "brow_furrow"),
+                      ("wm2", "neck"), ("wm3", "crows_feet_L"), ("wm3", "nasolabial_R")):
         wmap = read_image(MAPS / "metahuman" / f"{wm}_normal.png")
         mask = read_mask(MAPS / "masks" / f"{layer}.png") > 0.5
         part = read_image(MAPS / "layers" / f"{layer}_normal.png")
@@ -187,29 +186,35 @@ def test_wm1_is_the_forehead_layer_and_wm2_wm3_hold_the_layers_of_their_regions(
         assert np.median(np.abs(wmap[mask] - part[mask])) <= STEP16, (wm, layer)
 
 
-def test_packed_masks_split_the_layer_masks_left_right_and_inner_outer(
+def test_metahuman_masks_split_the_layer_masks_left_right_inner_outer_and_by_quadrant(
     masks: dict[str, np.ndarray], packed: dict[str, np.ndarray]
 ) -> None:
-    def close(a: np.ndarray, b: np.ndarray, channels: int) -> None:
-        assert np.abs(a - b).max() <= channels * STEP8 / 2 + 1e-6
+    def close(names: list[str], whole: np.ndarray) -> None:
+        total = sum(packed[n] for n in names)
+        assert np.abs(total - whole).max() <= len(names) * STEP8 / 2 + 1e-6, names
 
-    close(packed["masks_wm1"].sum(axis=-1), masks["forehead_raise"], 4)
-    close(packed["masks_wm2a"][..., :2].sum(axis=-1), masks["brow_furrow"], 2)
-    close(packed["masks_wm2a"][..., 2:].sum(axis=-1), masks["nose_wrinkle"], 2)
-    close(packed["masks_wm2b"][..., 2], masks["crows_feet_L"], 1)
-    close(packed["masks_wm2b"][..., 3], masks["crows_feet_R"], 1)
-    close(packed["masks_wm3b"][..., 0], masks["nasolabial_L"], 1)
-    close(packed["masks_wm3b"][..., 1], masks["nasolabial_R"], 1)
-    for name, channels in packed.items():
-        names = layout.METAHUMAN_MASKS[name]
-        for index, channel in enumerate(names):
-            u, _ = _centroid(channels[..., index])
-            assert (u > 0.5) == channel.endswith("_L"), channel
-            mirror = names.index(channel[:-1] + ("R" if channel.endswith("L") else "L"))
-            assert np.abs(channels[..., index] - channels[:, ::-1, mirror]).max() <= STEP8 + 1e-6
-        if name in ("masks_wm1", "masks_wm3a"):  # inner channels lie nearer the midline
-            inner, outer = (abs(_centroid(channels[..., i])[0] - 0.5) for i in (0, 2))
-            assert inner < outer, name
+    close([f"wm1_browsRaise{p}_{s}" for p in ("Inner", "Outer") for s in "LR"],
+          masks["forehead_raise"])
+    close(["wm2_browsDown_L", "wm2_browsDown_R"], masks["brow_furrow"])
+    close(["wm2_noseWrinkler_L", "wm2_noseWrinkler_R"], masks["nose_wrinkle"])
+    close(["wm1_chinRaise_L", "wm1_chinRaise_R"], masks["chin"])
+    close(["wm2_neckStretch_L", "wm2_neckStretch_R"], masks["neck"])
+    close([f"wm1_purse_{q}" for q in ("UL", "UR", "DL", "DR")], masks["lip_purse"])
+    close(["wm3_cheekRaiseUpper_L"], masks["crows_feet_L"])
+    close(["wm3_smile_R"], masks["nasolabial_R"])
+    for name, mask in packed.items():
+        if name == "wm1_jawOpen":
+            assert abs(_centroid(mask)[0] - 0.5) < 1e-3
+            continue
+        u, v = _centroid(mask)
+        assert (u > 0.5) == name.endswith(("_L", "L")), name
+        mirror = name[:-1] + ("R" if name.endswith("L") else "L")
+        assert np.abs(mask - packed[mirror][:, ::-1]).max() <= STEP8 + 1e-6, name
+        if name[-2] in "UD":  # the mouth's quadrants: upper above the mouth's line
+            assert (v > LM["mouth"][1]) == (name[-2] == "U"), name
+    for inner, outer in (("wm1_browsRaiseInner_L", "wm1_browsRaiseOuter_L"),
+                         ("wm3_cheekRaiseInner_L", "wm3_cheekRaiseOuter_L")):
+        assert _centroid(packed[inner])[0] < _centroid(packed[outer])[0]
 
 
 def test_left_and_right_layers_mirror_each_other(masks: dict[str, np.ndarray]) -> None:

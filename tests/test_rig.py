@@ -482,23 +482,23 @@ def test_arkit_rig_reads_only_arkit_names() -> None:
     assert all(name.startswith("AU") for name in load_rig(CONFIGS / "facs.yaml").inputs)
 
 
-def test_metahuman_regions() -> None:
+def test_metahuman_rig_carries_metahuman_s_zones_masks_and_multipliers() -> None:
     rig = load_rig(CONFIGS / "metahuman.yaml")
     by_name = {layer.name: layer for layer in rig.layers}
-    assert len(by_name) == 20
-    expected = {"browsRaiseInner_L": ("wm1", "masks_wm1", "R"),
-                "browsDown_R": ("wm2", "masks_wm2a", "G"),
-                "noseWrinkler_L": ("wm2", "masks_wm2a", "B"),
-                "squintInner_L": ("wm2", "masks_wm2b", "R"),
-                "cheekRaiseOuter_R": ("wm3", "masks_wm3a", "A"),
-                "smile_L": ("wm3", "masks_wm3b", "R"),
-                "mouthStretch_R": ("wm3", "masks_wm3b", "A")}
-    for region, (wm, mask, channel) in expected.items():
-        layer = by_name[region]
+    zones = {"wm1": 19, "wm2": 10, "wm3": 12}
+    assert {wm: sum(n.startswith(wm + "_") for n in by_name) for wm in zones} == zones
+    assert len({layer.mask.file.path for layer in rig.layers}) == 37
+    assert "wm2_squintOuter_L" not in by_name and "wm1_jawOpen" in by_name
+    for name, layer in by_name.items():
+        wm, zone = name.split("_", 1)
+        mask = f"wm13_{zone}" if zone.startswith("lips_") else name
         assert layer.maps["normal"].path.name == f"{wm}_normal.png"
-        assert layer.mask.file.path.name == f"{mask}.png" and layer.mask.channel == channel
+        assert layer.mask.file.path.name == f"head_{mask}_msk.png" and layer.mask.channel is None
+        assert layer.weight.name == f"head_{wm}_normal_head_{mask}"  # MetaHuman's multiplier
+    assert by_name["wm1_lips_UL"].mask == by_name["wm3_lips_UL"].mask
     joy = rig.pose_weights("joy")
-    assert joy["smile_L"] > 0.5 and joy["browsDown_L"] == 0
+    assert joy["wm3_smile_L"] > 0.5 and joy["wm2_browsDown_L"] == 0
+    assert rig.pose_weights("kiss")["wm1_purse_UL"] == 1.0
 
 
 @pytest.mark.parametrize("name", ["arkit52", "facs", "metahuman"])

@@ -1,4 +1,4 @@
-"""Write the bundled demo face: head mesh, base skin maps, wrinkle layers, masks, MetaHuman maps.
+"""Write the bundled demo face: head mesh, skin maps, wrinkle layers, masks, MetaHuman maps and masks.
 
     .venv/bin/python tools/make_demo_assets.py --out maps --size 1024 --preview docs/assets.png
 
@@ -59,7 +59,8 @@ def _layout_record(size: int) -> dict:
         },
         "layers": list(layout.LAYERS),
         "metahuman": {"maps": {k: list(v) for k, v in layout.METAHUMAN_MAPS.items()},
-                      "masks": {k: list(v) for k, v in layout.METAHUMAN_MASKS.items()}},
+                      "zones": {k: list(v) for k, v in layout.METAHUMAN_ZONES.items()},
+                      "masks": [f"masks/head_{name}_msk.png" for name in layout.METAHUMAN_MASKS]},
     }
 
 
@@ -73,7 +74,7 @@ def write_assets(out: Path, size: int, *, mesh_columns: int = 192, mesh_rows: in
     """Write every demo asset under ``out``; return the layout record (also layout.json)."""
     if size < 16:
         raise InputError(f"--size {size}: expected at least 16 texels")
-    for folder in (out, out / "layers", out / "masks", out / "metahuman"):
+    for folder in (out, out / "layers", out / "masks", out / "metahuman", out / "metahuman" / "masks"):
         ensure_folder(folder)
     u, v = uv_grid(size)
     write_image(out / "face_region.png", regions.face_region(u, v), bits=8)
@@ -85,14 +86,13 @@ def write_assets(out: Path, size: int, *, mesh_columns: int = 192, mesh_rows: in
         mask = regions.region_mask(name, u, v)
         write_image(out / "masks" / f"{name}.png", mask, bits=8)
         _write_layer(out / "layers", name, heights[name], np.round(mask * 255))
-    packed = regions.metahuman_masks(u, v)
-    for name, channels in packed.items():
-        write_image(out / "metahuman" / f"{name}.png", channels, bits=8)
+    masks = regions.metahuman_masks(u, v)
+    for name, mask in masks.items():
+        write_image(out / "metahuman" / "masks" / f"head_{name}_msk.png", mask, bits=8)
     for wm, parts in layout.METAHUMAN_MAPS.items():
         covered = np.zeros_like(u)
-        for name, channels in packed.items():
-            if name.startswith(f"masks_{wm}"):
-                covered = np.maximum(covered, np.round(channels * 255).max(axis=-1))
+        for zone in layout.METAHUMAN_ZONES[wm]:
+            covered = np.maximum(covered, np.round(masks[layout.metahuman_mask(wm, zone)] * 255))
         _write_layer(out / "metahuman", wm, sum(heights[r] for r in parts), covered)
     _write_mesh(out / "head.obj", head.head_mesh(mesh_columns, mesh_rows))
     record = _layout_record(size)
@@ -110,9 +110,11 @@ def _outlined(image: np.ndarray, mask: np.ndarray) -> np.ndarray:
     return out
 
 
-def _packed_rgb(rgba: np.ndarray) -> np.ndarray:
-    """A viewable picture of a packed RGBA mask: RGB as colour, alpha added as yellow."""
-    return np.clip(rgba[..., :3] + rgba[..., 3:4] * np.array([1.0, 1.0, 0.0]), 0, 1)
+def _coloured(masks: list[np.ndarray]) -> np.ndarray:
+    """A viewable picture of many masks: each tinted by a hue of its own, summed."""
+    hues = np.arange(len(masks)) * 0.618034 % 1.0
+    palette = 0.5 + 0.5 * np.cos(2 * np.pi * (hues[:, None] + np.array([0.0, 1 / 3, 2 / 3])))
+    return np.clip(sum(m[..., None] * c for m, c in zip(masks, palette)), 0, 1)
 
 
 def preview(out: Path, path: Path, *, tile: int = 256) -> Path:
@@ -150,9 +152,10 @@ def preview(out: Path, path: Path, *, tile: int = 256) -> Path:
     cards.append(Card("metahuman wm1, wm2, wm3 normal maps, lit", [
         face_crop(diffuse(read_normals(out / "metahuman" / f"{wm}_normal.png")))
         for wm in layout.METAHUMAN_MAPS]))
-    cards.append(Card(f"metahuman {', '.join(layout.METAHUMAN_MASKS)} (RGB; A in yellow)", [
-        face_crop(_packed_rgb(read_image(out / "metahuman" / f"{m}.png")))
-        for m in layout.METAHUMAN_MASKS]))
+    cards.append(Card("metahuman masks of wm1, wm2, wm3, each mask in a colour of its own", [
+        face_crop(_coloured([read_mask(out / "metahuman" / "masks" / f"head_{m}_msk.png")
+                             for m in dict.fromkeys(layout.metahuman_mask(wm, z) for z in zones)]))
+        for wm, zones in layout.METAHUMAN_ZONES.items()]))
     sheet = contact_sheet(cards, columns=1, tile=tile)
     return write_image(path, sheet, bits=8, colorspace="sRGB")
 

@@ -124,12 +124,44 @@ def _neck(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     return _lines(curve, (0.145, 0.172, 0.2), 0.005, 0.9, u * 30, 9.0)
 
 
+def _eyelid(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The folds of a closed upper lid: arcs that follow the lid above the eye."""
+    eye = LANDMARKS["eye_L"]
+    around = np.hypot((u - eye[0]) * 0.55, v - eye[1])
+    return _lines(around, (0.011, 0.016, 0.021), 0.0022, 0.6, u * 70, 10.0)
+
+
+def _brow_lateral(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Short slanted lines above the outer brow as the brows pull down and in."""
+    slant = u + 0.6 * (v - 0.697)
+    return _lines(slant, (0.64, 0.652, 0.664), 0.0028, 0.7, v * 70, 11.0)
+
+
+def _lips(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Fine vertical lines across both lips, as they purse."""
+    return _fan(u, v, LANDMARKS["mouth"], 90, 3.0, 0.0018, 0.6, 12.0)
+
+
+def _lips_stretch(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Long shallow lines along the lips, as a smile stretches them."""
+    offset = np.abs(v - LANDMARKS["mouth"][1]) + 2.0 * (u - 0.5) ** 2
+    return _lines(offset, (0.008, 0.014), 0.0022, 0.5, u * 90, 13.0)
+
+
+def _jaw_open(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The folds under the chin as the jaw opens."""
+    curve = v - 1.2 * (u - 0.5) ** 2
+    return _lines(curve, (0.28, 0.296), 0.0045, 0.8, u * 30, 14.0)
+
+
 _LEFT_PATTERNS: dict[str, Callable[[np.ndarray, np.ndarray], np.ndarray]] = {
     "crows_feet": _crows_feet,
     "nasolabial": _nasolabial,
     "squint_inner": _squint_inner,
     "cheek_raise": _cheek_raise,
     "mouth_stretch": _mouth_stretch,
+    "eyelid": _eyelid,
+    "brow_lateral": _brow_lateral,
 }
 _PATTERNS: dict[str, Callable[[np.ndarray, np.ndarray], np.ndarray]] = {
     "forehead_raise": _forehead,
@@ -138,6 +170,9 @@ _PATTERNS: dict[str, Callable[[np.ndarray, np.ndarray], np.ndarray]] = {
     "lip_purse": _lip_purse,
     "chin": _chin,
     "neck": _neck,
+    "jaw_open": _jaw_open,
+    "lips": _lips,
+    "lips_stretch": _lips_stretch,
 }
 
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["FACE_WINDOW", "face_crop", "LANDMARKS", "LAYERS", "METAHUMAN_MAPS", "METAHUMAN_MASKS",
-           "gauss"]
+           "METAHUMAN_ZONES", "gauss", "metahuman_mask"]
 
 #: Landmark UV positions (u, v) of the layout; _L is the character's left (u > 0.5).
 #: The square of the UV layout that frames the face: left u, top v, side (u 0.12..0.88,
@@ -62,25 +62,42 @@ LAYERS: tuple[str, ...] = (
     "nasolabial_L", "nasolabial_R", "lip_purse", "chin", "neck",
 )
 
-#: MetaHuman-style wrinkle maps: the regions whose heights each one sums.
+#: MetaHuman's three wrinkle maps: the demo regions whose heights each one sums.
 METAHUMAN_MAPS: dict[str, tuple[str, ...]] = {
-    "wm1": ("forehead_raise",),
-    "wm2": ("brow_furrow", "nose_wrinkle", "crows_feet_L", "crows_feet_R",
-            "squint_inner_L", "squint_inner_R"),
-    "wm3": ("cheek_raise_L", "cheek_raise_R", "nasolabial_L", "nasolabial_R",
-            "mouth_stretch_L", "mouth_stretch_R"),
+    "wm1": ("forehead_raise", "eyelid_L", "eyelid_R", "squint_inner_L", "squint_inner_R",
+            "chin", "jaw_open", "lip_purse", "lips"),
+    "wm2": ("brow_furrow", "brow_lateral_L", "brow_lateral_R", "nose_wrinkle",
+            "mouth_stretch_L", "mouth_stretch_R", "neck"),
+    "wm3": ("cheek_raise_L", "cheek_raise_R", "crows_feet_L", "crows_feet_R",
+            "nasolabial_L", "nasolabial_R", "lips_stretch"),
 }
 
-#: Packed MetaHuman mask files: their R, G, B, A channel names.
-METAHUMAN_MASKS: dict[str, tuple[str, str, str, str]] = {
-    "masks_wm1": ("browsRaiseInner_L", "browsRaiseInner_R",
-                  "browsRaiseOuter_L", "browsRaiseOuter_R"),
-    "masks_wm2a": ("browsDown_L", "browsDown_R", "noseWrinkler_L", "noseWrinkler_R"),
-    "masks_wm2b": ("squintInner_L", "squintInner_R", "squintOuter_L", "squintOuter_R"),
-    "masks_wm3a": ("cheekRaiseInner_L", "cheekRaiseInner_R",
-                   "cheekRaiseOuter_L", "cheekRaiseOuter_R"),
-    "masks_wm3b": ("smile_L", "smile_R", "mouthStretch_L", "mouthStretch_R"),
+#: MetaHuman's animated-map zones per wrinkle map, as Epic's MetaHuman-DNA-Calibration names
+#: them (its multipliers read ``head_wm1_normal_head_wm1_blink_L``): 19 + 10 + 12 = 41.
+#: The four ``lips`` zones of wm1 and wm3 share one mask each (``head_wm13_lips_UL``).
+METAHUMAN_ZONES: dict[str, tuple[str, ...]] = {
+    "wm1": ("blink_L", "blink_R", "browsRaiseInner_L", "browsRaiseInner_R", "browsRaiseOuter_L",
+            "browsRaiseOuter_R", "squintInner_L", "squintInner_R", "chinRaise_L", "chinRaise_R",
+            "jawOpen", "purse_UL", "purse_UR", "purse_DL", "purse_DR",
+            "lips_UL", "lips_UR", "lips_DL", "lips_DR"),
+    "wm2": ("browsDown_L", "browsDown_R", "browsLateral_L", "browsLateral_R", "noseWrinkler_L",
+            "noseWrinkler_R", "mouthStretch_L", "mouthStretch_R", "neckStretch_L",
+            "neckStretch_R"),
+    "wm3": ("cheekRaiseInner_L", "cheekRaiseInner_R", "cheekRaiseOuter_L", "cheekRaiseOuter_R",
+            "cheekRaiseUpper_L", "cheekRaiseUpper_R", "smile_L", "smile_R",
+            "lips_UL", "lips_UR", "lips_DL", "lips_DR"),
 }
+
+
+def metahuman_mask(wm: str, zone: str) -> str:
+    """The mask a zone of wrinkle map ``wm`` reads, named as MetaHuman's mask files are
+    (``head_<name>_msk``): ``wm1_blink_L``, or ``wm13_lips_UL`` for the shared lips."""
+    return f"wm13_{zone}" if zone.startswith("lips_") else f"{wm}_{zone}"
+
+
+#: MetaHuman's 37 single-region masks, in zone order.
+METAHUMAN_MASKS: tuple[str, ...] = tuple(dict.fromkeys(
+    metahuman_mask(wm, zone) for wm, zones in METAHUMAN_ZONES.items() for zone in zones))
 
 
 def gauss(u: np.ndarray, v: np.ndarray, centre: tuple[float, float], su: float,

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from facerig.demo.layout import LANDMARKS
+from facerig.demo.layout import LANDMARKS, METAHUMAN_MASKS
 from facerig.errors import InputError
 from facerig.maps.ramps import smoothstep
 
@@ -51,7 +51,10 @@ _LEFT_REGIONS = {
     "squint_inner": Region((0.592, 0.6), (0.05, 0.016), angle=-6.0, edge=0.6),
     "cheek_raise": Region((0.615, 0.568), (0.06, 0.026), angle=-12.0, edge=0.6),
     "mouth_stretch": Region((0.583, 0.415), (0.024, 0.038), angle=15.0, edge=0.6),
+    "eyelid": Region((0.6, 0.648), (0.034, 0.011), edge=0.6),
+    "brow_lateral": Region((0.655, 0.697), (0.03, 0.017), angle=-15.0, edge=0.6),
 }
+_LIPS = Region(LANDMARKS["mouth"], (0.055, 0.022), edge=0.35)
 
 #: Every wrinkle region of the layout: the LAYERS and the extra MetaHuman ones.
 REGIONS: dict[str, Region] = {
@@ -63,6 +66,9 @@ REGIONS: dict[str, Region] = {
     "lip_purse": Region(LANDMARKS["mouth"], (0.095, 0.058), edge=0.35, hole=(0.055, 0.022)),
     "chin": Region((0.5, 0.378), (0.055, 0.04), edge=0.5),
     "neck": Region((0.5, 0.175), (0.16, 0.055), edge=0.5),
+    "jaw_open": Region((0.5, 0.29), (0.085, 0.028), edge=0.5),
+    "lips": _LIPS,  # wm1's lip lines (purse) and wm3's (stretch) share MetaHuman's lips masks
+    "lips_stretch": _LIPS,
 }
 
 
@@ -87,26 +93,40 @@ def _left(u: np.ndarray) -> np.ndarray:
 
 
 def metahuman_masks(u: np.ndarray, v: np.ndarray) -> dict[str, np.ndarray]:
-    """The packed HxWx4 mask of each :data:`METAHUMAN_MASKS` file.
-
-    Each layer region is split into left/right (and inner/outer) parts that sum back to it.
-    """
+    """MetaHuman's 37 single-region masks (:data:`~facerig.demo.layout.METAHUMAN_MASKS`),
+    each HxW 0..1, cut from the demo regions: a region MetaHuman splits (the forehead into
+    inner and outer, left and right; the mouth into quadrants) is cut into parts that sum
+    back to it."""
     left = _left(u)
+    halves = {"L": left, "R": 1.0 - left}
+    above = smoothstep(v, LANDMARKS["mouth"][1] - 0.004, LANDMARKS["mouth"][1] + 0.004)
+    quarters = {f"{h}{s}": half * side for h, half in (("U", above), ("D", 1.0 - above))
+                for s, side in halves.items()}
     side = np.abs(u - 0.5)
     brow_inner = 1.0 - smoothstep(side, 0.04, 0.08)
     cheek_inner = 1.0 - smoothstep(side, 0.095, 0.125)
-    forehead = region_mask("forehead_raise", u, v)
-    furrow = region_mask("brow_furrow", u, v)
-    nose = region_mask("nose_wrinkle", u, v)
-    channels = {
-        "masks_wm1": (forehead * brow_inner * left, forehead * brow_inner * (1 - left),
-                      forehead * (1 - brow_inner) * left, forehead * (1 - brow_inner) * (1 - left)),
-        "masks_wm2a": (furrow * left, furrow * (1 - left), nose * left, nose * (1 - left)),
-        "masks_wm2b": tuple(region_mask(n, u, v) for n in
-                            ("squint_inner_L", "squint_inner_R", "crows_feet_L", "crows_feet_R")),
-        "masks_wm3a": tuple(region_mask(f"cheek_raise_{s}", u, v) * part
-                            for part in (cheek_inner, 1 - cheek_inner) for s in ("L", "R")),
-        "masks_wm3b": tuple(region_mask(n, u, v) for n in
-                            ("nasolabial_L", "nasolabial_R", "mouth_stretch_L", "mouth_stretch_R")),
-    }
-    return {name: np.stack(parts, axis=-1) for name, parts in channels.items()}
+    r = {name: region_mask(name, u, v) for name in
+         ("forehead_raise", "brow_furrow", "nose_wrinkle", "chin", "neck", "jaw_open",
+          "lip_purse", "lips")}
+    masks: dict[str, np.ndarray] = {"wm1_jawOpen": r["jaw_open"]}
+    for s, half in halves.items():
+        masks |= {
+            f"wm1_blink_{s}": region_mask(f"eyelid_{s}", u, v),
+            f"wm1_browsRaiseInner_{s}": r["forehead_raise"] * brow_inner * half,
+            f"wm1_browsRaiseOuter_{s}": r["forehead_raise"] * (1.0 - brow_inner) * half,
+            f"wm1_squintInner_{s}": region_mask(f"squint_inner_{s}", u, v),
+            f"wm1_chinRaise_{s}": r["chin"] * half,
+            f"wm2_browsDown_{s}": r["brow_furrow"] * half,
+            f"wm2_browsLateral_{s}": region_mask(f"brow_lateral_{s}", u, v),
+            f"wm2_noseWrinkler_{s}": r["nose_wrinkle"] * half,
+            f"wm2_mouthStretch_{s}": region_mask(f"mouth_stretch_{s}", u, v),
+            f"wm2_neckStretch_{s}": r["neck"] * half,
+            f"wm3_cheekRaiseInner_{s}": region_mask(f"cheek_raise_{s}", u, v) * cheek_inner,
+            f"wm3_cheekRaiseOuter_{s}": region_mask(f"cheek_raise_{s}", u, v) * (1 - cheek_inner),
+            f"wm3_cheekRaiseUpper_{s}": region_mask(f"crows_feet_{s}", u, v),
+            f"wm3_smile_{s}": region_mask(f"nasolabial_{s}", u, v),
+        }
+    for q, part in quarters.items():
+        masks[f"wm1_purse_{q}"] = r["lip_purse"] * part
+        masks[f"wm13_lips_{q}"] = r["lips"] * part
+    return {name: masks[name] for name in METAHUMAN_MASKS}

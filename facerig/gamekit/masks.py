@@ -3,7 +3,8 @@
 Channels are data, alpha is unassociated: a texel's R, G and B hold their masks whatever
 its A holds. A texture with fewer than four masks leaves its spare channels at 0. The
 manifest (JSON) lists, per texture, its file and which channel holds which layer's mask,
-and per layer its texture, channel and group: enough to unpack every mask exactly.
+and per layer (those that share another's mask too) its texture, channel and group:
+enough to unpack every mask exactly.
 """
 
 from __future__ import annotations
@@ -41,10 +42,15 @@ def unpack_mask(texture: np.ndarray, entry: Mapping[str, object]) -> np.ndarray:
 
 
 def manifest(textures: Mapping[str, Sequence[str]], files: Mapping[str, str],
-             groups: Mapping[str, Sequence[str]], *, size: int, bits: int) -> dict:
+             groups: Mapping[str, Sequence[str]], *, size: int, bits: int,
+             shared: Mapping[str, str] | None = None) -> dict:
     """The manifest of packed ``textures`` (name -> layers) written as ``files`` (name ->
-    file name), with each layer's group."""
+    file name), with each layer's group; a layer of ``shared`` (layer -> the packed layer
+    whose mask it reads) is listed at that layer's texture and channel."""
     group_of = {layer: group for group, layers in groups.items() for layer in layers}
+    place = {layer: (name, CHANNEL_NAMES[i])
+             for name, layers in textures.items() for i, layer in enumerate(layers)}
+    place |= {layer: place[holder] for layer, holder in (shared or {}).items()}
     return {
         "format": "facerig packed masks 1",
         "size": size,
@@ -56,8 +62,8 @@ def manifest(textures: Mapping[str, Sequence[str]], files: Mapping[str, str],
             for name, layers in textures.items()
         },
         "layers": {
-            layer: {"texture": name, "file": files[name], "channel": CHANNEL_NAMES[i],
+            layer: {"texture": name, "file": files[name], "channel": channel,
                     "group": group_of.get(layer)}
-            for name, layers in textures.items() for i, layer in enumerate(layers)
+            for layer, (name, channel) in place.items()
         },
     }

@@ -328,7 +328,8 @@ def _write_all(plan: Plan, folder: Path) -> None:
         out.data(stem, pack_masks([maps.mask(layers[m]) for m in members]))
         files[texture_name] = f"{stem}.{s.format}"
     if layout.textures:
-        data = manifest(layout.textures, files, layout.groups, size=plan.size, bits=8)
+        data = manifest(layout.textures, files, layout.groups, size=plan.size, bits=8,
+                        shared=layout.shared)
         write_text(folder / s.name("manifest", name), json.dumps(data, indent=1) + "\n")
     for pose in _poses(config, rig):
         frame = composite(stack, rig.pose_weights(pose))

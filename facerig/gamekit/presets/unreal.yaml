@@ -1,6 +1,7 @@
 # Unreal Engine with MetaHuman-style wrinkle maps: DirectX green, Unreal's texture
-# prefixes and suffixes (T_, _N, _BC, _M, _R), TGA, power-of-two sizes, BC5 normals, and
-# MetaHuman's three wrinkle maps with their packed region masks.
+# prefixes and suffixes (T_, _N, _BC, _M, _R), TGA, power-of-two sizes, one group per
+# wrinkle map and each map's region masks packed four to an RGBA texture of its own (the
+# MetaHuman rig's 37 masks in 10 textures: wm1 4, wm2 3, wm3 2, the lips wm1 and wm3 share 1).
 description: Unreal Engine, MetaHuman wm1..wm3; DirectX normals, power-of-two TGA, HLSL
 inherit: generic
 convention: dx
@@ -9,18 +10,8 @@ power_of_two: true
 normal_channels: 3
 shaders: [hlsl]
 fps: 30
-groups:
-  wm1: [browsRaiseInner_L, browsRaiseInner_R, browsRaiseOuter_L, browsRaiseOuter_R]
-  wm2: [browsDown_L, browsDown_R, noseWrinkler_L, noseWrinkler_R,
-        squintInner_L, squintInner_R, squintOuter_L, squintOuter_R]
-  wm3: [cheekRaiseInner_L, cheekRaiseInner_R, cheekRaiseOuter_L, cheekRaiseOuter_R,
-        smile_L, smile_R, mouthStretch_L, mouthStretch_R]
-masks:
-  wm1: [browsRaiseInner_L, browsRaiseInner_R, browsRaiseOuter_L, browsRaiseOuter_R]
-  wm2a: [browsDown_L, browsDown_R, noseWrinkler_L, noseWrinkler_R]
-  wm2b: [squintInner_L, squintInner_R, squintOuter_L, squintOuter_R]
-  wm3a: [cheekRaiseInner_L, cheekRaiseInner_R, cheekRaiseOuter_L, cheekRaiseOuter_R]
-  wm3b: [smile_L, smile_R, mouthStretch_L, mouthStretch_R]
+groups: by_map        # one group per wrinkle map: wm1, wm2, wm3 for the MetaHuman rig
+masks: by_group       # per wrinkle map, four to a texture; shared masks (lips) on their own
 names:
   base_normal: "T_{rig}_N"
   base_albedo: "T_{rig}_BC"
