@@ -173,7 +173,7 @@ def test_each_form_of_each_mode_is_its_function(name, form):
     MODE_CHECKS[form](MODES[name])
 
 
-def test_kernel_codes_are_each_one_record_s():
+def test_kernel_codes_are_distinct_and_dense():
     for registry in (METHODS, MODES):
         codes = [registry[name].kernel for name in registry.having("kernel")]
         assert sorted(codes) == list(range(len(codes)))
@@ -189,6 +189,7 @@ def test_the_glsl_evaluator_can_tell():
 def test_the_registry_resolves_every_spelling_and_lists_every_name():
     assert METHODS.resolve(" UDK ") == METHODS.resolve("Udn") == "udn"
     assert METHODS.aliases == {"udk": "udn"} and "udk" not in METHODS
+    assert METHODS.lookup("UDK") is METHODS["udn"]
     with pytest.raises(InputError, match="unknown layer mode 'screen'; valid modes: "
                                          "multiply, lerp, overlay, add$"):
         MODES.resolve("screen")

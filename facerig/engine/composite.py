@@ -20,7 +20,7 @@ import numpy as np
 
 from facerig.errors import InputError
 from facerig.maps.blend import METHODS, blend
-from facerig.maps.modes import MODES, apply_mode, resolve_mode
+from facerig.maps.modes import MODES, apply_mode
 from facerig.engine.layers import StackLayer
 from facerig.engine.stack import LayerStack
 
@@ -79,7 +79,7 @@ def fused_colour(stack: LayerStack, kind: str, active: Active) -> np.ndarray:
         if kind in layer.maps and layer.maps[kind].shape[2:] != base.shape[2:]:
             raise InputError(f"layer {layer.name!r} {kind} map has shape "
                              f"{layer.maps[kind].shape} but the base's is {base.shape}")
-    modes = np.array([MODES[resolve_mode(layer.mode(kind))].kernel if kind in layer.maps
+    modes = np.array([MODES.lookup(layer.mode(kind)).kernel if kind in layer.maps
                       else -1 for layer in stack.layers], dtype=np.int64)
     values, offsets = packed.colour_maps(kind)
     out = np.empty_like(base)  # the kernel writes every texel: the base's, or the composite

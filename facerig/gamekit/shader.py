@@ -168,7 +168,7 @@ def shader_source(language: str, plan: ShaderPlan) -> str:
     """The snippet for ``language`` (glsl, hlsl, gdshader)."""
     if language not in SUFFIXES:
         raise InputError(f"unknown shader language {language!r}; languages: {', '.join(SUFFIXES)}")
-    method = METHODS[METHODS.resolve(plan.method)]
+    method = METHODS.lookup(plan.method)
     if method.shader is None:
         raise InputError(f"blend method {method.name!r} has no shader form; methods with one: "
                          f"{', '.join(METHODS.having('shader'))}")

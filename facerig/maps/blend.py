@@ -204,7 +204,7 @@ def method_names() -> list[str]:
 
 def describe(name: str) -> str:
     """The one-line source of a method (its docstring's first line)."""
-    return METHODS[resolve(name)].source
+    return METHODS.lookup(name).source
 
 
 def resolve(name: str) -> str:
@@ -233,7 +233,7 @@ def blend(
     Where two steep tilts add up past the horizon the result is raised to it
     (:func:`~facerig.maps.normals.to_hemisphere`), so a composite is always a valid base.
     """
-    function = METHODS[resolve(method)].function
+    function = METHODS.lookup(method).function
     b = np.asarray(b, dtype=np.float32)
     a = np.asarray(a, dtype=np.float32)
     _check_normals("base", b)

@@ -80,7 +80,7 @@ def resolve_mode(name: str) -> str:
 
 def apply_mode(mode: str, base: np.ndarray, layer: np.ndarray, w: np.ndarray) -> np.ndarray:
     """``base`` with ``layer`` applied by ``mode`` at weight ``w`` (float32 out)."""
-    return MODES[resolve_mode(mode)].function(base, layer, w).astype(np.float32, copy=False)
+    return MODES.lookup(mode).function(base, layer, w).astype(np.float32, copy=False)
 
 
 def mode_stack(

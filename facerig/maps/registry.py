@@ -75,6 +75,10 @@ class Registry(Mapping[str, D]):
             raise InputError(f"unknown {self.what} {name!r}; valid {self.plural}: {valid}")
         return key
 
+    def lookup(self, name: str) -> D:
+        """The record of ``name`` or an alias (any case), as :meth:`resolve` finds it."""
+        return self._records[self.resolve(name)]
+
     def having(self, form_name: str) -> tuple[str, ...]:
         """The canonical names whose record holds the form ``form_name`` (not None)."""
         return tuple(name for name, record in self._records.items()
