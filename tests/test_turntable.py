@@ -12,7 +12,7 @@ from facerig.errors import InputError
 from facerig.io.bundled import BUNDLED_RIG, BUNDLED_TAKE
 from facerig.io.images import read_image
 from facerig.maps.colour import srgb_to_linear
-from facerig.review.frames import FixedSource, Shot
+from facerig.review.frames import FixedSource, Shot, pick_frames
 from facerig.review.meshes import load_mesh
 from facerig.review.tangents import tangent_mesh
 from facerig.review.turntable import render_turntable
@@ -212,7 +212,6 @@ def test_the_library_refuses_what_the_cli_refuses():
         with pytest.raises(InputError, match="expected a finite number of degrees"):
             Shot(**options)
     with pytest.raises(InputError, match="a count of -3 frames: expected at least 1"):
-        from facerig.review.frames import pick_frames
         pick_frames(np.arange(10), -3)
     with pytest.raises(InputError, match="a turntable of 0 frames"):
         FixedSource(np.zeros((1, 1, 3)), count=0)

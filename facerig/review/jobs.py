@@ -18,7 +18,7 @@ from facerig.errors import InputError
 from facerig.maps.blend import resolve
 from facerig.review.environment import load_environment
 from facerig.review.frames import FixedSource, Shot, Take, TakeSource, pick_frames
-from facerig.review.lights import FIXED_TO, STUDIO, LightRig, environment_rig
+from facerig.review.lights import STUDIO, LightRig, environment_rig
 from facerig.review.meshes import load_mesh
 from facerig.review.page import COMPARED_METHODS, Review, write_review
 from facerig.review.turntable import Turntable, check_output, render_turntable
@@ -44,9 +44,6 @@ class Lighting:
         """The studio rig, or the environment file's light alone, fixed to ``fixed_to``."""
         if not math.isfinite(self.rotate):
             raise InputError(f"--env-rotate {self.rotate}: expected a finite number of degrees")
-        if self.fixed_to not in FIXED_TO:
-            raise InputError(f"--lights-fixed-to {self.fixed_to!r}: expected one of "
-                             f"{', '.join(FIXED_TO)}")
         if self.environment is None:
             if self.rotate:
                 raise InputError("--env-rotate turns an environment: give one with --env FILE")
