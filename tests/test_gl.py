@@ -52,3 +52,17 @@ def test_closing_one_context_leaves_the_other_current_and_drawing():
     gl.glReadPixels(0, 0, 2, 2, gl.GL_RGBA, gl.GL_FLOAT, pixels)
     np.testing.assert_array_equal(pixels[0, 0], [0.25, 0.5, 0.75, 1.0])
     first.close()
+
+
+def test_without_pyrender_a_context_names_it_and_its_install_command():
+    import subprocess
+    import sys
+
+    run = subprocess.run([sys.executable, "-c", "import sys; sys.modules['pyrender'] = None; "
+                          "from facerig.gl import GLContext; GLContext()"],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 1
+    assert run.stderr.rstrip().splitlines()[-1] == (
+        "facerig.errors.MissingBackend: headless rendering needs pyrender, which is not "
+        "available (import of pyrender halted; None in sys.modules); install it with "
+        "`pip install pyrender`")
