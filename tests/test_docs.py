@@ -115,6 +115,7 @@ def test_every_object_the_manual_names_exists():
 #: A repository path written in code (``tests/test_layout.py``, ``maps/head.obj``); one with
 #: a pattern in it (``maps/layers/<layer>_normal.png``, ``####``) is a template, not a path.
 _PATH = re.compile(r"`((?:facerig|tests|tools|configs|maps|docs)/[^`\s]*)`")
+_TEST_FILE = re.compile(r"`(test_\w+\.py)`")
 
 
 def test_every_file_the_manual_names_exists():
@@ -123,6 +124,10 @@ def test_every_file_the_manual_names_exists():
         for path in _PATH.findall(page.read_text(encoding="utf-8")):
             if not any(c in path for c in "{}<>*#") and not (ROOT / path).exists():
                 missing.append(f"{page.relative_to(ROOT).as_posix()}: {path}")
+        # a test file named alone (`test_blend.py`) is somewhere under tests/
+        for name in _TEST_FILE.findall(page.read_text(encoding="utf-8")):
+            if not any((ROOT / "tests").rglob(name)):
+                missing.append(f"{page.relative_to(ROOT).as_posix()}: {name}")
     assert not missing, "files the manual names that are not there:\n" + "\n".join(missing)
 
 
