@@ -389,7 +389,9 @@ def test_two_channel_normals_leave_blue_at_zero_and_rebuild(tmp_path):
     ("dds: {mask: bc5}\n", r"prepare.yaml:4:13: dds.mask must be bc7 or bc3, not 'bc5'"),
     ("dds: {gloss: bc5}\n", r"prepare.yaml:4:7: dds: unknown key 'gloss' .*normal, colour, mask"),
     ("masks: {m: [brow_L, 3]}\n", r"prepare.yaml:4:12: masks.m must be a list of layer names"),
-    ("dds: [normal, gloss]\n", r"dds must be a list of normal, colour, mask, or a mapping"),
+    ("dds: [normal, gloss]\n", r"prepare.yaml:4:15: dds\[1\] must be normal or colour or mask, "
+                               r"not 'gloss'"),
+    ("dds: bc5\n", r"prepare.yaml:4:6: dds must be a list of normal, colour, mask, or a mapping"),
 ])
 def test_bad_config_is_refused_and_old_outputs_survive(tmp_path, extra, expected):
     config = make_config(tmp_path, extra)

@@ -83,7 +83,7 @@ def test_every_problem_is_placed_as_field_must_be_not(tmp_path):
     _, problems = load_config(config)
     assert [str(p).removeprefix(f"{config}:") for p in problems] == [
         "3:7: bits must be 8 or 16, not '12'",
-        "4:10: shaders must be a list of glsl, hlsl, gdshader, not a list",
+        "4:17: shaders[1] must be glsl or hlsl or gdshader, not 'cg'",
         "5:17: names.shader must be a template using {rig}, not 'X_{pose}'",
         "6:15: groups.wm1 must be a list of layer names, not 'brow'",
         "7:7: size must be null or a size 1..16384, not '0'",

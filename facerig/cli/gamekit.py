@@ -45,7 +45,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "wrinkle maps and group layer maps, packed masks with a manifest, pose "
                     "maps, the take's weights as curve tables, DDS and shader snippets. "
                     "Every problem is reported before anything is written; the files are "
-                    "moved into place only when all are complete.",
+                    "moved into place only when all are complete. CONFIG holds rig, preset, "
+                    "output, take, poses and any setting ('facerig presets --settings' lists "
+                    "them).",
     )
     p.add_argument("config", metavar="CONFIG")
     p.add_argument("--check", action="store_true",

@@ -20,7 +20,8 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from facerig.errors import InputError, did_you_mean
 from facerig.io.files import read_bytes
-from facerig.io.yamltree import FLOAT, INT, STR, ProblemsError, TreeReader, compose, describe
+from facerig.io.yamltree import (BOOL, FLOAT, INT, NULL, STR, ProblemsError, TreeReader,
+                                 compose, describe)
 from facerig.maps.normals import CONVENTIONS
 
 __all__ = ["PRESET_FOLDER", "FORMATS", "DDS_FORMATS", "DDS_KINDS", "SHADER_LANGUAGES",
@@ -57,13 +58,15 @@ MASK_PACKINGS = ("auto", "by_group")
 #: The most a ``size`` may be.
 MAX_SIZE = 16384
 
-Reader = Callable[[TreeReader, Node, str], Any]
+#: Reads a setting's node: (reader, node, field path, what it must be) -> the value, or
+#: None after recording why the node is not one.
+Reader = Callable[[TreeReader, Node, str, str], Any]
 
 
 @dataclass(frozen=True)
 class Setting:
-    """One setting: its default, what it must be, and the reader that checks a node
-    (it returns the value, or None after recording why the node is not one)."""
+    """One setting: its default, what it must be (the words help and errors use), its
+    help, and the reader that checks a node against it."""
 
     name: str
     default: Any
@@ -90,27 +93,31 @@ def _scalar(node: Node, *tags: str) -> Any:
     return None
 
 
-def _one_of(options: tuple[Any, ...], expected: str) -> Reader:
+def _ored(options: tuple[Any, ...]) -> str:
+    return " or ".join(map(str, options))
+
+
+def _one_of(options: tuple[Any, ...]) -> Reader:
+    """One of ``options`` (names, or whole numbers)."""
     tags = (STR,) if isinstance(options[0], str) else (INT,)
 
-    def read(reader: TreeReader, node: Node, what: str) -> Any:
+    def read(reader: TreeReader, node: Node, what: str, expected: str) -> Any:
         value = _scalar(node, *tags)
-        if value in options:
-            return value
-        return _refuse(reader, node, what, expected)
+        return value if value in options else _refuse(reader, node, what, expected)
     return read
 
 
-def _flag(reader: TreeReader, node: Node, what: str) -> bool | None:
-    return reader.boolean(node, what)
+def _of_tag(tag: str) -> Reader:
+    """Any scalar of ``tag`` (``true``/``false``, a line of text)."""
+    def read(reader: TreeReader, node: Node, what: str, expected: str) -> Any:
+        value = _scalar(node, tag)
+        return value if value is not None else _refuse(reader, node, what, expected)
+    return read
 
 
-def _text(reader: TreeReader, node: Node, what: str) -> str | None:
-    return reader.string(node, what)
-
-
-def _number(low: float, high: float, expected: str, *, open_low: bool = False) -> Reader:
-    def read(reader: TreeReader, node: Node, what: str) -> float | None:
+def _number(low: float, high: float, *, open_low: bool = False) -> Reader:
+    """A number from ``low`` (excluded with ``open_low``) to ``high``."""
+    def read(reader: TreeReader, node: Node, what: str, expected: str) -> float | None:
         value = _scalar(node, INT, FLOAT)
         if value is not None and (low < value if open_low else low <= value) and value <= high:
             return float(value)
@@ -118,13 +125,13 @@ def _number(low: float, high: float, expected: str, *, open_low: bool = False) -
     return read
 
 
-def _size(reader: TreeReader, node: Node, what: str) -> int | None:
-    if isinstance(node, ScalarNode) and node.tag == "tag:yaml.org,2002:null":
+def _size(reader: TreeReader, node: Node, what: str, expected: str) -> int | None:
+    if isinstance(node, ScalarNode) and node.tag == NULL:
         return None
     value = _scalar(node, INT)
     if value is not None and 1 <= value <= MAX_SIZE:
         return value
-    return _refuse(reader, node, what, SETTINGS["size"].expected)
+    return _refuse(reader, node, what, expected)
 
 
 def _names(node: Node) -> tuple[str, ...] | None:
@@ -135,24 +142,33 @@ def _names(node: Node) -> tuple[str, ...] | None:
     return None
 
 
-def _shaders(reader: TreeReader, node: Node, what: str) -> tuple[str, ...] | None:
-    names = _names(node)
-    if names is not None and set(names) <= set(SHADER_LANGUAGES):
-        return names
-    return _refuse(reader, node, what, SETTINGS["shaders"].expected)
+def _chosen(reader: TreeReader, node: SequenceNode, what: str,
+            choices: tuple[str, ...]) -> tuple[str, ...] | None:
+    """A list each of whose items is one of ``choices``; a wrong item is placed at itself."""
+    for index, item in enumerate(node.value):
+        if _scalar(item, STR) not in choices:
+            return _refuse(reader, item, f"{what}[{index}]", _ored(choices))
+    return tuple(item.value for item in node.value)
 
 
-def _dds(reader: TreeReader, node: Node, what: str) -> dict[str, str] | None:
+def _shaders(reader: TreeReader, node: Node, what: str, expected: str) -> tuple[str, ...] | None:
+    if isinstance(node, SequenceNode):
+        return _chosen(reader, node, what, SHADER_LANGUAGES)
+    return _refuse(reader, node, what, expected)
+
+
+def _dds(reader: TreeReader, node: Node, what: str, expected: str) -> dict[str, str] | None:
     """Kinds each in its default block format, or a mapping kind -> block format; a wrong
-    entry of a mapping is placed at itself."""
-    kinds = _names(node)
-    if kinds is not None and set(kinds) <= set(DDS_KINDS):
-        return {kind: DDS_KINDS[kind] for kind in kinds}
+    item or entry is placed at itself."""
+    if isinstance(node, SequenceNode):
+        kinds = _chosen(reader, node, what, tuple(DDS_KINDS))
+        return None if kinds is None else {kind: DDS_KINDS[kind] for kind in kinds}
     if not isinstance(node, MappingNode):
-        return _refuse(reader, node, what, SETTINGS["dds"].expected)
+        return _refuse(reader, node, what, expected)
     formats = {}
-    for kind, (key, value) in (reader.mapping(node, what, tuple(DDS_FORMATS)) or {}).items():
-        fmt = _one_of(DDS_FORMATS[kind], _ored(DDS_FORMATS[kind]))(reader, value, f"{what}.{kind}")
+    for kind, (_, value) in (reader.mapping(node, what, tuple(DDS_FORMATS)) or {}).items():
+        choices = DDS_FORMATS[kind]
+        fmt = _one_of(choices)(reader, value, f"{what}.{kind}", _ored(choices))
         if fmt is not None:
             formats[kind] = fmt
     return formats if len(formats) == len(node.value) else None
@@ -160,9 +176,7 @@ def _dds(reader: TreeReader, node: Node, what: str) -> dict[str, str] | None:
 
 def _assignment(*words: str) -> Reader:
     """One of ``words``, or a mapping NAME: [layer, ...]; a wrong list is placed at itself."""
-    expected = " or ".join(map(repr, words)) + " or a mapping NAME: [layer, ...]"
-
-    def read(reader: TreeReader, node: Node, what: str) -> Any:
+    def read(reader: TreeReader, node: Node, what: str, expected: str) -> Any:
         word = _scalar(node, STR)
         if word in words:
             return word
@@ -179,14 +193,13 @@ def _assignment(*words: str) -> Reader:
     return read
 
 
-def _ored(options: tuple[Any, ...]) -> str:
-    return " or ".join(map(str, options))
-
-
-def _templates(reader: TreeReader, node: Node, what: str) -> dict[str, str]:
+def _templates(reader: TreeReader, node: Node, what: str, expected: str) -> dict[str, str]:
     """The templates a ``names`` mapping writes, each checked (a wrong one is left out)."""
     found: dict[str, str] = {}
-    for key, (key_node, value) in (reader.mapping(node, what, ()) or {}).items():
+    if not isinstance(node, MappingNode):
+        _refuse(reader, node, what, expected)
+        return found
+    for key, (key_node, value) in reader.mapping(node, what, ()).items():
         if key not in NAME_TEMPLATES:
             reader.error(key_node, f"{what}: unknown template {key!r}"
                                    f"{did_you_mean(key, NAME_TEMPLATES)} "
@@ -208,38 +221,37 @@ def _templates(reader: TreeReader, node: Node, what: str) -> dict[str, str]:
 
 
 _CHOICES = "; ".join(f"{kind}: {', '.join(formats)}" for kind, formats in DDS_FORMATS.items())
-#: Every setting, in the order help lists them.
+_LISTED = " or a mapping NAME: [layer, ...]"
+#: Every setting, in the order help lists them: name, default, what it must be, reader, help.
 SETTINGS: dict[str, Setting] = {s.name: s for s in (
-    Setting("description", "", "a line of text", _text, "what the preset is for"),
-    Setting("convention", "gl", _ored(CONVENTIONS), _one_of(CONVENTIONS, _ored(CONVENTIONS)),
+    Setting("description", "", "a line of text", _of_tag(STR), "what the preset is for"),
+    Setting("convention", "gl", _ored(CONVENTIONS), _one_of(CONVENTIONS),
             "normal maps' green: gl (+Y up: Godot, Unity) or dx (Unreal)"),
-    Setting("format", "png", _ored(FORMATS), _one_of(FORMATS, _ored(FORMATS)),
-            "the image files written"),
-    Setting("bits", 8, "8 or 16", _one_of((8, 16), "8 or 16"),
+    Setting("format", "png", _ored(FORMATS), _one_of(FORMATS), "the image files written"),
+    Setting("bits", 8, "8 or 16", _one_of((8, 16)),
             "bits per channel of the images (masks are always 8)"),
-    Setting("dither", True, "true or false", _flag, "dither 8-bit normals and colour"),
-    Setting("power_of_two", False, "true or false", _flag,
+    Setting("dither", True, "true or false", _of_tag(BOOL), "dither 8-bit normals and colour"),
+    Setting("power_of_two", False, "true or false", _of_tag(BOOL),
             "refuse maps whose sides are not powers of two"),
     Setting("size", None, f"null or a size 1..{MAX_SIZE}", _size,
             "null keeps the rig's size; a number resizes (it must divide it)"),
-    Setting("mips", False, "true or false", _flag, "write every mip level"),
-    Setting("toksvig", False, "true or false", _flag,
+    Setting("mips", False, "true or false", _of_tag(BOOL), "write every mip level"),
+    Setting("toksvig", False, "true or false", _of_tag(BOOL),
             "write a base roughness map widened per mip by Toksvig"),
-    Setting("roughness", 0.5, "a number 0..1", _number(0, 1, "a number 0..1"),
+    Setting("roughness", 0.5, "a number 0..1", _number(0, 1),
             "the base roughness where the rig has no roughness map (Toksvig only)"),
-    Setting("normal_channels", 3, "2 or 3", _one_of((2, 3), "2 or 3"),
+    Setting("normal_channels", 3, "2 or 3", _one_of((2, 3)),
             "2: X and Y only, blue written 0 (BC5-ready)"),
     Setting("dds", {}, f"a list of {', '.join(DDS_KINDS)}, or a mapping of them to block "
                        f"formats ({_CHOICES})", _dds,
             "kinds also written as DDS, each in its default block format or the one named"),
-    Setting("groups", "by_map", "'by_map' or a mapping NAME: [layer, ...]",
-            _assignment("by_map"), "the layers each wrinkle map serves: by_map makes one "
-                                   "group per normal map"),
-    Setting("masks", "auto", " or ".join(map(repr, MASK_PACKINGS)) +
-            " or a mapping NAME: [layer, ...]", _assignment(*MASK_PACKINGS),
+    Setting("groups", "by_map", "'by_map'" + _LISTED, _assignment("by_map"),
+            "the layers each wrinkle map serves: by_map makes one group per normal map"),
+    Setting("masks", "auto", " or ".join(map(repr, MASK_PACKINGS)) + _LISTED,
+            _assignment(*MASK_PACKINGS),
             "the RGBA textures masks pack into, four each: auto in stack order, by_group "
             "per group (a mask that layers of several groups share in a texture of its own)"),
-    Setting("fps", 30.0, "a rate 0..1000", _number(0, 1000, "a rate 0..1000", open_low=True),
+    Setting("fps", 30.0, "a rate 0..1000", _number(0, 1000, open_low=True),
             "the frame rate of the curve tables"),
     Setting("shaders", ("glsl",), f"a list of {', '.join(SHADER_LANGUAGES)}", _shaders,
             "the shader snippets written"),
@@ -341,7 +353,8 @@ def read_settings(preset: str, reader: TreeReader | None = None,
         layers.insert(0, (reader or TreeReader("<overrides>"), dict(overrides)))
     values: dict[str, Any] = {}
     for name, setting in SETTINGS.items():
-        found = [setting.read(r, items[name][1], name) for r, items in layers if name in items]
+        found = [setting.read(r, items[name][1], name, setting.expected)
+                 for r, items in layers if name in items]
         if name == "names":  # merged template by template, the nearest layer winning
             values[name] = {**setting.default}
             for templates in reversed(found):

@@ -27,6 +27,7 @@ __all__ = [
     "MAX_DEPTH",
     "MAX_NODES",
     "Mark",
+    "NULL",
     "Problem",
     "ProblemsError",
     "QUOTED",
@@ -41,6 +42,7 @@ INT = "tag:yaml.org,2002:int"
 FLOAT = "tag:yaml.org,2002:float"
 STR = "tag:yaml.org,2002:str"
 BOOL = "tag:yaml.org,2002:bool"
+NULL = "tag:yaml.org,2002:null"
 _CONSTRUCT = yaml.constructor.SafeConstructor()
 #: The deepest nesting and the most values (aliases expanded) a file may hold.
 MAX_DEPTH = 64
@@ -174,7 +176,7 @@ def _past_limits(root: Node) -> tuple[Node, str] | None:
     return None
 
 
-_KNOWN_TAGS = {INT, FLOAT, STR, BOOL, "tag:yaml.org,2002:null", "tag:yaml.org,2002:map",
+_KNOWN_TAGS = {INT, FLOAT, STR, BOOL, NULL, "tag:yaml.org,2002:map",
                "tag:yaml.org,2002:seq"}
 
 
