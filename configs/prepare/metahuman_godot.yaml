@@ -1,5 +1,5 @@
-# The same rig for Godot 4: OpenGL normals, PNG, groups by wrinkle map, masks packed in
-# stack order, two-channel normals and a .gdshader plus GLSL.
+# The same rig for Godot 4: OpenGL normals, PNG, groups by wrinkle map, the 37 masks packed
+# four to a texture in stack order (10 textures), two-channel normals and a .gdshader plus GLSL.
 rig: ../metahuman.yaml
 preset: godot
 output: ../../out/prepared/metahuman_godot
