@@ -1,7 +1,7 @@
 """Draw the README's game-asset pictures from the MetaHuman-style rig, prepared for Unreal.
 
-docs/gamekit_masks.png: the packed mask textures (ten for the MetaHuman rig), each channel shown with the layer
-the manifest says it holds. docs/gamekit_shader.png: the generated GLSL run on a quad
+docs/gamekit_masks.png: the packed mask textures (ten for the MetaHuman rig), each channel
+shown with the layer the manifest says it holds. docs/gamekit_shader.png: the generated GLSL run on a quad
 (pyrender's EGL context) with the exported textures, beside the engine's offline frame
 for the same weights, and their difference in 8-bit steps. The textures are exported at
 full size; the picture uses 16-bit ones, and the largest difference is printed for 16-bit
