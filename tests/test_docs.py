@@ -83,6 +83,13 @@ def test_every_stage_has_an_api_page():
 #: a Python example imports (``from facerig.engine import Compositor, LayerStack``).
 _DOTTED = re.compile(r"\bfacerig(?:\.[A-Za-z_]\w*)+")
 _FROM = re.compile(r"^from (facerig[\w.]*) import ([\w, ]+)", re.MULTILINE)
+_STAGE_DOTTED = re.compile(r"`([a-z]+(?:\.[A-Za-z_]\w*)+)`")
+_STAGES = {p.name for p in (ROOT / "facerig").iterdir() if (p / "__init__.py").is_file()}
+_STAGES |= {p.stem for p in (ROOT / "facerig").glob("*.py") if not p.stem.startswith("_")}
+#: Endings that make ``demo.csv`` a file, not a name.
+_FILE_TYPES = {"anim", "csv", "yaml", "yml", "json", "gltf", "glb", "png", "exr", "tif",
+               "tiff", "tga", "obj", "ply", "py", "md", "mp4", "gif", "hlsl", "glsl",
+               "gdshader", "dds", "html", "txt"}
 
 
 def _named_in_text() -> set[tuple[str, str]]:
@@ -91,6 +98,10 @@ def _named_in_text() -> set[tuple[str, str]]:
         text = page.read_text(encoding="utf-8")
         where = page.relative_to(ROOT).as_posix()
         found |= {(m.group(0), where) for m in _DOTTED.finditer(text)}
+        # a name written from its stage on (`io.files.TEXT_LIMIT`, in the limits table)
+        found |= {(f"facerig.{m.group(1)}", where) for m in _STAGE_DOTTED.finditer(text)
+                  if m.group(1).split(".")[0] in _STAGES
+                  and m.group(1).rsplit(".", 1)[-1] not in _FILE_TYPES}
         for m in _FROM.finditer(text):
             found |= {(f"{m.group(1)}.{n.strip()}", where) for n in m.group(2).split(",")}
     return found
