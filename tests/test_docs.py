@@ -162,6 +162,19 @@ def test_sections_the_code_cites_exist():
         "\n".join(missing)
 
 
+def test_the_settings_the_manual_lists_are_the_commands(capsys):
+    """The block of docs/gamekit.md marked as ``facerig presets --settings`` is what that
+    command prints: the settings live in one list, and the manual copies its output."""
+    from facerig.cli import main
+
+    text = (DOCS / "gamekit.md").read_text(encoding="utf-8")
+    marker = "<!-- facerig presets --settings"
+    assert marker in text
+    block = re.search(r"```\n(.*?)\n```", text[text.index(marker):], re.DOTALL).group(1)
+    assert main(["presets", "--settings"]) == 0
+    assert block == capsys.readouterr().out.rstrip("\n")
+
+
 def test_readme_links_resolve():
     text = README.read_text(encoding="utf-8")
     broken = []
