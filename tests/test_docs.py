@@ -175,6 +175,23 @@ def test_the_settings_the_manual_lists_are_the_commands(capsys):
     assert block == capsys.readouterr().out.rstrip("\n")
 
 
+def test_every_method_and_mode_has_its_row():
+    """The method and mode tables of the manual name every record of the registries, and
+    no other."""
+    from facerig.maps.blend import METHODS
+    from facerig.maps.modes import MODES
+
+    def rows(page: str, heading: str) -> set[str]:
+        text = (DOCS / page).read_text(encoding="utf-8")
+        section = text[text.index(heading):]
+        section = section[:section.find("\n#", 1) if "\n#" in section[1:] else None]
+        return set(re.findall(r"^\| `(\w+)`", section, re.MULTILINE))
+
+    assert rows("conventions.md", "## Blend methods") == set(METHODS)
+    assert rows("blend-methods.md", "## `facerig methods`") == set(METHODS)
+    assert rows("conventions.md", "## Colour modes and linear light") == set(MODES)
+
+
 def test_readme_links_resolve():
     text = README.read_text(encoding="utf-8")
     broken = []
