@@ -84,15 +84,15 @@ def _auto_textures(rig: Rig) -> dict[str, tuple[str, ...]]:
 
 
 def _group_textures(rig: Rig, groups: dict[str, tuple[str, ...]]) -> dict[str, tuple[str, ...]]:
-    """Each group's distinct masks packed on their own; a mask of several groups' layers
-    with the others those groups share."""
+    """Each group's distinct masks in textures of their own; a mask that layers of several
+    groups read, in textures named after those groups (``wm1_wm3_1``)."""
     group_of = {layer: group for group, layers in groups.items() for layer in layers}
     users: dict[tuple[object, object], list[str]] = {}
     for layer in rig.layers:
         if layer.mask is not None and layer.name in group_of:
-            users.setdefault(_mask_key(layer), [])
-            if group_of[layer.name] not in users[_mask_key(layer)]:
-                users[_mask_key(layer)].append(group_of[layer.name])
+            found = users.setdefault(_mask_key(layer), [])
+            if group_of[layer.name] not in found:
+                found.append(group_of[layer.name])
     packs: dict[str, list[str]] = {}
     for layer in _distinct_masks(rig):
         if _mask_key(layer) in users:
