@@ -24,6 +24,7 @@ INSTALL_HINTS = {
     "etcpak": "pip install etcpak",
     "pyrender": "pip install pyrender",
     "OpenGL": "sudo apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 libxrender1",
+    "chromium": "sudo apt-get install -y chromium",
 }
 
 

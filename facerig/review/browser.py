@@ -18,7 +18,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from facerig.errors import FacerigError
+from facerig.errors import FacerigError, MissingBackend
 
 __all__ = ["CHROMIUM", "PageReport", "find_chromium", "check_page"]
 
@@ -166,8 +166,8 @@ def check_page(page: str | os.PathLike, *, width: int = 1280, height: int = 900,
     """Open ``page`` (a file) from ``file://`` in headless Chromium and report what loaded."""
     browser = browser or find_chromium()
     if browser is None:
-        raise FacerigError("no Chromium to open the page with; install it with "
-                           "`apt-get install -y chromium`")
+        raise MissingBackend("opening the review page", "chromium",
+                             f"none of {', '.join(CHROMIUM)} found")
     url = Path(page).resolve().as_uri()
     with tempfile.TemporaryDirectory(prefix="facerig-chromium-") as profile:
         pipe = _Pipe(browser, profile)
