@@ -103,7 +103,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("base", metavar="BASE")
     p.add_argument("layers", metavar="LAYER", nargs="+")
-    p.add_argument("--method", default="compound", help="blend method (see `facerig methods`)")
+    p.add_argument("--method", default="compound",
+                   help=f"blend method: {', '.join(method_names())} (default compound; "
+                        "`facerig methods` gives each one's source)")
     p.add_argument("--weights", metavar="W1,W2,...", help="one weight per layer (default 1)")
     p.add_argument("--masks", metavar="M1,M2,...",
                    help="one mask per layer: FILE or FILE:CHANNEL (R, G, B, A); 'none' for none")
