@@ -1,6 +1,13 @@
-"""Block-compressed DDS files (BC1, BC3, BC5, BC7) with their mip chains, through etcpak.
+"""Block-compressed DDS files (BC1, BC3, BC4, BC5, BC7) with their mip chains.
 
-BC1, BC3 and BC5 use the classic header with a FourCC (``DXT1``, ``DXT5``, ``ATI2``),
+BC1, BC3 and BC7 (colour and packed masks) are encoded by etcpak; BC4 and BC5 (one and two
+channels: two-channel normals) by :mod:`facerig.gamekit.bc4`, which picks each texel's
+nearest palette level and refits the endpoints, where etcpak keeps each block's minimum
+and maximum and rounds the indices off (on a prepared normal map 22 levels off at worst,
+against 11.6).
+
+BC1, BC3, BC4 and BC5 use the classic header with a FourCC (``DXT1``, ``DXT5``, ``ATI1``,
+``ATI2``),
 which every engine and OpenImageIO read. BC7 has no FourCC of its own: the FourCC is
 ``DX10`` and the 124-byte header is followed by a 20-byte DDS_HEADER_DXT10 of five
 little-endian uint32s: dxgiFormat 98 (DXGI_FORMAT_BC7_UNORM), resourceDimension 3
@@ -8,7 +15,7 @@ little-endian uint32s: dxgiFormat 98 (DXGI_FORMAT_BC7_UNORM), resourceDimension 
 unknown), so its blocks (16 bytes each) start at byte 148. BC7 is encoded with equal
 R, G, B, A weights, since its channels are data. Levels smaller than a 4x4 block are
 padded by repeating their edge texels, as block compressors do. etcpak is imported when
-a DDS is first written.
+a BC1, BC3 or BC7 DDS is first written.
 """
 
 from __future__ import annotations
@@ -16,18 +23,35 @@ from __future__ import annotations
 import os
 import struct
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from facerig.errors import InputError, require
+from facerig.gamekit import bc4
 from facerig.io.files import atomic_target
 
-__all__ = ["BLOCK_FORMATS", "compress", "write_dds"]
+__all__ = ["BlockFormat", "BLOCK_FORMATS", "compress", "write_dds"]
 
-#: Block format -> (FourCC, bytes per 4x4 block, the etcpak function).
-BLOCK_FORMATS = {"bc1": (b"DXT1", 8, "compress_bc1"), "bc3": (b"DXT5", 16, "compress_bc3"),
-                 "bc5": (b"ATI2", 16, "compress_bc5"), "bc7": (b"DX10", 16, "compress_bc7")}
+
+@dataclass(frozen=True)
+class BlockFormat:
+    """A block format: its FourCC, bytes per 4x4 block, and its encoder: the etcpak
+    function named, or (``etcpak`` None) :func:`facerig.gamekit.bc4.encode` on the first
+    ``channels`` channels."""
+
+    fourcc: bytes
+    block_bytes: int
+    etcpak: str | None = None
+    channels: int = 4
+
+
+BLOCK_FORMATS = {"bc1": BlockFormat(b"DXT1", 8, "compress_bc1"),
+                 "bc3": BlockFormat(b"DXT5", 16, "compress_bc3"),
+                 "bc4": BlockFormat(b"ATI1", 8, channels=1),
+                 "bc5": BlockFormat(b"ATI2", 16, channels=2),
+                 "bc7": BlockFormat(b"DX10", 16, "compress_bc7")}
 #: DXGI formats of the block formats that need the DX10 header extension.
 _DXGI_FORMATS = {"bc7": 98}  # DXGI_FORMAT_BC7_UNORM
 _DIMENSION_TEXTURE2D = 3
@@ -62,8 +86,11 @@ def compress(pixels: np.ndarray, block_format: str) -> bytes:
         raise InputError(f"unknown block format {block_format!r}; formats: "
                          f"{', '.join(BLOCK_FORMATS)}")
     rgba = _rgba8(pixels)
+    spec = BLOCK_FORMATS[block_format]
+    if spec.etcpak is None:
+        return bc4.encode(rgba[..., :spec.channels])
     etcpak = _etcpak()
-    function = getattr(etcpak, BLOCK_FORMATS[block_format][2])
+    function = getattr(etcpak, spec.etcpak)
     if block_format == "bc7":  # channels are data: equal RGBA weights, not perceptual YCbCr
         params = etcpak.BC7CompressBlockParams()
         params.init_linear_weights()
@@ -72,11 +99,11 @@ def compress(pixels: np.ndarray, block_format: str) -> bytes:
 
 
 def _header(width: int, height: int, levels: int, block_format: str) -> bytes:
-    fourcc, block_bytes, _ = BLOCK_FORMATS[block_format]
-    linear = max(1, (width + 3) // 4) * max(1, (height + 3) // 4) * block_bytes
+    spec = BLOCK_FORMATS[block_format]
+    linear = max(1, (width + 3) // 4) * max(1, (height + 3) // 4) * spec.block_bytes
     flags = _DDSD | (_DDSD_MIPMAPCOUNT if levels > 1 else 0)
     caps = _DDSCAPS_TEXTURE | (_DDSCAPS_COMPLEX | _DDSCAPS_MIPMAP if levels > 1 else 0)
-    pixel_format = struct.pack("<II4s5I", 32, _DDPF_FOURCC, fourcc, 0, 0, 0, 0, 0)
+    pixel_format = struct.pack("<II4s5I", 32, _DDPF_FOURCC, spec.fourcc, 0, 0, 0, 0, 0)
     header = struct.pack("<7I44x", 124, flags, height, width, linear, 0, levels)
     dx10 = (struct.pack("<5I", _DXGI_FORMATS[block_format], _DIMENSION_TEXTURE2D, 0, 1, 0)
             if block_format in _DXGI_FORMATS else b"")
