@@ -258,9 +258,10 @@ def test_bc5_dds_decodes_within_the_block_budget(tmp_path):
         source = png[..., channel].reshape(16, 4, 16, 4)
         spread = source.max(axis=(1, 3)) - source.min(axis=(1, 3))
         error = np.abs(decoded[..., decoded_channel] - png[..., channel]).reshape(16, 4, 16, 4)
-        # a block holds 8 levels between two 8-bit endpoints: a fast encoder (etcpak) stays
-        # within one level (spread / 7) plus an endpoint's rounding
-        assert np.all(error.max(axis=(1, 3)) <= spread / 7 + 1.0)
+        # a block holds 8 levels between two 8-bit endpoints: with the block's min and max
+        # as endpoints the nearest is half a step (spread / 14) away, which the encoder
+        # never does worse than, plus the decoder's rounding (under a level)
+        assert np.all(error.max(axis=(1, 3)) < spread / 14 + 1.0)
     xy = decoded[..., [2, 1]] / 255 * 2 - 1
     assert np.degrees(np.arccos(np.clip(np.einsum(
         "...i,...i", reconstruct_z(xy), decode(png / 255)), -1, 1))).max() < 3.0
