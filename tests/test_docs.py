@@ -16,7 +16,8 @@ from urllib.parse import unquote
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+#: The repository: the folder above this file that holds mkdocs.yml, wherever the suite puts it.
+ROOT = next(p for p in Path(__file__).resolve().parents if (p / "mkdocs.yml").is_file())
 README = ROOT / "README.md"
 DOCS = ROOT / "docs"
 
