@@ -16,7 +16,7 @@ import pytest
 
 from facerig.batch import read_manifest
 from facerig.batch.runners import CONNECT_TIMEOUT
-from test_bake import write_rig
+from support.bake import write_rig
 
 # the connect timeout, plus an interpreter's start and a small bake's checks on a busy CI
 BOUND_S = 15

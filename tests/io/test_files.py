@@ -1,5 +1,6 @@
 """Atomic writes, staged sets of outputs, stale temporaries and bounded reads, on real
-file systems (a small tmpfs for the full disk, where the suite runs as root)."""
+file systems (a small tmpfs for the full disk, where the suite runs as root); the inputs
+a command keeps, which no output may write over (every verb: cli/test_write_over_input.py)."""
 
 from __future__ import annotations
 
@@ -14,8 +15,11 @@ import pytest
 
 from facerig.errors import FacerigError, InputError
 from facerig.io.files import (
+    InputFiles,
     atomic_target,
+    check_readable,
     ensure_folder,
+    inputs_kept,
     read_bytes,
     sha256_file,
     staged,
@@ -175,3 +179,29 @@ def test_sha256_file_reads_in_blocks_and_names_a_file_it_cannot_read(tmp_path):
     assert sha256_file(tmp_path / "a.bin") == hashlib.sha256(data).hexdigest()
     with pytest.raises(InputError, match=r"missing\.bin: cannot be read to hash it \(No such"):
         sha256_file(tmp_path / "missing.bin")
+
+
+def test_a_file_the_command_wrote_and_reads_back_is_not_an_input(tmp_path: Path) -> None:
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "b.txt").write_text("b")
+    with inputs_kept() as inputs:
+        write_text(tmp_path / "a.txt", "one")
+        inputs.add(tmp_path / "a.txt")
+        write_text(tmp_path / "a.txt", "two")  # its own output again
+        inputs.add(tmp_path / "b.txt", "the b file")
+    assert (tmp_path / "a.txt").read_text() == "two"
+    with pytest.raises(InputError, match=r"/sub/\.\./b\.txt: would write over .*b\.txt "
+                                         r"\(the b file\)"):
+        inputs.refuse(tmp_path / "sub" / ".." / "b.txt")
+
+
+def test_inputs_are_kept_only_inside_the_block(tmp_path: Path) -> None:
+    (tmp_path / "a.txt").write_text("a")
+    with inputs_kept() as outer, inputs_kept() as inner:  # a block inside joins the outer
+        assert inner is outer
+        check_readable(tmp_path / "a.txt", "text")
+        with pytest.raises(InputError, match=r"a\.txt \(the text\), which this command"):
+            write_text(tmp_path / "a.txt", "b")
+    write_text(tmp_path / "a.txt", "b")  # outside a command, nothing is kept
+    assert (tmp_path / "a.txt").read_text() == "b"
+    assert isinstance(outer, InputFiles)

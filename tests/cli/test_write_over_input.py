@@ -2,7 +2,8 @@
 (the same path, through a symbolic link, or a hard link of it) is refused with exit 2,
 naming the output, the input and the input's role, before anything is written. Through
 the real CLI: bake (its frames are written by worker processes, so the plan refuses
-them), prepare, blend, pose and weights; and the rule's own cases on InputFiles."""
+them), prepare, blend, pose and weights. The rule's own cases on InputFiles:
+io/test_files.py."""
 
 from __future__ import annotations
 
@@ -16,9 +17,9 @@ import pytest
 from facerig.batch import plan_bake
 from facerig.cli import main
 from facerig.errors import InputError
-from facerig.io.files import InputFiles, check_readable, inputs_kept, write_text
-from test_bake import write_rig
+from support.bake import write_rig
 from test_gamekit import make_config
+
 
 FACERIG = [sys.executable, "-m", "facerig"]
 
@@ -116,29 +117,3 @@ def test_other_verbs_refuse_an_output_over_an_input(tmp_path, monkeypatch, capsy
     assert capsys.readouterr().err.startswith(f"facerig ERROR: {argv[0]}: {message}, which "
                                               f"this command reads; nothing was written")
     assert _snapshot(tmp_path) == before
-
-
-def test_a_file_the_command_wrote_and_reads_back_is_not_an_input(tmp_path: Path) -> None:
-    (tmp_path / "sub").mkdir()
-    (tmp_path / "b.txt").write_text("b")
-    with inputs_kept() as inputs:
-        write_text(tmp_path / "a.txt", "one")
-        inputs.add(tmp_path / "a.txt")
-        write_text(tmp_path / "a.txt", "two")  # its own output again
-        inputs.add(tmp_path / "b.txt", "the b file")
-    assert (tmp_path / "a.txt").read_text() == "two"
-    with pytest.raises(InputError, match=r"/sub/\.\./b\.txt: would write over .*b\.txt "
-                                         r"\(the b file\)"):
-        inputs.refuse(tmp_path / "sub" / ".." / "b.txt")
-
-
-def test_inputs_are_kept_only_inside_the_block(tmp_path: Path) -> None:
-    (tmp_path / "a.txt").write_text("a")
-    with inputs_kept() as outer, inputs_kept() as inner:  # a block inside joins the outer
-        assert inner is outer
-        check_readable(tmp_path / "a.txt", "text")
-        with pytest.raises(InputError, match=r"a\.txt \(the text\), which this command"):
-            write_text(tmp_path / "a.txt", "b")
-    write_text(tmp_path / "a.txt", "b")  # outside a command, nothing is kept
-    assert (tmp_path / "a.txt").read_text() == "b"
-    assert isinstance(outer, InputFiles)

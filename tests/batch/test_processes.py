@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from facerig.batch import bake, read_manifest
-from test_bake import folder_bytes, write_rig
+from support.bake import folder_bytes, write_rig
 
 FRAMES = "1-40"
 COUNT = 40

@@ -3,7 +3,7 @@
 A map or the rig rewritten between the plan (which hashes them) and the workers' read of
 them stops the bake, naming the file, and no frame is made from it; a range given with
 ``--frames`` is baked whatever span the curves have; the curves' file is named in the
-errors about their span, in ``facerig bake`` and ``facerig turntable`` alike.
+errors about their span (``facerig turntable`` names it too: review/test_jobs.py).
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ from facerig.batch import plan_bake, read_manifest, run_plan
 from facerig.curves.timing import MAX_FRAMES
 from facerig.errors import InputError
 from facerig.io.mapfiles import write_normals
-from facerig.review.jobs import run_turntable
-from test_bake import bake, run, sha256, tilted_normals, write_rig
+from support.bake import bake, run, sha256, tilted_normals, write_rig
+
 
 #: Keys at frames 1 and 2,000,001: a span of 2,000,001 frames, twice the limit.
 LONG_KEYS = """
@@ -124,11 +124,3 @@ def test_a_range_is_baked_from_curves_whose_span_is_past_the_limit(tmp_path: Pat
     assert f"to 2000001 (channels.browInnerUp) at 24 fps, 2,000,001 frames, past the limit " \
            f"of {MAX_FRAMES:,} frames" in err
     assert not list(tmp_path.glob("s.*"))
-
-
-def test_turntable_names_the_curves_whose_span_is_past_the_limit(tmp_path: Path) -> None:
-    rig_path, keys = write_rig(tmp_path, keys=textwrap.dedent(LONG_KEYS).lstrip("\n"))
-    with pytest.raises(InputError, match=f"^{keys}: the curves span frames 1 .* 2,000,001 "
-                                         f"frames, past the limit"):
-        run_turntable(tmp_path / "turn.####.png", rig=rig_path, curves=keys)
-    assert not list(tmp_path.glob("turn*"))

@@ -1,7 +1,8 @@
-"""Optional backends fail one way: :class:`MissingBackend` (exit 1) names the feature,
-the module and the install command, and only when the feature is used. A backend is made
-absent for real: a child process puts None in ``sys.modules`` for it, so its import fails
-as it would on a machine without it."""
+"""Optional backends fail one way, in every stage that uses one: :class:`MissingBackend`
+(exit 1) names the feature, the module and the install command, and only when the feature
+is used. A backend is made absent for real: a child process puts None in ``sys.modules``
+for it, so its import fails as it would on a machine without it. The error itself:
+test_errors.py."""
 
 from __future__ import annotations
 
@@ -9,10 +10,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
-from facerig.errors import FacerigError, MissingBackend, require
-from test_bake import write_rig
+from support.bake import write_rig
 
 
 def _absent(modules: tuple[str, ...], code: str) -> subprocess.CompletedProcess:
@@ -20,27 +18,6 @@ def _absent(modules: tuple[str, ...], code: str) -> subprocess.CompletedProcess:
     hide = "".join(f"sys.modules[{name!r}] = None; " for name in modules)
     return subprocess.run([sys.executable, "-c", f"import sys; {hide}{code}"],
                           capture_output=True, text=True, timeout=300)
-
-
-def test_require_returns_the_module_or_names_feature_module_and_hint() -> None:
-    assert require("json", "reading JSON").__name__ == "json"
-    with pytest.raises(MissingBackend) as caught:
-        require("facerig_no_such_backend", "the frobnicator", hint="pip install frob")
-    error = caught.value
-    assert isinstance(error, FacerigError) and error.exit_code == 1
-    assert str(error).startswith("the frobnicator needs facerig_no_such_backend, which is "
-                                 "not available (No module named 'facerig_no_such_backend')")
-    assert str(error).endswith("install it with `pip install frob`")
-
-
-@pytest.mark.parametrize("module, hint", [
-    ("distributed", "pip install 'facerig[farm]'"),
-    ("etcpak", "pip install etcpak"),
-    ("OpenGL.EGL", "sudo apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 "
-                   "libxrender1"),
-])
-def test_each_backend_has_its_install_hint(module: str, hint: str) -> None:
-    assert MissingBackend("feature", module).hint == hint
 
 
 def test_bake_without_dask_fails_with_the_hint_and_writes_nothing(tmp_path: Path) -> None:

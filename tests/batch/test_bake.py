@@ -2,19 +2,17 @@
 curves shorter or longer than the range, farm chunks, and every refusal before the first
 frame (missing maps, lossy codecs for data, unwritable or full output folders).
 
-The rig is small (64x64) and written here: a base with normal and albedo maps, a masked
-layer with both, an unmasked normal-only layer; keyframes drive both layers.
+The rig is :mod:`support.bake`'s: small (64x64), a base with normal and albedo maps, a
+masked layer with both, an unmasked normal-only layer; keyframes drive both layers.
 """
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import re
 import shutil
 import subprocess
-import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -22,99 +20,21 @@ import OpenImageIO as oiio
 import pytest
 
 from facerig import __version__
-from facerig.batch import bake as batch_bake
 from facerig.batch import DEFAULT_EXR_COMPRESSION, read_manifest
-from facerig.cli import main
 from facerig.errors import InputError
 from facerig.io.images import read_image, write_image
-from facerig.io.mapfiles import read_normals, write_normals
+from facerig.io.mapfiles import read_normals
 from facerig.maps.blend import blend_stack
 from facerig.maps.colour import linear_to_srgb, srgb_to_linear
 from facerig.rig import load_rig
 from facerig.rig.weights import load_curves, rig_weights
 
-SIZE = 64
-
-RIG = """
-method: compound
-base: {normal: base.png, albedo: base_albedo.png}
-layers:
-  - name: raise
-    maps: {normal: raise.png, albedo: raise_albedo.png}
-    mask: masks.png:G
-    weight: browInnerUp
-  - name: squint
-    maps: {normal: squint.png}
-    weight: {input: EyeSquintLeft, gain: 0.5}
-poses:
-  raised: {browInnerUp: 1.0, eyeSquintLeft: 0.4}
-"""
-
-KEYS = """
-tangent: linear
-channels:
-  browInnerUp:
-    keys: [{frame: 1, value: 0}, {frame: 12, value: 1}]
-  eyeSquint_L:
-    keys: [{frame: 1, value: 1}, {frame: 12, value: 0.2}]
-"""
-
-
-def tilted_normals(rng: np.random.Generator, size: int, tilt: float) -> np.ndarray:
-    theta = rng.random((size, size)) * tilt
-    phi = rng.random((size, size)) * 2 * np.pi
-    return np.stack([np.sin(theta) * np.cos(phi), np.sin(theta) * np.sin(phi),
-                     np.cos(theta)], -1).astype(np.float32)
-
-
-def write_rig(folder: Path, size: int = SIZE, keys: str = KEYS) -> tuple[Path, Path]:
-    """The rig above and its maps in ``folder``; returns (rig, keyframes)."""
-    rng = np.random.default_rng(7)
-    for name in ("base", "raise", "squint"):
-        write_normals(folder / f"{name}.png", tilted_normals(rng, size, 0.6))
-    write_image(folder / "base_albedo.png", 0.2 + 0.6 * rng.random((size, size, 3)), bits=8,
-                colorspace="sRGB")
-    write_image(folder / "raise_albedo.png", 0.5 + 0.5 * rng.random((size, size, 3)), bits=8,
-                colorspace="sRGB")
-    masks = np.zeros((size, size, 3))
-    masks[size // 8: size // 2, size // 4: size * 3 // 4, 1] = 1.0
-    masks[size // 2: size // 2 + 4, size // 4: size * 3 // 4, 1] = 0.5  # a soft edge
-    write_image(folder / "masks.png", masks, bits=8)
-    (folder / "rig.yaml").write_text(textwrap.dedent(RIG).lstrip("\n"))
-    (folder / "keys.yaml").write_text(textwrap.dedent(keys).lstrip("\n"))
-    return folder / "rig.yaml", folder / "keys.yaml"
+from support.bake import SIZE, bake, folder_bytes, run, sha256, write_rig
 
 
 @pytest.fixture
 def rig(tmp_path: Path) -> tuple[Path, Path]:
     return write_rig(tmp_path)
-
-
-def bake(*args, **options):
-    """A bake in this process (worker processes are the subject of test_bake_processes)."""
-    options.setdefault("workers", 1)
-    options.setdefault("progress", False)
-    return batch_bake(*args, **options)
-
-
-def run(capsys: pytest.CaptureFixture, *argv: object) -> tuple[int, str, str]:
-    """``facerig ARGV``; a bake in this process unless ARGV says how many workers."""
-    argv = [str(a) for a in argv]
-    if argv[0] == "bake" and "--workers" not in argv:
-        argv += ["--workers", "1"]
-    code = main(argv)
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def folder_bytes(folder: Path) -> dict[str, bytes]:
-    """Every file of a folder (hidden ones too) but the manifest, by name."""
-    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())
-            if not p.name.endswith(".manifest.json")}
-
-
-def sha256(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
 def expected_weights(rig_path: Path, keys: Path, frames: list[int]) -> dict[str, np.ndarray]:
