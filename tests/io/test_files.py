@@ -1,6 +1,7 @@
 """Atomic writes, staged sets of outputs, stale temporaries and bounded reads, on real
-file systems (a small tmpfs for the full disk, where the suite runs as root); the inputs
-a command keeps, which no output may write over (every verb: cli/test_write_over_input.py)."""
+file systems (a small tmpfs for the full disk, where the suite runs as root); whose
+fault a failed write is; the inputs a command keeps, which no output may write over
+(every verb: cli/test_write_over_input.py)."""
 
 from __future__ import annotations
 
@@ -205,3 +206,20 @@ def test_inputs_are_kept_only_inside_the_block(tmp_path: Path) -> None:
     write_text(tmp_path / "a.txt", "b")  # outside a command, nothing is kept
     assert (tmp_path / "a.txt").read_text() == "b"
     assert isinstance(outer, InputFiles)
+
+
+def test_write_failures_exit_by_whose_fault_it_is(tmp_path):
+    """A path that cannot be written is bad input (2); a machine failure is 1
+    (docs/conventions.md, "Exit codes")."""
+    import errno
+
+    from facerig.errors import FacerigError
+    from facerig.io.files import write_error
+
+    denied = write_error(tmp_path / "x.png", "Permission denied", errno.EACCES)
+    full = write_error(tmp_path / "x.png", "No space left on device", errno.ENOSPC)
+    unknown = write_error(tmp_path / "x.png", "writer failed")
+    assert isinstance(denied, InputError) and denied.exit_code == 2
+    assert type(full) is FacerigError and full.exit_code == 1
+    assert type(unknown) is FacerigError and unknown.exit_code == 1
+    assert str(full) == f"{tmp_path / 'x.png'}: cannot write (No space left on device)"

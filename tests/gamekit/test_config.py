@@ -1,20 +1,18 @@
-"""The prepare config and the presets as YAML: read by the guarded tree reader, every
-problem placed at FILE:LINE:COLUMN, hostile files refused at once through the real CLI."""
+"""The prepare config as YAML: read by the guarded tree reader, every problem placed at
+FILE:LINE:COLUMN, hostile files refused at once through the real CLI."""
 
 from __future__ import annotations
 
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pytest
 
 from facerig.gamekit.config import load_config
-from facerig.gamekit.presets import PRESET_FOLDER, SETTINGS, preset_names, read_settings
 from facerig.io.yamltree import MAX_NODES, QUOTED
 
-ROOT = Path(__file__).parents[1]
+from support.paths import ROOT
 
 
 def _prepare(*args: str, timeout: float = 60) -> tuple[subprocess.CompletedProcess, float]:
@@ -95,22 +93,3 @@ def test_a_setting_written_wrong_takes_its_default_and_the_rest_still_apply(tmp_
     config.write_text("rig: r.yaml\npreset: unreal\nformat: exr\nmips: true\n")
     loaded, problems = load_config(config)
     assert len(problems) == 1 and loaded.settings.format == "png" and loaded.settings.mips
-
-
-def test_every_preset_reads_clean_and_writes_only_settings():
-    for name in preset_names():
-        read_settings(name)  # raises on any problem, placed in the preset's file
-        text = (PRESET_FOLDER / f"{name}.yaml").read_text()
-        keys = {line.split(":")[0] for line in text.splitlines()
-                if line and not line.startswith((" ", "#"))}
-        assert keys <= {"inherit", *SETTINGS}, name
-
-
-def test_settings_help_is_built_from_the_table():
-    result = subprocess.run([sys.executable, "-m", "facerig", "presets", "--settings"],
-                            capture_output=True, text=True, cwd=ROOT)
-    assert result.returncode == 0, result.stderr
-    for setting in SETTINGS.values():
-        line = next(x for x in result.stdout.splitlines() if x.split()[:1] == [setting.name])
-        assert setting.expected in line and setting.help in line
-    assert "(default [glsl])" in result.stdout and "(default true)" in result.stdout

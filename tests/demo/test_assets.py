@@ -1,5 +1,5 @@
-"""Tests for the bundled demo face: the generator's determinism, and the committed maps/
-against the asset contract (sizes, depths, masks inside the face region, layers flat outside
+"""The bundled demo face: the generator's determinism, and the committed maps/ against
+the asset contract (sizes, depths, masks inside the face region, layers flat outside
 their masks, the mesh's UVs, each wrinkle in its place in the UV layout)."""
 
 from __future__ import annotations
@@ -12,15 +12,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
-from facerig.demo import creases, head, layout
+from facerig.demo import layout
 from facerig.io.images import read_image
 from facerig.io.mapfiles import read_mask
 from facerig.paper.testmaps import uv_grid
 
-ROOT = Path(__file__).resolve().parents[1]
+from support.paths import ROOT
+
+
 MAPS = ROOT / "maps"
 SIZE = 1024
 STEP16 = 1.0 / 65535
@@ -328,33 +328,3 @@ def test_mesh_relief_follows_the_landmarks(mesh: trimesh.Trimesh) -> None:
     assert z("nose_tip") > z("nose_bridge") > z("eye_L")
     assert z("cheek_L") > z("eye_L") and z("brow_L") > z("eye_L")
     assert abs(z("eye_L") - z("eye_R")) < 1e-3
-
-
-# ---------------------------------------------------------------- properties of the pieces
-
-@settings(max_examples=60, deadline=None)
-@given(st.floats(0.001, 0.999), st.floats(0.0, 1.0))
-def test_uv_to_direction_puts_the_left_half_at_plus_x(u: float, v: float) -> None:
-    d = head.uv_to_direction(np.array([u]), np.array([v]))[0]
-    assert abs(np.linalg.norm(d) - 1.0) < 1e-9
-    if 0.02 < v < 0.98 and abs(u - 0.5) > 1e-3:
-        assert np.sign(d[0]) == np.sign(u - 0.5)
-    if abs(u - 0.5) < 0.2 and 0.02 < v < 0.98:
-        assert d[2] > 0  # the middle of the map faces forward
-
-
-@settings(max_examples=30, deadline=None)
-@given(st.lists(st.floats(-0.01, 0.01), min_size=16, max_size=16))
-def test_crease_albedo_is_white_unless_below_the_surface(values: list[float]) -> None:
-    height = np.array(values).reshape(4, 4)
-    albedo = creases.crease_albedo(height)
-    assert np.all(albedo[height >= 0] == 1.0)
-    assert albedo.max() <= 1.0 and albedo.min() >= 0.0
-    order = np.argsort(height, axis=None)  # deeper texels are no lighter
-    green = albedo[..., 1].ravel()[order]
-    assert np.all(np.diff(green) >= -1e-6)
-    if height.min() < 0:  # the deepest is darkened by the full strength, 0.45 (red 0.75 of it)
-        linear = 1.0 - 0.45 * np.array([0.75, 1.0, 1.0])
-        srgb = 1.055 * linear ** (1 / 2.4) - 0.055
-        assert np.allclose(albedo.reshape(-1, 3)[order[0]], srgb, atol=1e-6)
-

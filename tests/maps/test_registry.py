@@ -20,7 +20,7 @@ from facerig.maps.blend import METHODS, BlendMethod, blend_stack
 from facerig.maps.modes import MODES, ColourMode, mode_stack
 from facerig.maps.registry import Registry, forms
 
-from test_engine import boxed_mask, colour_stack, tilted
+from support.engine import boxed_mask, colour_stack, tilted
 
 SHAPE = (2 * TILE + 5, TILE + 3)
 

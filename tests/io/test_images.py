@@ -1,4 +1,5 @@
-"""Files through real OpenImageIO: round trips at every depth, depth policy, tags, alpha, errors."""
+"""Image files through real OpenImageIO: round trips at every depth, depth policy, tags,
+errors."""
 
 from __future__ import annotations
 
@@ -12,8 +13,8 @@ import pytest
 
 from facerig.errors import InputError
 from facerig.io.images import read_image, resolve_bits, write_image
-from facerig.io.mapfiles import check_same_size, read_mask, read_normals, write_normals
-from facerig.maps.channels import parse_mask_spec
+from facerig.io.mapfiles import read_normals, write_normals
+
 
 # (suffix, bits asked for, OIIO type on disk, largest absolute error of a 0..1 value)
 HALF_ULP_AT_1 = 2.0**-12  # half has 11 significant bits: half an ulp in [0.5, 1) is 2^-12
@@ -64,23 +65,6 @@ def test_round_trip_within_the_quantisation_step(suffix, bits, on_disk, error, p
     assert leftovers(tmp_path) == []
 
 
-@pytest.mark.parametrize("suffix, bits, on_disk, error", CASES, ids=IDS)
-@pytest.mark.parametrize("convention", ["gl", "dx"])
-def test_normals_round_trip(suffix, bits, on_disk, error, convention, random_normals, tmp_path,
-                            disk_format):
-    n = random_normals(16, 16, min_z=0.2)
-    path = write_normals(tmp_path / f"n{suffix}", n, convention=convention, bits=bits)
-    assert disk_format(path) == on_disk
-    back = read_normals(path, convention=convention)
-    assert back.dtype == np.float32
-    # an encoded error e is 2e decoded; renormalising moves each component by at most as much
-    np.testing.assert_allclose(back, n, atol=4 * error + 1e-6)
-    np.testing.assert_allclose(np.linalg.norm(back, axis=-1), 1, atol=1e-6)
-    if convention == "dx":  # the file holds DirectX green: read as OpenGL, green is flipped
-        other = read_normals(path)
-        np.testing.assert_allclose(other[..., 1], -back[..., 1], atol=1e-6)
-
-
 @pytest.mark.parametrize("suffix, bits, on_disk", [
     (".png", None, "uint16"), (".png", 8, "uint8"), (".png", "8", "uint8"),
     (".tif", None, "uint16"), (".tif", 32, "float"),
@@ -105,63 +89,6 @@ def test_impossible_depths_and_types_are_refused(name, bits, expected, tmp_path)
     with pytest.raises(InputError, match=f"x.*{expected.replace('(', '.').replace(')', '.')}"):
         write_image(tmp_path / name, np.zeros((2, 2, 3)), bits=bits)
     assert list(tmp_path.iterdir()) == []
-
-
-def test_signed_float_files(random_normals, tmp_path):
-    n = random_normals(8, 8)
-    path = write_normals(tmp_path / "signed.exr", n, encoding="signed", bits=32)
-    assert read_image(path).min() < 0  # the file holds -1..1, not 0..1
-    np.testing.assert_array_equal(read_normals(path, encoding="signed"), n / np.linalg.norm(
-        n, axis=-1, keepdims=True).astype(np.float32))
-    assert not np.allclose(read_normals(path, repair=True), n, atol=0.05)
-
-
-@pytest.mark.parametrize("suffix, bits", [(".png", 8), (".png", 16), (".tif", 8), (".tif", 32),
-                                          (".exr", None), (".tga", 8)])
-def test_rgba_masks_keep_rgb_where_alpha_is_zero(suffix, bits, tmp_path):
-    px = np.zeros((2, 3, 4), np.float32)
-    px[..., :3] = [[[0.2, 0.4, 0.6], [0.8, 0.6, 0.4], [1.0, 0.0, 1.0]]]
-    px[0, :, 3] = 0.0  # row 0 transparent: premultiplying would zero its RGB
-    px[1, :, 3] = [1.0, 0.5, 0.2]
-    path = write_image(tmp_path / f"mask{suffix}", px, bits=bits)
-    back = read_image(path)
-    assert back.shape == (2, 3, 4)
-    np.testing.assert_allclose(back, px, atol=1 / 255)
-    for index, channel in enumerate("RGBA"):
-        np.testing.assert_allclose(read_mask(path, channel), px[..., index], atol=1 / 255)
-        np.testing.assert_array_equal(read_mask(path, index), read_mask(path, channel.lower()))
-
-
-def test_mask_reads_the_first_channel_and_refuses_missing_ones(tmp_path):
-    path = write_image(tmp_path / "m.png", np.full((2, 2, 3), 0.25), bits=8)
-    np.testing.assert_allclose(read_mask(path), 64 / 255, atol=1e-7)
-    with pytest.raises(InputError, match=r"m.png: mask channel 'A' does not exist; it has R, G, B"):
-        read_mask(path, "A")
-    with pytest.raises(InputError, match=r"mask channel 'X' is not one of R, G, B, A"):
-        read_mask(path, "X")
-
-
-def test_mask_with_nan_is_refused(tmp_path):
-    px = np.full((2, 2), 0.5, np.float32)
-    px[1, 1] = np.nan
-    path = write_image(tmp_path / "m.exr", px, bits=32)
-    with pytest.raises(InputError, match="m.exr: mask holds NaN"):
-        read_mask(path)
-
-
-@pytest.mark.parametrize("spec, expected", [
-    ("m.png", ("m.png", None)), ("m.png:G", ("m.png", "G")), ("m.png:a", ("m.png", "a")),
-    ("m.png:2", ("m.png", "2")), ("C:/maps/m.png", ("C:/maps/m.png", None)),
-    ("C:/maps/m.png:B", ("C:/maps/m.png", "B")),
-])
-def test_parse_mask_spec(spec, expected):
-    assert parse_mask_spec(spec) == expected
-
-
-def test_check_same_size_names_both_files_width_first():
-    check_same_size("m.png", (3, 5), "base.png", (3, 5, 3))
-    with pytest.raises(InputError, match=r"^m.png is 4x3 but base.png is 5x3$"):
-        check_same_size("m.png", (3, 4, 3), "base.png", (3, 5, 3))
 
 
 def _png_chunks(path: Path) -> list[str]:
@@ -260,23 +187,6 @@ def test_single_channel_images_read_as_hxwx1(tmp_path):
     assert read_image(path).shape == (3, 2, 1)
     with pytest.raises(InputError, match=r"g.png: expected 2 or 3 channels"):
         read_normals(path)
-
-
-def test_write_failures_exit_by_whose_fault_it_is(tmp_path):
-    """A path that cannot be written is bad input (2); a machine failure is 1
-    (docs/conventions.md, "Exit codes")."""
-    import errno
-
-    from facerig.errors import FacerigError
-    from facerig.io.files import write_error
-
-    denied = write_error(tmp_path / "x.png", "Permission denied", errno.EACCES)
-    full = write_error(tmp_path / "x.png", "No space left on device", errno.ENOSPC)
-    unknown = write_error(tmp_path / "x.png", "writer failed")
-    assert isinstance(denied, InputError) and denied.exit_code == 2
-    assert type(full) is FacerigError and full.exit_code == 1
-    assert type(unknown) is FacerigError and unknown.exit_code == 1
-    assert str(full) == f"{tmp_path / 'x.png'}: cannot write (No space left on device)"
 
 
 def test_a_write_into_a_read_only_place_is_bad_input(tmp_path):
