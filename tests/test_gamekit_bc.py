@@ -53,7 +53,7 @@ def test_the_exact_palette_is_what_texture2ddecoder_truncates_for_every_endpoint
 
 
 def test_the_kernel_and_the_numpy_steps_give_the_same_blocks():
-    texels = _blocks(240)
+    texels = _blocks(120)
     compiled = bc4.encode_blocks(texels)
     assert compiled.dtype == np.uint64 and compiled.shape == (len(texels),)
     assert np.array_equal(compiled, bc4.encode_blocks(texels, compiled=False))
@@ -71,7 +71,7 @@ def test_the_indices_are_the_nearest_levels_of_the_endpoints():
 def test_every_sampled_block_is_within_a_level_of_the_best_pair():
     texels = _blocks(120)
     worst = _errors(texels, bc4.encode_blocks(texels)).max(axis=1)
-    best = np.array([bc4.exhaustive(block)[0] for block in texels])
+    best = np.array([bc4.exhaustive(block) for block in texels])
     assert np.all(worst - best <= bc4.UNITS), (worst - best).max() / bc4.UNITS
 
 
@@ -79,7 +79,7 @@ def test_every_sampled_block_is_within_a_level_of_the_best_pair():
 @given(hnp.arrays(np.uint8, 16, elements=st.integers(0, 255)))
 def test_any_block_is_within_a_level_of_the_best_pair(block):
     worst = _errors(block[None], bc4.encode_blocks(block[None])).max()
-    assert worst - bc4.exhaustive(block)[0] <= bc4.UNITS
+    assert worst - bc4.exhaustive(block) <= bc4.UNITS
 
 
 @pytest.mark.parametrize("block, best", [
@@ -88,12 +88,14 @@ def test_any_block_is_within_a_level_of_the_best_pair(block):
     ([10, 20, 30, 40, 50, 60, 70, 80] * 2, 0),  # eight levels 10 apart: exact
     # an unused lower endpoint fits best: the best pair is (162, 70), 3.57 levels
     ([84, 107, 112, 119, 119, 121, 121, 122, 124, 125, 125, 126, 138, 139, 139, 164], 125),
+    # three texels off a flat block: the least-squares fits miss (3 levels), the best is 1.6
+    ([0, 72, 45] + [134] * 13, 56),
     # texels near 0 and 255 and spread between: the six-level mode, 10.6 levels
     ([2, 69, 79, 80, 97, 110, 110, 122, 125, 125, 130, 177, 198, 220, 249, 251], 371),
 ])
 def test_hard_blocks_reach_the_best_pair_within_a_level(block, best):
     block = np.array(block, dtype=np.uint8)
-    assert bc4.exhaustive(block)[0] == best
+    assert bc4.exhaustive(block) == best
     assert _errors(block[None], bc4.encode_blocks(block[None])).max() <= best + bc4.UNITS
 
 

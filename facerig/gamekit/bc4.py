@@ -23,10 +23,9 @@ either end left unused fits some blocks better), and in the six-level mode from 
 minimum and maximum of the texels 0 and 255 do not already serve; each start is refitted
 :data:`REFITS` times (nearest indices, then the endpoints that fit them best in least
 squares, rounded), and the pairs within :data:`RADIUS` of the best are tried. A block
-still more than :data:`SEARCH_FROM` (3 levels) off is then searched, over every pair
-that could beat it by more than :data:`MARGIN` (1 level), with bounds that skip the rest
-(see ``bc4_kernel._search``), so such a block ends within a level of the best any pair
-gives. :func:`exhaustive` tries all 65,536 pairs, for tests and benchmarks.
+then more than :data:`MARGIN` (1 level) off is searched, over every pair that could beat
+it by more than a level, with bounds that skip the rest (see ``bc4_kernel._search``), so
+every block ends within a level of the best any pair gives. :func:`exhaustive` tries all 65,536 pairs, for tests and benchmarks.
 
 :func:`encode_blocks` runs the numba kernel (:mod:`facerig.gamekit.bc4_kernel`, imported
 when first used) or, with ``compiled=False``, this module's numpy version of the same
@@ -35,11 +34,13 @@ steps, which gives the same blocks.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from facerig.errors import InputError
 
-__all__ = ["UNITS", "REFITS", "RADIUS", "SEARCH_FROM", "MARGIN", "blocks_of", "encode_blocks",
+__all__ = ["UNITS", "REFITS", "RADIUS", "MARGIN", "blocks_of", "encode_blocks",
            "encode", "unpack", "palette", "texel_errors", "pair_order", "exhaustive"]
 
 #: Errors are counted in 1/UNITS of a level: both modes' palettes are whole units.
@@ -47,9 +48,8 @@ UNITS = 35
 #: Least-squares refits of each start, and how far (codes) around the best pair to look.
 REFITS = 3
 RADIUS = 1
-#: Blocks whose largest error passes SEARCH_FROM (3 levels) are searched for any pair
-#: more than MARGIN (1 level) better.
-SEARCH_FROM = 3 * UNITS
+#: Blocks whose largest error passes MARGIN (1 level) are searched for any pair more than
+#: MARGIN better: every block ends within MARGIN of the best pair.
 MARGIN = UNITS
 #: The score's weight on the largest error, above any sum of squares of a block.
 _MAX_WEIGHT = 16 * (UNITS * 255) ** 2 + 1
@@ -143,12 +143,15 @@ def _window(x: np.ndarray, best: np.ndarray, centre0: np.ndarray, centre1: np.nd
     return best, best0, best1
 
 
+@functools.cache
 def pair_order() -> tuple[np.ndarray, np.ndarray]:
-    """All 65,536 endpoint pairs in the order the search walks them: eight-level mode by
-    difference d = 1..255, then six-level by d = 0..255, each by its lower endpoint."""
+    """All 65,536 endpoint pairs (e0, e1, read-only) in the order the search walks them:
+    eight-level mode by difference d = 1..255, then six-level by d = 0..255, each by its
+    lower endpoint."""
     pairs = [(low + d, low) for d in range(1, 256) for low in range(256 - d)]
     pairs += [(low, low + d) for d in range(256) for low in range(256 - d)]
-    e0, e1 = np.array(pairs, dtype=np.int64).T
+    e0, e1 = np.array(pairs, dtype=np.int64).T.copy()
+    e0.flags.writeable = e1.flags.writeable = False
     return e0, e1
 
 
@@ -183,7 +186,7 @@ def _encode_numpy(texels: np.ndarray) -> np.ndarray:
                    np.where(some, np.where(served, x, 0).max(1), 0))
     better = six[0] < eight[0]
     best, best0, best1 = _window(x, *(np.where(better, s, e) for s, e in zip(six, eight)))
-    for n in np.nonzero(best // _MAX_WEIGHT > SEARCH_FROM)[0]:
+    for n in np.nonzero(best // _MAX_WEIGHT > MARGIN)[0]:
         e0, e1 = _search(x[n], int(best[n] // _MAX_WEIGHT), int(best0[n]), int(best1[n]))
         score = _score(texel_errors(x[n:n + 1], e0, e1)[1])
         found = _window(x[n:n + 1], score, np.array([e0]), np.array([e1]))
@@ -213,7 +216,7 @@ def encode_blocks(texels: np.ndarray, *, compiled: bool = True) -> np.ndarray:
     from facerig.gamekit.bc4_kernel import encode_kernel
 
     out = np.empty(len(texels), dtype=np.uint64)
-    encode_kernel(np.ascontiguousarray(texels), REFITS, RADIUS, SEARCH_FROM, MARGIN, out)
+    encode_kernel(np.ascontiguousarray(texels), REFITS, RADIUS, MARGIN, out)
     return out
 
 
@@ -251,11 +254,9 @@ def palette(e0: np.ndarray, e1: np.ndarray) -> np.ndarray:
     return out
 
 
-def exhaustive(texels: np.ndarray) -> tuple[int, int]:
-    """The best any endpoint pair does on one block of 16 texels, over all 65,536 with
-    nearest indices: (the least largest error, the least sum of squared errors), in
-    1/UNITS level (two different pairs may give them)."""
-    codes = np.arange(256)
-    e0, e1 = (e.ravel() for e in np.meshgrid(codes, codes, indexing="ij"))
+def exhaustive(texels: np.ndarray) -> int:
+    """The least largest texel error (1/UNITS level) any endpoint pair gives one block of
+    16 texels, over all 65,536 pairs with nearest indices."""
+    e0, e1 = pair_order()
     _, error, _ = texel_errors(np.broadcast_to(texels, (len(e0), 16)), e0, e1)
-    return int(error.max(axis=1).min()), int((error * error).sum(axis=1).min())
+    return int(error.max(axis=1).min())

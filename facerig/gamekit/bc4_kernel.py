@@ -170,6 +170,27 @@ def _room(gaps: np.ndarray, count: int, d: int, steps: int, limit: int) -> int:
 
 
 @njit(**_OPTIONS)
+def _coverable(x: np.ndarray, limit: int, values: np.ndarray) -> bool:
+    """Whether 8 levels, anywhere, could keep every texel within ``limit``: a palette has
+    at most 8, so where they cannot, no pair can (``values``: scratch for the sorted
+    texels)."""
+    for i in range(16):
+        k = i
+        while k > 0 and values[k - 1] > x[i]:
+            values[k] = values[k - 1]
+            k -= 1
+        values[k] = x[i]
+    levels = 0
+    i = 0
+    while i < 16:
+        levels += 1
+        reach = UNITS * values[i] + 2 * limit
+        while i < 16 and UNITS * values[i] <= reach:
+            i += 1
+    return levels <= 8
+
+
+@njit(**_OPTIONS)
 def _search(x: np.ndarray, worst: int, best0: int, best1: int, margin: int,
             order: np.ndarray, gaps: np.ndarray) -> tuple[int, int]:
     """Walk the pairs in :func:`facerig.gamekit.bc4.pair_order`, taking each whose largest
@@ -183,6 +204,8 @@ def _search(x: np.ndarray, worst: int, best0: int, best1: int, margin: int,
     (high - low - 2 r) / s steps, and each step leaves a stretch of s - 2 r that no
     texel may fall in: the gaps between the sorted texels must hold them all.
     """
+    if not _coverable(x, worst - margin - 1, gaps):
+        return best0, best1
     for mode in range(2):
         steps, six = (7, False) if mode == 0 else (5, True)
         d = 1 if mode == 0 else 0
@@ -218,8 +241,7 @@ def _search(x: np.ndarray, worst: int, best0: int, best1: int, margin: int,
 
 @njit(**_OPTIONS)
 def _encode_block(x: np.ndarray, j: np.ndarray, order: np.ndarray, gaps: np.ndarray,
-                  refits: int, radius: int,
-                  search_from: int, margin: int) -> np.uint64:
+                  refits: int, radius: int, margin: int) -> np.uint64:
     high, low = 0, 255
     for i in range(16):
         high, low = max(high, x[i]), min(low, x[i])
@@ -238,7 +260,7 @@ def _encode_block(x: np.ndarray, j: np.ndarray, order: np.ndarray, gaps: np.ndar
     six = _refined(x, j, inner_low, inner_high, refits)
     best, best0, best1 = six if six[0] < eight[0] else eight
     best, best0, best1 = _window(x, j, best, best0, best1, radius)
-    if best // _MAX_WEIGHT > search_from:
+    if best // _MAX_WEIGHT > margin:  # else no pair can be more than margin better
         for i in range(16):
             order[i] = i
         best0, best1 = _search(x, best // _MAX_WEIGHT, best0, best1, margin, order, gaps)
@@ -253,8 +275,8 @@ def _encode_block(x: np.ndarray, j: np.ndarray, order: np.ndarray, gaps: np.ndar
 
 
 @njit(parallel=True, **_OPTIONS)
-def encode_kernel(texels: np.ndarray, refits: int, radius: int, search_from: int, margin: int,
-                  out: np.ndarray) -> None:
+def encode_kernel(texels: np.ndarray, refits: int, radius: int, margin: int, out: np.ndarray
+                  ) -> None:
     """Encode (blocks, 16) uint8 ``texels`` into ``out`` (blocks,) uint64."""
     count = texels.shape[0]
     for chunk in prange((count + _CHUNK - 1) // _CHUNK):
@@ -265,4 +287,4 @@ def encode_kernel(texels: np.ndarray, refits: int, radius: int, search_from: int
         for n in range(chunk * _CHUNK, min(count, (chunk + 1) * _CHUNK)):
             for i in range(16):
                 x[i] = texels[n, i]
-            out[n] = _encode_block(x, j, order, gaps, refits, radius, search_from, margin)
+            out[n] = _encode_block(x, j, order, gaps, refits, radius, margin)
