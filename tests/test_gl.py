@@ -9,7 +9,7 @@ from facerig.gamekit.glrun import run_glsl
 from facerig.gl import GLContext
 from facerig.review.framing import Framing
 from facerig.review.renderer import Renderer
-from facerig.review.tangents import tangent_mesh
+from facerig.heads.surface import tangent_mesh
 
 _SNIPPET = ("uniform sampler2D facerig_in;\n"
             "vec3 twice(vec2 uv) { return 2.0 * texture(facerig_in, uv).rgb; }")

@@ -22,12 +22,13 @@ ALLOWED: dict[str, set[str]] = {
     "curves": {"errors", "maps", "io"},
     "rig": {"errors", "maps", "io", "curves"},
     "engine": {"errors", "maps", "io", "curves", "rig"},
+    "heads": {"errors", "maps", "io", "curves"},
     "gl": {"errors"},
-    "batch": BELOW_ENGINE,
-    "review": BELOW_ENGINE | {"gl"},
-    "gamekit": BELOW_ENGINE | {"gl"},
-    "paper": BELOW_ENGINE | {"gl", "batch", "review", "gamekit"},
-    "demo": BELOW_ENGINE | {"gl", "batch", "review", "gamekit", "paper"},
+    "batch": BELOW_ENGINE | {"heads"},
+    "review": BELOW_ENGINE | {"gl", "heads"},
+    "gamekit": BELOW_ENGINE | {"gl", "heads"},
+    "paper": BELOW_ENGINE | {"gl", "heads", "batch", "review", "gamekit"},
+    "demo": BELOW_ENGINE | {"gl", "heads", "batch", "review", "gamekit", "paper"},
 }
 HEAVY = ("trimesh", "pyrender", "matplotlib", "OpenImageIO", "numba", "dask", "distributed",
          "scipy", "imageio_ffmpeg")

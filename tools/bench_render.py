@@ -27,7 +27,7 @@ from facerig.io.bundled import BUNDLED_RIG, BUNDLED_TAKE
 from facerig.io.mapfiles import read_mask
 from facerig.review.framing import frame_mesh
 from facerig.review.lights import single_light
-from facerig.review.meshes import load_mesh
+from facerig.heads import load_mesh
 from facerig.review.renderer import Renderer
 from facerig.rig import load_rig
 from facerig.rig.weights import load_curves, rig_weights

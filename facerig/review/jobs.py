@@ -19,7 +19,7 @@ from facerig.maps.blend import resolve
 from facerig.review.environment import load_environment
 from facerig.review.frames import FixedSource, Shot, Take, TakeSource, pick_frames
 from facerig.review.lights import STUDIO, LightRig, environment_rig
-from facerig.review.meshes import load_mesh
+from facerig.heads import load_mesh
 from facerig.review.page import COMPARED_METHODS, Review, write_review
 from facerig.review.turntable import Turntable, check_output, render_turntable
 

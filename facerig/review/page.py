@@ -25,8 +25,8 @@ from facerig.io.mapfiles import write_normals
 from facerig.maps.colour import linear_to_srgb
 from facerig.review.frames import Shot, Take, TakeSource, pick_frames
 from facerig.review.lights import STUDIO, LightRig
-from facerig.review.meshes import load_mesh
-from facerig.review.tangents import SurfaceMesh
+from facerig.heads import load_mesh
+from facerig.heads.surface import SurfaceMesh
 from facerig.review.turntable import Turntable, compare_strip, render_turntable
 
 __all__ = ["COMPARED_METHODS", "Review", "peak_frame", "table_rows", "write_review"]

@@ -17,7 +17,7 @@ from facerig.gl import GLContext, link_program
 from facerig.review.framing import Framing, yaw_rotation
 from facerig.review.glsl import FRAGMENT, MODES, VERTEX
 from facerig.review.lights import MAX_LIGHTS, STUDIO, LightRig
-from facerig.review.tangents import SurfaceMesh
+from facerig.heads.surface import SurfaceMesh
 
 __all__ = ["BACKGROUND", "MAX_SIZE", "VIEWS", "Renderer"]
 

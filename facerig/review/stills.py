@@ -11,9 +11,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from facerig import heads
 from facerig.maps.colour import srgb_to_linear
 from facerig.review.framing import sphere_framing
-from facerig.review.meshes import surface_mesh
 from facerig.review.renderer import BACKGROUND, Renderer
 
 __all__ = ["BACKGROUND", "render_views"]
@@ -35,7 +35,7 @@ def render_views(
     for the mesh's own shading. The view spans, times ``margin``, the sphere about the
     centre of the mesh's bounds that holds every vertex. Key light from the upper left.
     """
-    surface = surface_mesh(mesh)
+    surface = heads.surface(heads.head_of_trimesh(mesh))
     framing = sphere_framing(surface.positions, margin)
     with Renderer(surface, size) as renderer:
         renderer.set_maps(albedo=srgb_to_linear(np.asarray(albedo, np.float32)[..., :3]),

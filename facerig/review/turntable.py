@@ -24,10 +24,10 @@ from facerig.io.sequences import SequencePath, parse_sequence
 from facerig.review.frames import FrameSource, Panels, Shot, render_panels, shoot
 from facerig.review.framing import frame_mesh
 from facerig.review.lights import STUDIO, LightRig
-from facerig.review.meshes import load_mesh
+from facerig.heads import load_mesh
 from facerig.review.renderer import Renderer
 from facerig.review.sinks import ContactSheet, Movies, PngSequence, Progress, Sink
-from facerig.review.tangents import SurfaceMesh
+from facerig.heads.surface import SurfaceMesh
 
 if TYPE_CHECKING:
     from facerig.engine import LayerStack

@@ -22,7 +22,7 @@ from facerig.review.environment import (
 from facerig.review.framing import Framing
 from facerig.review.lights import environment_rig
 from facerig.review.renderer import Renderer
-from facerig.review.tangents import tangent_mesh
+from facerig.heads.surface import tangent_mesh
 
 SIZE = 64
 HEIGHT, WIDTH = 32, 64  # the test environments

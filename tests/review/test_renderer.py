@@ -12,7 +12,7 @@ from facerig.maps.normals import normalize
 from facerig.review.framing import Framing
 from facerig.review.lights import single_light
 from facerig.review.renderer import Renderer
-from facerig.review.tangents import tangent_mesh
+from facerig.heads.surface import tangent_mesh
 
 SIZE = 128
 MAP = 256

@@ -91,9 +91,9 @@ def test_a_mesh_without_uvs_is_refused():
 def test_closing_one_renderer_leaves_another_drawing():
     from facerig.review.framing import frame_mesh
     from facerig.review.renderer import Renderer
-    from facerig.review.meshes import surface_mesh
+    from facerig.heads import head_of_trimesh, surface
 
-    mesh = surface_mesh(with_uv(trimesh.creation.icosphere(subdivisions=2)))
+    mesh = surface(head_of_trimesh(with_uv(trimesh.creation.icosphere(subdivisions=2))))
     framing = frame_mesh(mesh.positions, "head")
     first, second = Renderer(mesh, 32), Renderer(mesh, 32)
     before = first.render(framing)

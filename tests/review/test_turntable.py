@@ -13,8 +13,8 @@ from facerig.io.bundled import BUNDLED_RIG, BUNDLED_TAKE
 from facerig.io.images import read_image
 from facerig.maps.colour import srgb_to_linear
 from facerig.review.frames import FixedSource, Shot, pick_frames
-from facerig.review.meshes import load_mesh
-from facerig.review.tangents import tangent_mesh
+from facerig.heads import load_mesh
+from facerig.heads.surface import tangent_mesh
 from facerig.review.turntable import render_turntable
 
 SIZE = 64

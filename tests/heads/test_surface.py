@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from facerig.review.tangents import tangent_mesh, vertex_normals
+from facerig.heads.surface import tangent_mesh, vertex_normals
 
 
 def grid(n: int = 4) -> tuple[np.ndarray, np.ndarray]:

@@ -17,7 +17,7 @@ import numpy as np
 
 from facerig.errors import InputError
 
-__all__ = ["SurfaceMesh", "vertex_normals", "tangent_mesh"]
+__all__ = ["SurfaceMesh", "weld_groups", "vertex_normals", "tangent_mesh"]
 
 _TINY = 1e-20
 
@@ -45,14 +45,22 @@ def _corner_angles(corners: np.ndarray) -> np.ndarray:
     return np.arccos(np.clip((to_next * to_prev).sum(axis=-1), -1.0, 1.0))
 
 
-def vertex_normals(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """Angle-weighted smooth normals, pooled over vertices at the same position, so a UV
-    seam (where vertices are split) does not show as a crease in the shading."""
+def weld_groups(positions: np.ndarray) -> np.ndarray:
+    """Each vertex's group of vertices at the same position (to 1e-6): V int64 indices."""
+    _, welded = np.unique(np.round(np.asarray(positions, np.float64), 6), axis=0,
+                          return_inverse=True)
+    return welded.reshape(-1)
+
+
+def vertex_normals(positions: np.ndarray, faces: np.ndarray, *, weld: bool = True
+                   ) -> np.ndarray:
+    """Angle-weighted smooth normals, pooled over vertices at the same position (unless
+    ``weld`` is False: the vertices are already shared), so a UV seam (where vertices are
+    split) does not show as a crease in the shading."""
     positions = np.asarray(positions, dtype=np.float64)
     corners = positions[faces]
     face_normal = _unit(np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]))
-    _, welded = np.unique(np.round(positions, 6), axis=0, return_inverse=True)
-    welded = welded.reshape(-1)
+    welded = weld_groups(positions) if weld else np.arange(len(positions))
     weighted = face_normal[:, None, :] * _corner_angles(corners)[..., None]
     sums = np.zeros((welded.max() + 1, 3))
     np.add.at(sums, welded[faces].reshape(-1), weighted.reshape(-1, 3))

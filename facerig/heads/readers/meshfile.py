@@ -1,0 +1,108 @@
+"""One mesh file without blendshapes, read with trimesh (PLY, STL, OFF, and OBJ or glTF
+where no other reader is asked): UVs required, every position and UV finite (a NaN would
+draw nothing and say nothing), each part's material kept."""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from facerig.errors import InputError, located
+from facerig.heads.head import Head, Shapes
+from facerig.heads.surface import weld_groups
+
+__all__ = ["check_finite", "head_of_trimesh", "read_meshfile"]
+
+
+def _obj_line(path: Path, record: str) -> int | None:
+    """The line of the first ``record`` (``v`` or ``vt``) of an OBJ file holding a value
+    that is not finite."""
+    with path.open(encoding="utf-8", errors="replace") as lines:
+        for number, line in enumerate(lines, 1):
+            fields = line.split()
+            if not fields or fields[0] != record:
+                continue
+            try:
+                values = [float(field) for field in fields[1:4 if record == "v" else 3]]
+            except ValueError:
+                continue
+            if not all(math.isfinite(value) for value in values):
+                return number
+    return None
+
+
+def check_finite(source: str, positions: np.ndarray, uv: np.ndarray) -> None:
+    """Refuse a position or UV that is NaN or infinite, naming the first (and its OBJ line)."""
+    for what, record, values in (("vertex position", "v", positions), ("UV", "vt", uv)):
+        bad = np.flatnonzero(~np.isfinite(values).all(axis=1))
+        if not len(bad):
+            continue
+        path = Path(source)
+        line = _obj_line(path, record) if path.suffix.lower() == ".obj" and path.is_file() \
+            else None
+        first = ", ".join(f"{value:g}" for value in values[bad[0]])
+        raise InputError(f"{located(source, line)}: the {what} of vertex {bad[0]} is not "
+                         f"finite ({first}; {len(bad)} of {len(values)} vertices are not); a "
+                         f"mesh's positions and UVs are finite numbers")
+
+
+def _material_name(part, index: int) -> str:
+    material = getattr(getattr(part, "visual", None), "material", None)
+    name = getattr(material, "name", None)
+    return name if isinstance(name, str) and name else f"material{index}"
+
+
+def head_of_trimesh(mesh, source: str = "the mesh") -> Head:
+    """A :class:`Head` without shapes of a ``trimesh.Trimesh`` or ``Scene`` (each part's
+    material kept, transforms applied); vertices at the same position share a source
+    vertex, so its normal. One without UVs, or with a value that is not finite, is
+    refused naming ``source``."""
+    parts = mesh.dump() if hasattr(mesh, "dump") else [mesh]
+    parts = [part for part in parts if len(getattr(part, "faces", ()))]
+    if not parts:
+        raise InputError(f"{source}: holds no triangles")
+    positions, uvs, faces, materials, face_material = [], [], [], [], []
+    offset = 0
+    for part in parts:
+        uv = getattr(part.visual, "uv", None) if part.visual is not None else None
+        if uv is None or len(uv) != len(part.vertices):
+            raise InputError(f"{source}: the mesh has no UV coordinates, so its normal and "
+                             f"albedo maps cannot be placed on it; export it with UVs (OBJ "
+                             f"vt, glTF TEXCOORD_0, PLY s/t)")
+        name = _material_name(part, len(materials))
+        if name not in materials:
+            materials.append(name)
+        positions.append(np.asarray(part.vertices, np.float64))
+        uvs.append(np.asarray(uv, np.float64))
+        faces.append(np.asarray(part.faces, np.int64) + offset)
+        face_material.append(np.full(len(part.faces), materials.index(name), np.int32))
+        offset += len(part.vertices)
+    render_positions, uv = np.concatenate(positions), np.concatenate(uvs)
+    check_finite(source, render_positions, uv)
+    groups = weld_groups(render_positions)
+    first = np.zeros(groups.max() + 1, np.int64)
+    first[groups[::-1]] = np.arange(len(groups))[::-1]
+    return Head(
+        positions=render_positions[first].astype(np.float32),
+        faces=np.concatenate(faces).astype(np.uint32),
+        vertex_source=groups.astype(np.int32),
+        uv=uv.astype(np.float32),
+        face_material=np.concatenate(face_material),
+        materials=tuple(materials),
+        shapes=Shapes.none(),
+        source=source,
+    )
+
+
+def read_meshfile(path: str | os.PathLike) -> Head:
+    """Read one mesh file with trimesh, every part kept, as a head without shapes."""
+    import trimesh
+
+    try:
+        mesh = trimesh.load(str(path), process=False)
+    except Exception as exc:  # trimesh raises assorted types for unreadable files
+        raise InputError(f"{path}: exists but cannot be read as a mesh ({exc})") from exc
+    return head_of_trimesh(mesh, str(path))
