@@ -24,11 +24,12 @@ ALLOWED: dict[str, set[str]] = {
     "engine": {"errors", "maps", "io", "curves", "rig"},
     "heads": {"errors", "maps", "io", "curves"},
     "gl": {"errors"},
-    "batch": BELOW_ENGINE | {"heads"},
-    "review": BELOW_ENGINE | {"gl", "heads"},
+    "workers": {"errors"},
+    "batch": BELOW_ENGINE | {"workers", "heads"},
+    "review": BELOW_ENGINE | {"gl", "workers", "heads"},
     "gamekit": BELOW_ENGINE | {"gl", "heads"},
-    "paper": BELOW_ENGINE | {"gl", "heads", "batch", "review", "gamekit"},
-    "demo": BELOW_ENGINE | {"gl", "heads", "batch", "review", "gamekit", "paper"},
+    "paper": BELOW_ENGINE | {"gl", "workers", "heads", "batch", "review", "gamekit"},
+    "demo": BELOW_ENGINE | {"gl", "workers", "heads", "batch", "review", "gamekit", "paper"},
 }
 HEAVY = ("trimesh", "pyrender", "matplotlib", "OpenImageIO", "numba", "dask", "distributed",
          "scipy", "imageio_ffmpeg")

@@ -2,7 +2,7 @@
 worker processes or a Dask cluster, with a manifest that lets a killed bake resume.
 
 May import, of facerig: ``engine`` and everything below it (``errors``, ``maps``, ``io``,
-``curves``, ``rig``). The engine, tqdm and Dask are imported inside the functions that
+``curves``, ``rig``), and ``workers`` (processes and Dask). The engine, tqdm and Dask are imported inside the functions that
 need them, never on ``facerig --help``.
 """
 
