@@ -84,6 +84,8 @@ def _window(x: np.ndarray, j: np.ndarray, best: int, centre0: int, centre1: int,
     best0, best1 = centre0, centre1
     for e0 in range(max(centre0 - radius, 0), min(centre0 + radius, 255) + 1):
         for e1 in range(max(centre1 - radius, 0), min(centre1 + radius, 255) + 1):
+            if e0 == centre0 and e1 == centre1:
+                continue
             score = _evaluate(x, e0, e1, j)
             if score < best:
                 best, best0, best1 = score, e0, e1
@@ -93,11 +95,14 @@ def _window(x: np.ndarray, j: np.ndarray, best: int, centre0: int, centre1: int,
 @njit(**_OPTIONS)
 def _refined(x: np.ndarray, j: np.ndarray, e0: int, e1: int, refits: int
              ) -> tuple[int, int, int]:
-    """The best of endpoints ``(e0, e1)`` and their ``refits`` refits: (score, e0, e1)."""
-    best, best0, best1 = np.iinfo(np.int64).max, e0, e1
-    for step in range(refits + 1):
-        if step:
-            e0, e1 = _refit(x, e0, e1, j)
+    """The best of endpoints ``(e0, e1)`` and their ``refits`` refits: (score, e0, e1).
+    A refit that returns its own pair ends them: the rest would repeat it."""
+    best, best0, best1 = _evaluate(x, e0, e1, j), e0, e1
+    for _ in range(refits):
+        f0, f1 = _refit(x, e0, e1, j)
+        if f0 == e0 and f1 == e1:
+            break
+        e0, e1 = f0, f1
         score = _evaluate(x, e0, e1, j)
         if score < best:
             best, best0, best1 = score, e0, e1
