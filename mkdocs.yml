@@ -68,7 +68,9 @@ nav:
       - facerig.curves: api/curves.md
       - facerig.rig: api/rig.md
       - facerig.engine: api/engine.md
+      - facerig.heads: api/heads.md
       - facerig.gl: api/gl.md
+      - facerig.workers: api/workers.md
       - facerig.batch: api/batch.md
       - facerig.review: api/review.md
       - facerig.gamekit: api/gamekit.md
