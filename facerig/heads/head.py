@@ -10,13 +10,21 @@ maps one to the other), so a deformed frame costs one gather, not a re-split.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from facerig.errors import InputError
-from facerig.heads.surface import SurfaceMesh, tangent_mesh, vertex_normals
+from facerig.heads.surface import SurfaceMesh, SurfacePlan, weld_groups
 
-__all__ = ["Shapes", "Head", "deform", "surface"]
+__all__ = ["DENSE_LIMIT", "Shapes", "Head", "deform", "surface"]
+
+#: Shapes x moved vertices x 3 up to which a head's deltas are also kept as one dense
+#: float32 matrix over the vertices any shape moves (400 MB at the limit): a frame is then
+#: one product of the weights and that matrix (ICT-FaceKit: 57 x 21,247 x 3, 0.5 ms),
+#: where adding shape by shape scatters every moved vertex (25 ms). The product is
+#: numpy's einsum, not BLAS, so its sums run in one order whatever the thread count.
+DENSE_LIMIT = 100_000_000
 
 
 @dataclass(frozen=True)
@@ -73,6 +81,46 @@ class Head:
             raise InputError(f"{self.source}: no shape named {name!r} (it has {listed}{more})")
         return self.shapes.names.index(name)
 
+    @cached_property
+    def normal_groups(self) -> np.ndarray:
+        """Each source vertex's group of vertices that share one normal: those at one
+        position (to 1e-6) in the neutral that every shape moves alike, so a seam where a
+        file splits its vertices shows no crease, while touching lips stay apart."""
+        groups = weld_groups(self.positions)
+        shared = np.flatnonzero(np.bincount(groups)[groups] > 1)
+        if not shared.size or not len(self.shapes):
+            return groups
+        columns = [groups[shared, None].astype(np.float64)]
+        for at, delta in zip(self.shapes.indices, self.shapes.deltas):
+            where = np.minimum(np.searchsorted(at, shared), max(len(at) - 1, 0))
+            hit = (at[where] == shared) if len(at) else np.zeros(len(shared), bool)
+            moved = np.zeros((len(shared), 3))
+            moved[hit] = delta[where[hit]]
+            columns.append(np.round(moved, 6))
+        _, split = np.unique(np.column_stack(columns), axis=0, return_inverse=True)
+        groups = groups.copy()
+        groups[shared] = groups.max() + 1 + split.reshape(-1)
+        return np.unique(groups, return_inverse=True)[1].reshape(-1)
+
+    @cached_property
+    def plan(self) -> SurfacePlan:
+        """What each frame's surface shares with every other (:class:`SurfacePlan`)."""
+        return SurfacePlan(self.faces, self.vertex_source, self.uv, self.normal_groups)
+
+    @cached_property
+    def _blend(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """The vertices any shape moves and every shape's delta there, SxKx3 float32, or
+        None where that would pass :data:`DENSE_LIMIT`."""
+        if not len(self.shapes):
+            return None
+        moved = np.unique(np.concatenate(self.shapes.indices))
+        if len(self.shapes) * len(moved) * 3 > DENSE_LIMIT:
+            return None
+        dense = np.zeros((len(self.shapes), len(moved), 3), np.float32)
+        for s, (at, delta) in enumerate(zip(self.shapes.indices, self.shapes.deltas)):
+            dense[s, np.searchsorted(moved, at)] = delta
+        return moved, dense.reshape(len(self.shapes), -1)
+
 
 def deform(head: Head, weights: np.ndarray) -> np.ndarray:
     """The source vertices (Vx3 float32) with each shape added at its weight (``weights``,
@@ -85,21 +133,26 @@ def deform(head: Head, weights: np.ndarray) -> np.ndarray:
         raise InputError(f"{head.source}: a shape weight is not finite "
                          f"({weights[~np.isfinite(weights)][0]})")
     vertices = head.positions.copy()
-    for s in np.flatnonzero(weights):
-        at = head.shapes.indices[s]
-        vertices[at] += weights[s] * head.shapes.deltas[s]
+    active = np.flatnonzero(weights)
+    if not active.size:
+        return vertices
+    blend = head._blend
+    if blend is not None:
+        moved, dense = blend
+        vertices[moved] += np.einsum("s,sk->k", weights, dense).reshape(-1, 3)
+        return vertices
+    for s in active:
+        vertices[head.shapes.indices[s]] += weights[s] * head.shapes.deltas[s]
     return vertices
 
 
 def surface(head: Head, vertices: np.ndarray | None = None) -> SurfaceMesh:
     """The render mesh of one frame (``vertices``: source vertices, the neutral when None):
-    positions, angle-weighted normals shared by the render vertices of one source vertex
-    (so a UV seam shows no crease), UVs and MikkTSpace tangents with their sign."""
+    positions, angle-weighted normals pooled over each of :attr:`Head.normal_groups`, UVs
+    and MikkTSpace tangents with their sign (:func:`~facerig.heads.surface.tangent_mesh`'s
+    rules)."""
     vertices = head.positions if vertices is None else np.asarray(vertices, np.float32)
     if vertices.shape != head.positions.shape:
         raise InputError(f"{head.source}: {vertices.shape} vertices for a head of "
                          f"{head.positions.shape}")
-    source_faces = head.vertex_source[head.faces]
-    normals = vertex_normals(vertices, source_faces, weld=False)
-    return tangent_mesh(vertices[head.vertex_source], head.faces, head.uv,
-                        normals=normals[head.vertex_source])
+    return head.plan(vertices)

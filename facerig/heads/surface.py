@@ -17,7 +17,7 @@ import numpy as np
 
 from facerig.errors import InputError
 
-__all__ = ["SurfaceMesh", "weld_groups", "vertex_normals", "tangent_mesh"]
+__all__ = ["SurfaceMesh", "weld_groups", "vertex_normals", "tangent_mesh", "SurfacePlan"]
 
 _TINY = 1e-20
 
@@ -52,15 +52,15 @@ def weld_groups(positions: np.ndarray) -> np.ndarray:
     return welded.reshape(-1)
 
 
-def vertex_normals(positions: np.ndarray, faces: np.ndarray, *, weld: bool = True
-                   ) -> np.ndarray:
-    """Angle-weighted smooth normals, pooled over vertices at the same position (unless
-    ``weld`` is False: the vertices are already shared), so a UV seam (where vertices are
-    split) does not show as a crease in the shading."""
+def vertex_normals(positions: np.ndarray, faces: np.ndarray, *,
+                   groups: np.ndarray | None = None) -> np.ndarray:
+    """Angle-weighted smooth normals, pooled over vertices at the same position (or over
+    ``groups``, one per vertex, where given), so a UV seam (where vertices are split)
+    does not show as a crease in the shading."""
     positions = np.asarray(positions, dtype=np.float64)
     corners = positions[faces]
     face_normal = _unit(np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]))
-    welded = weld_groups(positions) if weld else np.arange(len(positions))
+    welded = weld_groups(positions) if groups is None else np.asarray(groups, np.int64)
     weighted = face_normal[:, None, :] * _corner_angles(corners)[..., None]
     sums = np.zeros((welded.max() + 1, 3))
     np.add.at(sums, welded[faces].reshape(-1), weighted.reshape(-1, 3))
@@ -120,3 +120,62 @@ def tangent_mesh(
         tangents=np.column_stack([_unit(tangent), sign]).astype(np.float32),
         faces=inverse.reshape(-1, 3).astype(np.uint32),
     )
+
+
+class SurfacePlan:
+    """The frames of one deforming mesh, drawn fast: what does not move (the triangles'
+    UVs, which corners pool into which normal and tangent, the split where UVs mirror) is
+    found once, and each frame costs only its geometry (:meth:`__call__`). The result is
+    :func:`tangent_mesh`'s, with normals pooled over ``groups`` of source vertices.
+
+    ``faces`` index render vertices, ``vertex_source`` maps each to a source vertex (the
+    vertices a frame gives), ``uv`` is per render vertex and ``groups`` gives each source
+    vertex the group whose vertices share one normal.
+    """
+
+    def __init__(self, faces: np.ndarray, vertex_source: np.ndarray, uv: np.ndarray,
+                 groups: np.ndarray) -> None:
+        faces = np.asarray(faces, np.int64)
+        if faces.ndim != 2 or faces.shape[1] != 3 or len(faces) == 0:
+            raise InputError(f"expected Fx3 triangles, got an array of shape {faces.shape}")
+        uv = np.asarray(uv, np.float64)
+        self.vertex_source = np.asarray(vertex_source, np.int64)
+        self.render_faces, self.render_uv = faces, uv
+        self.source_faces = self.vertex_source[faces]
+        self.groups = np.asarray(groups, np.int64)
+        self.group_count = int(self.groups.max()) + 1
+        corner_uv = uv[faces]
+        d1, d2 = corner_uv[:, 1] - corner_uv[:, 0], corner_uv[:, 2] - corner_uv[:, 0]
+        det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]  # twice the signed UV area
+        has_extent = np.abs(det) > _TINY
+        scale = np.where(has_extent, 1.0 / np.where(has_extent, det, 1.0), 0.0)
+        self.dv1, self.dv2 = d2[:, 1] * scale, d1[:, 1] * scale
+        keys = faces * 2 + (det < 0)[:, None]
+        unique_keys, inverse = np.unique(keys.reshape(-1), return_inverse=True)
+        self.corner_out = inverse.reshape(-1)
+        self.out_count = len(unique_keys)
+        render = unique_keys // 2
+        self.out_source = self.vertex_source[render]
+        self.uv = uv[render].astype(np.float32)
+        self.sign = np.where(unique_keys % 2 == 1, -1.0, 1.0).astype(np.float32)
+        self.faces = inverse.reshape(-1, 3).astype(np.uint32)
+
+    def __call__(self, vertices: np.ndarray) -> SurfaceMesh:
+        """The surface of one frame of source ``vertices`` (Vx3), by the compiled kernel."""
+        from facerig.heads.surface_kernel import frame_surface
+
+        vertices = np.ascontiguousarray(vertices, np.float64)
+        positions = np.empty((self.out_count, 3), np.float32)
+        normals = np.empty((self.out_count, 3), np.float32)
+        tangents = np.empty((self.out_count, 4), np.float32)
+        frame_surface(vertices, self.source_faces, self.groups, self.group_count, self.dv1,
+                      self.dv2, self.corner_out, self.out_source, self.out_count, self.sign,
+                      positions, normals, tangents)
+        return SurfaceMesh(positions, normals, self.uv, tangents, self.faces)
+
+    def reference(self, vertices: np.ndarray) -> SurfaceMesh:
+        """The same surface by :func:`vertex_normals` and :func:`tangent_mesh` (numpy)."""
+        vertices = np.asarray(vertices, np.float64)
+        normals = vertex_normals(vertices, self.source_faces, groups=self.groups)
+        return tangent_mesh(vertices[self.vertex_source], self.render_faces, self.render_uv,
+                            normals=normals[self.vertex_source])
