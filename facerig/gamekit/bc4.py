@@ -188,9 +188,10 @@ def _encode_numpy(texels: np.ndarray) -> np.ndarray:
     best, best0, best1 = _window(x, *(np.where(better, s, e) for s, e in zip(six, eight)))
     for n in np.nonzero(best // _MAX_WEIGHT > MARGIN)[0]:
         e0, e1 = _search(x[n], int(best[n] // _MAX_WEIGHT), int(best0[n]), int(best1[n]))
-        score = _score(texel_errors(x[n:n + 1], e0, e1)[1])
-        found = _window(x[n:n + 1], score, np.array([e0]), np.array([e1]))
-        best0[n], best1[n] = found[1][0], found[2][0]
+        if (e0, e1) != (best0[n], best1[n]):  # a pair the search took: its own window
+            score = _score(texel_errors(x[n:n + 1], e0, e1)[1])
+            found = _window(x[n:n + 1], score, np.array([e0]), np.array([e1]))
+            best0[n], best1[n] = found[1][0], found[2][0]
     index, _, _ = texel_errors(x, best0, best1)
     return _pack(best0, best1, index)
 

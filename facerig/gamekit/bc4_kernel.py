@@ -137,27 +137,21 @@ def _served(x: int, worst: int, six: bool) -> bool:
 
 
 @njit(**_OPTIONS)
-def _bounds(x: np.ndarray, limit: int, six: bool, gaps: np.ndarray) -> tuple[int, int, int]:
-    """The lowest and highest texel the line must serve within ``limit``, and into
-    ``gaps`` the gaps between the served texels in sorted order; returns (low, high,
+def _bounds(values: np.ndarray, limit: int, six: bool, gaps: np.ndarray
+            ) -> tuple[int, int, int]:
+    """The lowest and highest of the sorted texels ``values`` the line must serve within
+    ``limit``, and into ``gaps`` the gaps between those it serves; returns (low, high,
     number of gaps), (255, 0, 0) when it serves none."""
-    low, high = 255, 0
+    low, high, count = 255, 0, 0
+    previous = -1
     for i in range(16):
-        if _served(x[i], limit, six):
-            low, high = min(low, x[i]), max(high, x[i])
-    count = 0
-    for i in range(16):
-        if x[i] < high and _served(x[i], limit, six):
-            above = high
-            for k in range(16):
-                if x[i] < x[k] < above and _served(x[k], limit, six):
-                    above = x[k]
-            unique = True
-            for k in range(i):
-                unique = unique and not (x[k] == x[i] and _served(x[k], limit, six))
-            if unique:
-                gaps[count] = above - x[i]
+        if _served(values[i], limit, six):
+            if previous < 0:
+                low = values[i]
+            elif values[i] > previous:
+                gaps[count] = values[i] - previous
                 count += 1
+            previous = high = values[i]
     return low, high, count
 
 
@@ -175,16 +169,9 @@ def _room(gaps: np.ndarray, count: int, d: int, steps: int, limit: int) -> int:
 
 
 @njit(**_OPTIONS)
-def _coverable(x: np.ndarray, limit: int, values: np.ndarray) -> bool:
-    """Whether 8 levels, anywhere, could keep every texel within ``limit``: a palette has
-    at most 8, so where they cannot, no pair can (``values``: scratch for the sorted
-    texels)."""
-    for i in range(16):
-        k = i
-        while k > 0 and values[k - 1] > x[i]:
-            values[k] = values[k - 1]
-            k -= 1
-        values[k] = x[i]
+def _coverable(values: np.ndarray, limit: int) -> bool:
+    """Whether 8 levels, anywhere, could keep every texel (``values``, sorted) within
+    ``limit``: a palette has at most 8, so where they cannot, no pair can."""
     levels = 0
     i = 0
     while i < 16:
@@ -197,7 +184,7 @@ def _coverable(x: np.ndarray, limit: int, values: np.ndarray) -> bool:
 
 @njit(**_OPTIONS)
 def _search(x: np.ndarray, worst: int, best0: int, best1: int, margin: int,
-            order: np.ndarray, gaps: np.ndarray) -> tuple[int, int]:
+            order: np.ndarray, values: np.ndarray, gaps: np.ndarray) -> tuple[int, int]:
     """Walk the pairs in :func:`facerig.gamekit.bc4.pair_order`, taking each whose largest
     error is more than ``margin`` below the best so far (``worst``, of ``(best0,
     best1)``), and skipping those that cannot be.
@@ -209,7 +196,13 @@ def _search(x: np.ndarray, worst: int, best0: int, best1: int, margin: int,
     (high - low - 2 r) / s steps, and each step leaves a stretch of s - 2 r that no
     texel may fall in: the gaps between the sorted texels must hold them all.
     """
-    if not _coverable(x, worst - margin - 1, gaps):
+    for i in range(16):  # sorted, for the bounds
+        k = i
+        while k > 0 and values[k - 1] > x[i]:
+            values[k] = values[k - 1]
+            k -= 1
+        values[k] = x[i]
+    if not _coverable(values, worst - margin - 1):
         return best0, best1
     for mode in range(2):
         steps, six = (7, False) if mode == 0 else (5, True)
@@ -220,14 +213,17 @@ def _search(x: np.ndarray, worst: int, best0: int, best1: int, margin: int,
             if limit < 0:
                 return best0, best1
             if limit != seen:
-                low, high, count = _bounds(x, limit, six, gaps)
+                low, high, count = _bounds(values, limit, six, gaps)
                 seen = limit
             spread = UNITS * (high - low) - 2 * limit
             if spread > 0:
                 d = max(d, -(-spread // UNITS))
-                if d > 255 or _room(gaps, count, d, steps, limit) == 0:
+                if d > 255:
                     break
-                if _room(gaps, count, d, steps, limit) < -(-spread * steps // (UNITS * d)):
+                room = _room(gaps, count, d, steps, limit)
+                if room == 0:
+                    break
+                if room < -(-spread * steps // (UNITS * d)):
                     d += 1
                     continue
             first = max(0, -((limit - UNITS * (high - d)) // UNITS))
@@ -245,8 +241,8 @@ def _search(x: np.ndarray, worst: int, best0: int, best1: int, margin: int,
 
 
 @njit(**_OPTIONS)
-def _encode_block(x: np.ndarray, j: np.ndarray, order: np.ndarray, gaps: np.ndarray,
-                  refits: int, radius: int, margin: int) -> np.uint64:
+def _encode_block(x: np.ndarray, j: np.ndarray, order: np.ndarray, values: np.ndarray,
+                  gaps: np.ndarray, refits: int, radius: int, margin: int) -> np.uint64:
     high, low = 0, 255
     for i in range(16):
         high, low = max(high, x[i]), min(low, x[i])
@@ -268,8 +264,11 @@ def _encode_block(x: np.ndarray, j: np.ndarray, order: np.ndarray, gaps: np.ndar
     if best // _MAX_WEIGHT > margin:  # else no pair can be more than margin better
         for i in range(16):
             order[i] = i
-        best0, best1 = _search(x, best // _MAX_WEIGHT, best0, best1, margin, order, gaps)
-        best, best0, best1 = _window(x, j, _evaluate(x, best0, best1, j), best0, best1, radius)
+        found0, found1 = _search(x, best // _MAX_WEIGHT, best0, best1, margin, order, values,
+                                 gaps)
+        if found0 != best0 or found1 != best1:  # a pair the search took: its own window
+            best, best0, best1 = _window(x, j, _evaluate(x, found0, found1, j), found0, found1,
+                                         radius)
     steps = 7 if best0 > best1 else 5
     scale = steps / (best0 - best1) if best0 != best1 else 0.0
     block = np.uint64(best0) | (np.uint64(best1) << np.uint64(8))
@@ -288,8 +287,9 @@ def encode_kernel(texels: np.ndarray, refits: int, radius: int, margin: int, out
         x = np.empty(16, dtype=np.int64)
         j = np.empty(16, dtype=np.int64)
         order = np.empty(16, dtype=np.int64)
+        values = np.empty(16, dtype=np.int64)
         gaps = np.empty(16, dtype=np.int64)
         for n in range(chunk * _CHUNK, min(count, (chunk + 1) * _CHUNK)):
             for i in range(16):
                 x[i] = texels[n, i]
-            out[n] = _encode_block(x, j, order, gaps, refits, radius, margin)
+            out[n] = _encode_block(x, j, order, values, gaps, refits, radius, margin)
