@@ -20,6 +20,8 @@ def _demo(args: argparse.Namespace) -> None:
     settings = QUICK if args.quick else DemoSettings()
     if args.size is not None:
         settings = dataclasses.replace(settings, paper_size=args.size)
+    if args.static:
+        settings = dataclasses.replace(settings, static=True)
     start = time.perf_counter()
     run = run_demo(Path(args.output), settings=settings, rig_path=Path(args.rig),
                    take_path=Path(args.curves), progress=None if args.quiet else print)
@@ -43,6 +45,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--size", type=int, help="the paper's test map size (default 512; 64 quick)")
     p.add_argument("--quick", action="store_true",
                    help="small and few: 4 turntable frames at 128², 2 baked frames")
+    p.add_argument("--static", action="store_true",
+                   help="hold the head still in the review: the wrinkles play on the neutral "
+                        "face")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
     p.add_argument("--rig", default=str(BUNDLED_RIG), help="rig to drive (default: %(default)s)")
     p.add_argument("--curves", default=str(BUNDLED_TAKE),

@@ -34,10 +34,16 @@ def _frame_count(text: str) -> int:
     return value
 
 
-def _progress(args: argparse.Namespace):
+def _say(args: argparse.Namespace):
     if args.quiet:
         return None
     return lambda line: print(line, file=sys.stderr, flush=True)
+
+
+def _head(args: argparse.Namespace):
+    from facerig.review.jobs import HeadSpec
+
+    return HeadSpec(args.mesh, args.static, _methods(args.face_materials))
 
 
 def _methods(text: str | None) -> list[str]:
@@ -58,10 +64,11 @@ def _turntable(args: argparse.Namespace) -> None:
     view = next((name for name in _VIEWS if getattr(args, name)), "shaded")
     shot = Shot(size=args.size, frame=args.frame, view=view, turn=args.yaw, swing=args.swing)
     result = run_turntable(
-        args.output, mesh=args.mesh, rig=args.rig, curves=args.curves, frames=args.frames,
+        args.output, head=_head(args), rig=args.rig, curves=args.curves, frames=args.frames,
         maps=args.maps or (), convention=args.convention, count=args.count,
         fps=parse_fps(args.fps), methods=_methods(args.compare), split=args.split, shot=shot,
-        lighting=_lighting(args), progress=_progress(args))
+        lighting=_lighting(args), progress=not args.quiet, say=_say(args),
+        workers=args.workers, dask=args.dask)
     if not args.quiet:
         print(f"{result.pattern} ({len(result.frames)} frames)")
         print("\n".join(str(p) for p in (result.mp4, result.gif, result.sheet)))
@@ -74,10 +81,11 @@ def _review(args: argparse.Namespace) -> None:
 
     kwargs = {"methods": _methods(args.compare)} if args.compare else {}
     review = run_review(
-        args.output, rig=args.rig, curves=args.curves, mesh=args.mesh, frames=args.frames,
+        args.output, rig=args.rig, curves=args.curves, head=_head(args), frames=args.frames,
         count=args.count, bake_frame=args.bake_frame, fps=parse_fps(args.fps),
         shot=Shot(size=args.size, frame=args.frame, swing=args.swing),
-        lighting=_lighting(args), progress=_progress(args), **kwargs)
+        lighting=_lighting(args), progress=not args.quiet, say=_say(args),
+        workers=args.workers, dask=args.dask, **kwargs)
     if not args.quiet:
         print(review.index)
 
@@ -98,9 +106,33 @@ def _light_options(p: argparse.ArgumentParser) -> None:
                             "lights or environment turn with it")
 
 
+def _workers(text: str) -> int:
+    """A whole number of worker processes, at least 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number of workers, not {text!r}") \
+            from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected at least 1 worker, not {text!r}")
+    return value
+
+
 def _shared(p: argparse.ArgumentParser, count_help: str) -> None:
-    p.add_argument("mesh", metavar="MESH", nargs="?",
-                   help="OBJ, glTF/GLB or PLY with UVs (default: the bundled head)")
+    p.add_argument("mesh", metavar="HEAD", nargs="?",
+                   help="a head: OBJ, glTF/GLB or PLY with UVs, or a folder of OBJ shapes; its "
+                        "blendshapes move with the take (default: the bundled head)")
+    p.add_argument("--static", action="store_true",
+                   help="hold the head still: the wrinkles play on the neutral face")
+    p.add_argument("--face-materials", metavar="M1,M2",
+                   help="the materials that wear the rig's maps (default: the one named like "
+                        "face, else the first); the rest are drawn plain")
+    p.add_argument("--workers", type=_workers, default=1, metavar="N",
+                   help="render frames on N processes, each with its own GL context "
+                        "(default 1); the frames are the same bytes")
+    p.add_argument("--dask", metavar="local|tcp://HOST:PORT",
+                   help="render frames as Dask tasks: on a LocalCluster of --workers "
+                        "processes, or on the scheduler at that address")
     p.add_argument("--frames", metavar="RANGE",
                    help="take frames, e.g. 1001-1240 or 1-100x2 (default: the curves' span)")
     p.add_argument("--count", type=_frame_count, metavar="N", help=count_help)

@@ -88,6 +88,7 @@ class DemoSettings:
     review_frames: int = 48
     review_size: int = 512
     pose_tile: int = 256
+    static: bool = False  # the head holds still in the review (the wrinkles play alone)
 
 
 QUICK = DemoSettings(paper_size=64, bake_frames="100-101", review_frames=4, review_size=128,
@@ -112,12 +113,14 @@ def run_demo(out: Path, *, settings: DemoSettings = DemoSettings(),
     and the review page with its turntable. Every input is read before anything is written."""
     from facerig.batch import bake
     from facerig.review.frames import Shot, Take
+    from facerig.review.jobs import HeadSpec
     from facerig.review.page import write_review
 
     say = progress or (lambda text: None)
     rig = load_rig(rig_path)
     take = Path(take_path)
-    table = rig_weights(rig, load_curves(take, DEMO_FPS), DEMO_FPS, source=str(take))
+    curves = load_curves(take, DEMO_FPS)
+    table = rig_weights(rig, curves, DEMO_FPS, source=str(take))
     say(f"paper: test maps and the comparison at {settings.paper_size}²")
     maps = make_test_maps(settings.paper_size)
     written = write_test_maps(out / "testmaps", maps)
@@ -136,7 +139,9 @@ def run_demo(out: Path, *, settings: DemoSettings = DemoSettings(),
                 for frame in baked.frames] + [baked.manifest]
     say(f"review: a {settings.review_frames}-frame turntable at {settings.review_size}² "
         f"and the page")
-    review = write_review(out / "review", Take.from_rig(rig, table, take.name, DEMO_FPS),
+    performance = Take.from_rig(rig, table, take.name, DEMO_FPS, curves)
+    review = write_review(out / "review", performance,
+                          mesh=HeadSpec(static=settings.static).motion(performance, say),
                           shot=Shot(size=settings.review_size, swing=35.0),
                           count=settings.review_frames)
     written += list(review.files)

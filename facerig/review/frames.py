@@ -19,19 +19,22 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 
 from facerig.errors import InputError
+from facerig.heads.surface import SurfaceMesh
 from facerig.maps.blend import resolve
 from facerig.review.contactsheet import labelled
 from facerig.review.framing import FRAMES, Framing
 from facerig.review.renderer import VIEWS, Renderer
 
 if TYPE_CHECKING:  # the engine and rig are loaded when a take is made, not on import
+    from facerig.curves.curve import Curve
     from facerig.engine import LayerStack
+    from facerig.review.motion import Motion
     from facerig.rig import Rig
     from facerig.rig.weights import WeightTable
 
 __all__ = [
     "MAX_FRAMES", "Shot", "Take", "FrameSource", "TakeSource", "FixedSource", "Panels",
-    "Frame", "pick_frames", "weight_notes", "render_panels", "shoot",
+    "Frame", "pick_frames", "weight_notes", "render_panels", "draw_frame", "shoot",
 ]
 
 MAX_FRAMES = 100_000
@@ -63,34 +66,41 @@ class Shot:
             if degrees is not None and not math.isfinite(degrees):
                 raise InputError(f"{name} {degrees}: expected a finite number of degrees")
 
+    def yaw(self, index: int, count: int) -> float:
+        """The head's yaw at frame ``index`` of ``count``."""
+        if self.swing is None:
+            return self.turn * index / count
+        return self.swing * float(np.sin(2 * np.pi * index / count))
+
     def yaws(self, count: int) -> list[float]:
         """The head's yaw at each of ``count`` frames."""
-        if self.swing is None:
-            return [self.turn * i / count for i in range(count)]
-        return [self.swing * float(np.sin(2 * np.pi * i / count)) for i in range(count)]
+        return [self.yaw(i, count) for i in range(count)]
 
 
 @dataclass(frozen=True)
 class Take:
     """A take through a rig: the rig's layer stack, the weight table of the frames shown,
-    the take's name (its file, for titles) and its rate."""
+    the take's name (its file, for titles), its rate, and its curves (every one, not only
+    the rig's inputs: they drive a head's shapes on the table's clock)."""
 
     stack: LayerStack
     table: WeightTable
     name: str = ""
     fps: float = 24.0
+    curves: Mapping[str, Curve] | None = None
 
     @property
     def rig(self) -> Rig:
         return self.stack.rig
 
     @classmethod
-    def from_rig(cls, rig: Rig, table: WeightTable, name: str = "", fps: float = 24.0) -> Take:
+    def from_rig(cls, rig: Rig, table: WeightTable, name: str = "", fps: float = 24.0,
+                 curves: Mapping[str, Curve] | None = None) -> Take:
         """The take with ``rig``'s maps loaded: normal, and albedo where the rig has one."""
         from facerig.engine import LayerStack
 
         channels = ("normal", "albedo") if "albedo" in rig.base else ("normal",)
-        return cls(LayerStack.from_rig(rig, channels=channels), table, name, fps)
+        return cls(LayerStack.from_rig(rig, channels=channels), table, name, fps, curves)
 
 
 def pick_frames(frames: np.ndarray, count: int | None) -> np.ndarray:
@@ -142,10 +152,12 @@ class Panels:
 
 
 class FrameSource(Protocol):
-    """Where each frame's maps come from: one label per panel, and per frame the take's
-    frame number shown, its weights, its panels' maps and the notes a contact sheet shows."""
+    """Where each frame's maps come from: one label per panel and whether it shows the
+    neutral pose (``still``), and per frame the take's frame number shown, its weights,
+    its panels' maps and the notes a contact sheet shows."""
 
     labels: tuple[str, ...]
+    still: tuple[bool, ...]
     numbers: tuple[int, ...]
     weights: tuple[dict[str, float], ...]
 
@@ -163,6 +175,7 @@ class TakeSource:
         table = take.table
         self._panels = Panels(take.stack, methods, split)
         self.labels = self._panels.labels
+        self.still = (True, False) if self._panels._split else (False,) * len(self.labels)
         self.numbers = tuple(int(f) for f in table.frames)
         count = _check_count(len(self.numbers))
         self.weights = tuple({name: float(values[i]) for name, values in table.weights.items()}
@@ -183,6 +196,7 @@ class FixedSource:
     when None) shown for ``count`` frames."""
 
     labels = ("maps",)
+    still = (False,)
 
     def __init__(self, normal: np.ndarray, albedo: np.ndarray | None = None, *,
                  count: int = 48) -> None:
@@ -220,11 +234,14 @@ class Frame:
 
 
 def render_panels(renderer: Renderer, framing: Framing, labels: Sequence[str],
-                  panel_maps: Sequence[Mapping[str, np.ndarray]], yaw: float, view: str
-                  ) -> list[np.ndarray]:
-    """Each panel's maps drawn at ``yaw``; labelled where there are several."""
+                  panel_maps: Sequence[Mapping[str, np.ndarray]], yaw: float, view: str,
+                  surfaces: Sequence[SurfaceMesh] = ()) -> list[np.ndarray]:
+    """Each panel's maps drawn at ``yaw``, on its surface where ``surfaces`` gives one per
+    panel (the renderer's own otherwise); labelled where there are several."""
     panels = []
-    for label, frame_maps in zip(labels, panel_maps):
+    for i, (label, frame_maps) in enumerate(zip(labels, panel_maps)):
+        if surfaces:
+            renderer.set_surface(surfaces[i])
         renderer.set_maps(normal=frame_maps["normal"],
                           albedo=frame_maps.get("albedo", np.full((1, 1, 3), _GREY)))
         image = renderer.render(framing, yaw=yaw, view=view)
@@ -232,13 +249,26 @@ def render_panels(renderer: Renderer, framing: Framing, labels: Sequence[str],
     return panels
 
 
-def shoot(source: FrameSource, renderer: Renderer, framing: Framing, shot: Shot
-          ) -> Iterator[Frame]:
-    """Every frame of ``source`` drawn by ``renderer``, as ``shot`` shoots it."""
-    for index, yaw in enumerate(shot.yaws(len(source))):
-        started = time.perf_counter()
-        panel_maps = source.maps(index)
-        composed = time.perf_counter()
-        panels = render_panels(renderer, framing, source.labels, panel_maps, yaw, shot.view)
-        yield Frame(index, source.numbers[index], yaw, panels, np.concatenate(panels, axis=1),
-                    source.notes(index), composed - started, time.perf_counter() - composed)
+def draw_frame(source: FrameSource, renderer: Renderer, framing: Framing, shot: Shot,
+               index: int, motion: Motion | None = None) -> Frame:
+    """Frame ``index`` of ``source`` drawn by ``renderer`` as ``shot`` shoots it, on the
+    surface ``motion`` gives that frame (the renderer's own where None). Its compose time
+    holds the deformation's."""
+    yaw = shot.yaw(index, len(source))
+    started = time.perf_counter()
+    panel_maps = source.maps(index)
+    surfaces = [] if motion is None or not motion.moving else [
+        motion.surface(index, neutral) for neutral in source.still]
+    composed = time.perf_counter()
+    panels = render_panels(renderer, framing, source.labels, panel_maps, yaw, shot.view,
+                           surfaces)
+    return Frame(index, source.numbers[index], yaw, panels, np.concatenate(panels, axis=1),
+                 source.notes(index), composed - started, time.perf_counter() - composed)
+
+
+def shoot(source: FrameSource, renderer: Renderer, framing: Framing, shot: Shot,
+          motion: Motion | None = None) -> Iterator[Frame]:
+    """Every frame of ``source`` drawn by ``renderer``, as ``shot`` shoots it (see
+    :func:`draw_frame`)."""
+    for index in range(len(source)):
+        yield draw_frame(source, renderer, framing, shot, index, motion)

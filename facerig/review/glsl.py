@@ -6,7 +6,8 @@ normal and tangent are not renormalised, the bitangent is ``w * cross(N, T)``, a
 perturbed normal is normalised. The environment's irradiance is Ramamoorthi and Hanrahan's
 ``(n, 1)^T M (n, 1)`` per channel at that normal (:mod:`facerig.review.environment`),
 divided by pi (Lambert) and clamped at 0. Colour textures hold linear light; the output is
-encoded to sRGB once, here.
+encoded to sRGB once, here. Triangles drawn ``u_plain`` (eyes, teeth, parts in other UV
+tiles) read neither map: the vertex normal and one constant albedo.
 """
 
 from __future__ import annotations
@@ -53,6 +54,8 @@ uniform mat4 u_environment[3];
 uniform float u_specular;
 uniform float u_shininess;
 uniform vec4 u_flat_colour;
+uniform int u_plain;
+uniform vec3 u_plain_colour;
 out vec4 colour;
 
 vec3 srgb(vec3 linear) {
@@ -63,11 +66,11 @@ vec3 srgb(vec3 linear) {
 
 void main() {
     if (u_mode == 2) { colour = u_flat_colour; return; }
-    vec3 texel = texture(u_normal_map, v_uv).xyz;
+    vec3 texel = u_plain == 1 ? vec3(0.0, 0.0, 1.0) : texture(u_normal_map, v_uv).xyz;
     if (u_mode == 1) { colour = vec4(clamp(normalize(texel) * 0.5 + 0.5, 0.0, 1.0), 1.0); return; }
     vec3 bitangent = v_tangent.w * cross(v_normal, v_tangent.xyz);
     vec3 n = normalize(texel.x * v_tangent.xyz + texel.y * bitangent + texel.z * v_normal);
-    vec3 albedo = texture(u_albedo_map, v_uv).rgb;
+    vec3 albedo = u_plain == 1 ? u_plain_colour : texture(u_albedo_map, v_uv).rgb;
     vec3 diffuse = vec3(u_ambient);
     if (u_has_environment == 1) {
         vec4 n4 = vec4(n, 1.0);

@@ -1,8 +1,9 @@
 """The review verbs from files: read and check every input, then render.
 
-``facerig turntable`` and ``facerig review`` each call one function here; every input (mesh,
+``facerig turntable`` and ``facerig review`` each call one function here; every input (head,
 rig and its maps, curves, frame range, methods, environment, output template) is read and
-checked before the first frame is drawn, so bad input leaves no output behind.
+checked before the first frame is drawn, so bad input leaves no output behind. A head with
+shapes moves with the take unless ``static``; one that cannot move says why, once.
 """
 
 from __future__ import annotations
@@ -19,11 +20,12 @@ from facerig.maps.blend import resolve
 from facerig.review.environment import load_environment
 from facerig.review.frames import FixedSource, Shot, Take, TakeSource, pick_frames
 from facerig.review.lights import STUDIO, LightRig, environment_rig
-from facerig.heads import load_mesh
+from facerig.review.motion import Motion, take_weights
+from facerig.heads import load_head
 from facerig.review.page import COMPARED_METHODS, Review, write_review
 from facerig.review.turntable import Turntable, check_output, render_turntable
 
-__all__ = ["DEFAULT_COUNT", "Lighting", "run_turntable", "run_review"]
+__all__ = ["DEFAULT_COUNT", "Lighting", "HeadSpec", "run_turntable", "run_review"]
 
 #: Turntable frames when neither a count nor a frame range is given: one turn in 2 s at 24 fps.
 DEFAULT_COUNT = 48
@@ -52,6 +54,28 @@ class Lighting:
                                fixed_to=self.fixed_to)
 
 
+@dataclass(frozen=True)
+class HeadSpec:
+    """The head as the command line gives it: a mesh file or an OBJ folder (the bundled
+    head when None), held ``static`` or moving with the take, the rig's maps on
+    ``face_materials`` (default: the face's)."""
+
+    path: Path_ | None = None
+    static: bool = False
+    face_materials: Sequence[str] = ()
+
+    def motion(self, take: Take | None, say: Callable[[str], None] | None = None) -> Motion:
+        """The head's motion over ``take``'s frames (still without a take or when
+        ``static``); why it cannot move goes to ``say``, once."""
+        head = load_head(self.path)
+        weights, note = None, ""
+        if take is not None and take.curves is not None and not self.static:
+            weights, note = take_weights(head, take.curves, take.table.seconds)
+        if note and say is not None:
+            say(f"note: {note}")
+        return Motion(head, weights, face_materials=self.face_materials, note=note)
+
+
 def _take(rig_path: Path_, curves_path: Path_, frames: str | None, count: int | None,
           fps: float) -> Take:
     from facerig.curves.timing import parse_frame_range
@@ -63,7 +87,7 @@ def _take(rig_path: Path_, curves_path: Path_, frames: str | None, count: int | 
     curves = load_curves(curves_path, fps)
     span = parse_frame_range(frames) if frames else curve_frames(curves, fps, source=source)
     table = rig_weights(rig, curves, fps, frames=pick_frames(span, count), source=source)
-    return Take.from_rig(rig, table, source, fps)
+    return Take.from_rig(rig, table, source, fps, curves)
 
 
 def _fixed_maps(paths: Sequence[Path_], convention: str) -> tuple[np.ndarray, np.ndarray | None]:
@@ -87,7 +111,7 @@ def _fixed_maps(paths: Sequence[Path_], convention: str) -> tuple[np.ndarray, np
 def run_turntable(
     output: Path_,
     *,
-    mesh: Path_ | None = None,
+    head: HeadSpec = HeadSpec(),
     rig: Path_ | None = None,
     curves: Path_ | None = None,
     frames: str | None = None,
@@ -99,13 +123,18 @@ def run_turntable(
     split: bool = False,
     shot: Shot = Shot(),
     lighting: Lighting = Lighting(),
-    progress: Callable[[str], None] | None = None,
+    progress: bool = False,
+    say: Callable[[str], None] | None = None,
+    workers: int = 1,
+    dask: str | None = None,
 ) -> Turntable:
     """A turntable of a rig driven by curves (``count`` frames spread over ``frames`` or
     the curves' span; every blend method of ``methods`` side by side, or neutral beside
     the expression with ``split``), or of fixed ``maps`` (normal, optional albedo) over
-    ``count`` frames; shot as ``shot`` says, lit as ``lighting`` says. Every input is read
-    and checked before the first frame is drawn."""
+    ``count`` frames; on ``head``, shot as ``shot`` says, lit as ``lighting`` says, drawn
+    on ``workers`` processes or ``dask`` (:func:`~facerig.review.turntable.frames_of`), a
+    progress bar where ``progress``, notes to ``say``. Every input is read and checked
+    before the first frame is drawn."""
     check_output(output)
     lights = lighting.rig()
     if bool(maps) == bool(rig or curves):
@@ -115,17 +144,18 @@ def run_turntable(
     if maps and (methods or split):
         raise InputError("--compare and --split need a rig: fixed maps have no layers")
     methods = [resolve(name) for name in methods]
-    surface = load_mesh(mesh)
+    take = None
     if maps:
         normal, albedo = _fixed_maps(maps, convention)
         source = FixedSource(normal, albedo, count=DEFAULT_COUNT if count is None else count)
     else:
         if count is None and not frames:
             count = DEFAULT_COUNT
-        source = TakeSource(_take(rig, curves, frames, count, fps), methods=methods,
-                            split=split)
-    return render_turntable(output, source, mesh=surface, shot=shot, lights=lights, fps=fps,
-                            progress=progress)
+        take = _take(rig, curves, frames, count, fps)
+        source = TakeSource(take, methods=methods, split=split)
+    return render_turntable(output, source, mesh=head.motion(take, say), shot=shot,
+                            lights=lights, fps=fps, progress=progress, workers=workers,
+                            dask=dask)
 
 
 def run_review(
@@ -133,7 +163,7 @@ def run_review(
     *,
     rig: Path_,
     curves: Path_,
-    mesh: Path_ | None = None,
+    head: HeadSpec = HeadSpec(),
     frames: str | None = None,
     count: int = DEFAULT_COUNT,
     methods: Sequence[str] = COMPARED_METHODS,
@@ -141,14 +171,17 @@ def run_review(
     fps: float = 24.0,
     shot: Shot = Shot(),
     lighting: Lighting = Lighting(),
-    progress: Callable[[str], None] | None = None,
+    progress: bool = False,
+    say: Callable[[str], None] | None = None,
+    workers: int = 1,
+    dask: str | None = None,
 ) -> Review:
     """The review page of a take (every frame of ``frames``, or the curves' span) in
-    ``folder``: ``count`` turntable frames shot as ``shot`` says, lit as :func:`run_turntable`
-    lights them."""
+    ``folder``: ``count`` turntable frames on ``head`` shot as ``shot`` says, lit and drawn
+    as :func:`run_turntable` lights and draws them."""
     lights = lighting.rig()
     methods = [resolve(name) for name in methods]
-    surface = load_mesh(mesh)
-    return write_review(folder, _take(rig, curves, frames, None, fps), mesh=surface, shot=shot,
-                        lights=lights, count=count, methods=methods, bake_frame=bake_frame,
-                        progress=progress)
+    take = _take(rig, curves, frames, None, fps)
+    return write_review(folder, take, mesh=head.motion(take, say), shot=shot, lights=lights,
+                        count=count, methods=methods, bake_frame=bake_frame,
+                        progress=progress, workers=workers, dask=dask)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import html
 import os
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from urllib.parse import quote
@@ -25,8 +25,8 @@ from facerig.io.mapfiles import write_normals
 from facerig.maps.colour import linear_to_srgb
 from facerig.review.frames import Shot, Take, TakeSource, pick_frames
 from facerig.review.lights import STUDIO, LightRig
-from facerig.heads import load_mesh
-from facerig.heads.surface import SurfaceMesh
+from facerig.review.motion import Motion
+from facerig.heads import SurfaceMesh, load_mesh
 from facerig.review.turntable import Turntable, compare_strip, render_turntable
 
 __all__ = ["COMPARED_METHODS", "Review", "peak_frame", "table_rows", "write_review"]
@@ -141,21 +141,24 @@ def write_review(
     folder: str | os.PathLike,
     take: Take,
     *,
-    mesh: SurfaceMesh | None = None,
+    mesh: SurfaceMesh | Motion | None = None,
     shot: Shot = Shot(),
     lights: LightRig = STUDIO,
     count: int = 48,
     methods: Sequence[str] = COMPARED_METHODS,
     bake_frame: int | None = None,
     turntable: Turntable | None = None,
-    progress: Callable[[str], None] | None = None,
+    progress: bool = False,
+    workers: int = 1,
+    dask: str | None = None,
 ) -> Review:
     """Write the review of ``take`` (its weight table holding every frame of the take)
     into ``folder``: ``index.html`` beside its pictures.
 
     ``turntable`` reuses one already rendered inside ``folder``; otherwise ``count`` frames
-    spread over the take are rendered as ``shot`` shoots them under ``lights`` (see
-    :func:`~facerig.review.turntable.render_turntable`). ``bake_frame`` (default: the frame
+    spread over the take are rendered as ``shot`` shoots them under ``lights`` on ``mesh``
+    (a still surface, or a head's motion over every frame of the take), on ``workers`` or
+    ``dask`` (see :func:`~facerig.review.turntable.render_turntable`). ``bake_frame`` (default: the frame
     where the weights peak) is the frame the method strip (at most 384 px a panel) and the
     baked maps show.
     """
@@ -169,13 +172,15 @@ def write_review(
     if bake not in frames:
         raise InputError(f"frame {bake} is not in the take's frames {frames[0]}..{frames[-1]}")
     folder = ensure_folder(folder)
-    mesh = load_mesh() if mesh is None else mesh
+    motion = mesh if isinstance(mesh, Motion) else Motion(load_mesh() if mesh is None else mesh)
     title = f"{Path(take.name).name or 'take'} through {rig.name}"
     if turntable is None:
-        shown = Take(stack, table_rows(table, pick_frames(np.arange(len(frames)), count)))
+        rows = pick_frames(np.arange(len(frames)), count)
+        shown = Take(stack, table_rows(table, rows))
         turntable = render_turntable(folder / "turntable" / "turntable.####.png",
-                                     TakeSource(shown), mesh=mesh, shot=shot, lights=lights,
-                                     fps=take.fps, progress=progress)
+                                     TakeSource(shown), mesh=motion.rows(rows), shot=shot,
+                                     lights=lights, fps=take.fps, progress=progress,
+                                     workers=workers, dask=dask)
     _check_inside(folder, turntable)
     plot = plot_weights(folder / "weights.png", table, title=title)
 
@@ -191,7 +196,8 @@ def write_review(
     albedo = write_image(baked / f"albedo.{bake:04d}.png",
                          linear_to_srgb(albedo_map) if albedo_map is not None
                          else np.full((8, 8, 3), 0.5, np.float32), bits=8, colorspace="sRGB")
-    strip = compare_strip(stack, weights, methods, mesh=mesh,
+    strip = compare_strip(stack, weights, methods, mesh=motion,
+                          surface=motion.surface(row) if motion.moving else None,
                           shot=replace(shot, size=min(shot.size, 384)), lights=lights)
     compare = write_image(folder / f"compare.{bake:04d}.png", strip, bits=8, colorspace="sRGB")
 

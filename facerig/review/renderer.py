@@ -1,9 +1,12 @@
-"""A review renderer: one GL context, one mesh, its maps replaced frame by frame.
+"""A review renderer: one GL context, one mesh, its maps (and, for a head that moves, its
+vertices) replaced frame by frame.
 
 Maps reach the GPU as 32-bit float textures: a 16-bit or float normal map keeps every
 level (pyrender's own textures are cut to 8 bits), and albedo arrives linear, decoded from
 sRGB once by whoever read it. Normal maps are unit OpenGL-convention normals (+Y towards
-row 0, which is +v); the GPU interpolates and the pixel shader renormalises.
+row 0, which is +v); the GPU interpolates and the pixel shader renormalises. Triangles a
+:class:`~facerig.review.paint.Paint` marks plain are drawn after the mapped ones, one draw
+per colour, without the maps.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from facerig.gl import GLContext, link_program
 from facerig.review.framing import Framing, yaw_rotation
 from facerig.review.glsl import FRAGMENT, MODES, VERTEX
 from facerig.review.lights import MAX_LIGHTS, STUDIO, LightRig
+from facerig.review.paint import Paint
 from facerig.heads.surface import SurfaceMesh
 
 __all__ = ["BACKGROUND", "MAX_SIZE", "VIEWS", "Renderer"]
@@ -47,9 +51,33 @@ def _check_map(name: str, image: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(image[::-1, :, :3])
 
 
+def _interleaved(mesh: SurfaceMesh) -> np.ndarray:
+    return np.ascontiguousarray(np.column_stack(
+        [mesh.positions, mesh.normals, mesh.tangents, mesh.uv]).astype(np.float32))
+
+
+def _groups(count: int, paint: Paint | None) -> tuple[np.ndarray | None, list]:
+    """The order to draw triangles in (None: as given) and the draws: ``(first, count,
+    colour)``, colour None for the mapped triangles."""
+    if paint is None or not paint.plain:
+        return None, [(0, count, None)]
+    if len(paint.mapped) != count:
+        raise InputError(f"a paint of {len(paint.mapped)} triangles for a mesh of {count}")
+    colours, group = np.unique(paint.colours, axis=0, return_inverse=True)
+    group = np.where(paint.mapped, -1, group.reshape(-1))
+    order = np.argsort(group, kind="stable")
+    draws, first = [], 0
+    for value in np.unique(group):
+        size = int((group == value).sum())
+        draws.append((first, size, None if value < 0 else tuple(colours[value])))
+        first += size
+    return order, draws
+
+
 class Renderer:
     """Draws one :class:`SurfaceMesh` at ``size`` pixels into a multisampled float target
-    (``samples`` per pixel, 0 for none).
+    (``samples`` per pixel, 0 for none); ``paint`` says which triangles wear the maps
+    (default: all of them).
 
     Use as a context manager (or call :meth:`close`): it holds a GL context and its objects.
     """
@@ -62,6 +90,7 @@ class Renderer:
         lights: LightRig = STUDIO,
         background: tuple[float, float, float] = BACKGROUND,
         samples: int = 4,
+        paint: Paint | None = None,
     ) -> None:
         self.width, self.height = _check_size(size)
         self.lights = lights
@@ -70,8 +99,10 @@ class Renderer:
         self._context = GLContext()
         gl = self._gl = self._context.gl
         self._program = link_program(gl, VERTEX, FRAGMENT)
-        self._count = int(mesh.faces.size)
+        self._vertices, self._indices = len(mesh.positions), int(mesh.faces.size)
+        self._order, self._draws = _groups(len(mesh.faces), paint)
         self._buffers, self._vao = self._upload_mesh(mesh)
+        self._surface = mesh  # the surface in the vertex buffer
         self._textures = {name: self._new_texture() for name in ("normal", "albedo")}
         self._framebuffers, self._renderbuffers = self._make_targets()
         self.set_maps(normal=np.array([[[0.0, 0.0, 1.0]]]), albedo=np.ones((1, 1, 3)))
@@ -79,13 +110,12 @@ class Renderer:
     # -- set-up ---------------------------------------------------------------------------
     def _upload_mesh(self, mesh: SurfaceMesh) -> tuple[list[int], int]:
         gl = self._gl
-        interleaved = np.ascontiguousarray(np.column_stack(
-            [mesh.positions, mesh.normals, mesh.tangents, mesh.uv]).astype(np.float32))
+        interleaved = _interleaved(mesh)
         vao = gl.glGenVertexArrays(1)
         gl.glBindVertexArray(vao)
         vertex_buffer, index_buffer = gl.glGenBuffers(2)
         gl.glBindBuffer(gl.GL_ARRAY_BUFFER, vertex_buffer)
-        gl.glBufferData(gl.GL_ARRAY_BUFFER, interleaved.nbytes, interleaved, gl.GL_STATIC_DRAW)
+        gl.glBufferData(gl.GL_ARRAY_BUFFER, interleaved.nbytes, interleaved, gl.GL_DYNAMIC_DRAW)
         stride = _FLOATS_PER_VERTEX * 4
         offset = 0
         for location, width in enumerate((3, 3, 4, 2)):
@@ -93,7 +123,8 @@ class Renderer:
             gl.glVertexAttribPointer(location, width, gl.GL_FLOAT, gl.GL_FALSE, stride,
                                      ctypes.c_void_p(offset))
             offset += width * 4
-        indices = np.ascontiguousarray(mesh.faces, dtype=np.uint32)
+        faces = mesh.faces if self._order is None else mesh.faces[self._order]
+        indices = np.ascontiguousarray(faces, dtype=np.uint32)
         gl.glBindBuffer(gl.GL_ELEMENT_ARRAY_BUFFER, index_buffer)
         gl.glBufferData(gl.GL_ELEMENT_ARRAY_BUFFER, indices.nbytes, indices, gl.GL_STATIC_DRAW)
         gl.glBindVertexArray(0)
@@ -135,6 +166,23 @@ class Renderer:
         return framebuffers, [colour, depth, resolved]
 
     # -- per frame ------------------------------------------------------------------------
+    def set_surface(self, mesh: SurfaceMesh) -> None:
+        """Replace every vertex's position, normal, tangent and UV (a frame of a head that
+        moves): the same vertices and triangles, so the buffer is rewritten in place; the
+        surface already there costs nothing."""
+        if mesh is self._surface:
+            return
+        if len(mesh.positions) != self._vertices:
+            raise InputError(f"a surface of {len(mesh.positions)} vertices for a renderer "
+                             f"of {self._vertices}")
+        gl = self._gl
+        self._context.make_current()
+        interleaved = _interleaved(mesh)
+        gl.glBindBuffer(gl.GL_ARRAY_BUFFER, self._buffers[0])
+        gl.glBufferSubData(gl.GL_ARRAY_BUFFER, 0, interleaved.nbytes, interleaved)
+        gl.glBindBuffer(gl.GL_ARRAY_BUFFER, 0)
+        self._surface = mesh
+
     def set_maps(self, *, normal: np.ndarray | None = None, albedo: np.ndarray | None = None
                  ) -> None:
         """Replace the normal map (unit OpenGL normals) and/or the albedo (linear RGB)."""
@@ -186,6 +234,7 @@ class Renderer:
         gl.glUniform4f(location("u_flat_colour"), *_EDGE_COLOUR)
         gl.glUniform1i(location("u_normal_map"), 0)
         gl.glUniform1i(location("u_albedo_map"), 1)
+        gl.glUniform1i(location("u_plain"), 0)
 
     def render(self, framing: Framing, *, yaw: float = 0.0, view: str = "shaded") -> np.ndarray:
         """The mesh turned ``yaw`` degrees (right-handed about +Y), HxWx3 float32 sRGB 0..1."""
@@ -210,7 +259,7 @@ class Renderer:
         if view == "wireframe":  # the surface pushed back a little so its edges draw over it
             gl.glEnable(gl.GL_POLYGON_OFFSET_FILL)
             gl.glPolygonOffset(1.0, 1.0)
-        gl.glDrawElements(gl.GL_TRIANGLES, self._count, gl.GL_UNSIGNED_INT, None)
+        self._draw_surface()
         if view == "wireframe":
             gl.glDisable(gl.GL_POLYGON_OFFSET_FILL)
             gl.glDepthFunc(gl.GL_LEQUAL)
@@ -218,12 +267,25 @@ class Renderer:
             gl.glUniform1i(mode, MODES["flat"])
             gl.glEnable(gl.GL_BLEND)
             gl.glBlendFunc(gl.GL_SRC_ALPHA, gl.GL_ONE_MINUS_SRC_ALPHA)
-            gl.glDrawElements(gl.GL_TRIANGLES, self._count, gl.GL_UNSIGNED_INT, None)
+            gl.glDrawElements(gl.GL_TRIANGLES, self._indices, gl.GL_UNSIGNED_INT, None)
             gl.glDisable(gl.GL_BLEND)
             gl.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_FILL)
             gl.glDepthFunc(gl.GL_LESS)
         gl.glBindVertexArray(0)
         return self._read()
+
+    def _draw_surface(self) -> None:
+        """The mapped triangles, then each plain colour's."""
+        gl = self._gl
+        plain = gl.glGetUniformLocation(self._program, "u_plain")
+        colour = gl.glGetUniformLocation(self._program, "u_plain_colour")
+        for first, count, rgb in self._draws:
+            if rgb is not None:
+                gl.glUniform1i(plain, 1)
+                gl.glUniform3f(colour, *rgb)
+            gl.glDrawElements(gl.GL_TRIANGLES, count * 3, gl.GL_UNSIGNED_INT,
+                              ctypes.c_void_p(first * 3 * 4))
+        gl.glUniform1i(plain, 0)
 
     def _read(self) -> np.ndarray:
         gl = self._gl

@@ -1,4 +1,4 @@
-"""Where turntable frames go: a PNG sequence, the movies, a contact sheet, progress lines.
+"""Where turntable frames go: a PNG sequence, the movies, a contact sheet, a progress bar.
 
 Each sink is a context manager that takes :class:`~facerig.review.frames.Frame` objects
 one at a time (``add``) and finishes its files on leaving; a verb composes the ones it
@@ -101,17 +101,26 @@ class ContactSheet:
 
 
 class Progress:
-    """A line per frame to ``say``: its place in the ``count``, the take's frame, the yaw."""
+    """A progress bar on stderr over ``count`` frames (tqdm), the take's frame and the yaw
+    of the last one drawn beside it."""
 
-    def __init__(self, say: Callable[[str], None], count: int) -> None:
-        self._say, self._count = say, count
+    def __init__(self, count: int, desc: str = "turntable") -> None:
+        self._count, self._desc = count, desc
+        self._bar = None
 
     def __enter__(self) -> Progress:
+        import sys
+
+        from tqdm import tqdm
+
+        self._bar = tqdm(total=self._count, unit="frame", desc=self._desc, file=sys.stderr,
+                         dynamic_ncols=True, smoothing=0.1)
         return self
 
     def __exit__(self, *exc_info: object) -> None:
-        return None
+        self._bar.close()
 
     def add(self, frame: Frame) -> None:
-        self._say(f"frame {frame.index + 1}/{self._count} (take frame {frame.number}, "
-                  f"yaw {frame.yaw:.0f})")
+        self._bar.set_postfix_str(f"take frame {frame.number}, yaw {frame.yaw:.0f}",
+                                  refresh=False)
+        self._bar.update(1)

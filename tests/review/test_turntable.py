@@ -89,7 +89,7 @@ def test_a_mesh_without_uvs_is_refused(tmp_path):
     path = tmp_path / "cube.obj"
     trimesh.creation.box().export(path)
     assert "vt " not in path.read_text()
-    with pytest.raises(InputError, match="no UV coordinates"):
+    with pytest.raises(InputError, match="UV coordinates"):
         load_mesh(path)
     code = main(["turntable", str(path), "--maps", str(tmp_path / "n.png"),
                  "-o", str(tmp_path / "t.####.png")])

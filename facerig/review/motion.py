@@ -1,0 +1,95 @@
+"""The head a turntable shows: its surface at each frame, deformed by the frame's shape
+weights (the same curves and frame clock as the layer weights), or still.
+
+A head without shapes, a take that drives none of them, or ``still`` gives the neutral
+surface every frame, as turntables drew before heads moved; :attr:`Motion.note` says why
+once. The paint (which triangles wear the maps) is fixed per head.
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from facerig.heads import Head, SurfaceMesh, deform, surface
+from facerig.review.paint import Paint, paint
+
+if TYPE_CHECKING:
+    from facerig.curves.curve import Curve
+
+_HALF = re.compile(r"_[LR]$")  # a shape split in halves takes the whole shape's input
+
+__all__ = ["Motion", "take_weights"]
+
+
+def take_weights(head: Head, curves: Mapping[str, Curve], seconds: np.ndarray
+                 ) -> tuple[np.ndarray | None, str]:
+    """Each shape's weight at each of ``seconds`` (FxS float32) from the take's ``curves``,
+    and a note for a head that therefore holds still (no shapes; none driven): the shape
+    whose name canonicalises to a curve's input, or whose half (``browInnerUp_L``) does."""
+    from facerig.curves.names import canonical_input
+
+    if not len(head.shapes):
+        return None, f"{head.source} has no shapes: the head renders still"
+    sampled = {canonical_input(name) or name: curve for name, curve in curves.items()}
+    weights = np.zeros((len(seconds), len(head.shapes)), np.float32)
+    driven = 0
+    for s, name in enumerate(head.shapes.names):
+        whole = _HALF.sub("", name)
+        key = canonical_input(name) or canonical_input(whole)
+        if key in sampled:
+            weights[:, s] = sampled[key].evaluate(np.asarray(seconds, np.float64))
+            driven += 1
+    if not driven:
+        return None, (f"the take drives none of the {len(head.shapes)} shapes of "
+                      f"{head.source}: the head renders still")
+    return weights, ""
+
+
+class Motion:
+    """``head`` deformed by ``weights`` (FxS float32: one row per turntable frame, one
+    column per shape of the head, or None for a head that holds still), its triangles
+    painted for ``face_materials`` (see :func:`~facerig.review.paint.paint`)."""
+
+    def __init__(self, head: Head | SurfaceMesh, weights: np.ndarray | None = None, *,
+                 face_materials: Sequence[str] = (), note: str = "") -> None:
+        if isinstance(head, SurfaceMesh):  # a bare surface: still, every triangle mapped
+            self.neutral, self.head, self.paint = head, None, None
+        else:
+            self.head = head
+            self.neutral = surface(head)
+            self.paint: Paint | None = paint(head.uv, head.faces, head.face_material,
+                                             head.materials, face_materials)
+        self.weights = None if weights is None else np.asarray(weights, np.float32)
+        if self.head is None or not len(self.head.shapes) or not np.any(self.weights):
+            self.weights = None
+        self.note = note
+        self._last: tuple[bytes, SurfaceMesh] | None = None
+
+    def rows(self, indices: np.ndarray) -> Motion:
+        """The same head over the frames ``indices`` of this motion's."""
+        picked = copy.copy(self)
+        picked._last = None
+        if self.weights is not None:
+            picked.weights = self.weights[np.asarray(indices)]
+        return picked
+
+    @property
+    def moving(self) -> bool:
+        """Whether any frame's surface differs from the neutral."""
+        return self.weights is not None
+
+    def surface(self, index: int, neutral: bool = False) -> SurfaceMesh:
+        """The surface at turntable frame ``index`` (the neutral's where ``neutral``, or
+        where the head holds still); the last one is kept, so a repeat costs nothing."""
+        if self.weights is None or neutral:
+            return self.neutral
+        row = self.weights[index]
+        key = row.tobytes()
+        if self._last is None or self._last[0] != key:
+            self._last = (key, surface(self.head, deform(self.head, row)))
+        return self._last[1]

@@ -1,0 +1,82 @@
+"""Which triangles of a head wear the rig's maps, and the plain colour of the rest.
+
+A rig's maps are painted for one material of a head (the face) in one UV tile: the first,
+1001 (docs/conventions.md, "UDIM": tile = 1001 + floor(u) + 10 floor(v)). Eyes, teeth,
+lashes and every part whose UVs sit in another tile (ICT-FaceKit gives each part its own)
+would sample the face's wrinkles where they do not belong, so they are drawn plain: the
+vertex normal, no normal map, one constant albedo per material.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from facerig.errors import InputError
+
+__all__ = ["PLAIN_GREY", "Paint", "udim_tiles", "paint"]
+
+#: Linear albedo of a plain material that no colour below names.
+PLAIN_GREY = (0.45, 0.45, 0.45)
+
+# linear albedo of plain materials by a word of their name (case ignored), first match wins
+_COLOURS = (
+    ("sclera", (0.75, 0.72, 0.68)), ("iris", (0.05, 0.03, 0.02)),
+    ("pupil", (0.01, 0.01, 0.01)), ("teeth", (0.7, 0.65, 0.55)),
+    ("tooth", (0.7, 0.65, 0.55)), ("gum", (0.45, 0.12, 0.12)),
+    ("tongue", (0.45, 0.12, 0.12)), ("lash", (0.03, 0.025, 0.02)),
+)
+
+_FACE = re.compile(r"(^|[^a-z])face")  # M_Face, face_skin; not surface
+
+
+@dataclass(frozen=True)
+class Paint:
+    """Per triangle: whether it wears the maps (``mapped``, F bool) and, where not, its
+    linear albedo (``colours``, Fx3 float32)."""
+
+    mapped: np.ndarray
+    colours: np.ndarray
+
+    @property
+    def plain(self) -> bool:
+        """Whether any triangle is drawn plain."""
+        return not bool(self.mapped.all())
+
+
+def udim_tiles(uv: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """The UDIM tile (1001, 1002, ... 1011 above 1001) of each triangle's UV centroid."""
+    centre = np.asarray(uv, np.float64)[np.asarray(faces)].mean(axis=1)
+    return (1001 + np.floor(centre[:, 0]) + 10 * np.floor(centre[:, 1])).astype(np.int64)
+
+
+def _colour(material: str) -> tuple[float, float, float]:
+    name = material.lower()
+    return next((colour for word, colour in _COLOURS if word in name), PLAIN_GREY)
+
+
+def paint(uv: np.ndarray, faces: np.ndarray, face_material: np.ndarray,
+          materials: Sequence[str], face_materials: Sequence[str] = ()) -> Paint:
+    """The paint of a head: the triangles of ``face_materials`` (default: a material
+    named like ``face``, else the first) whose UVs lie in tile 1001 wear the maps; the
+    rest are plain. A name given that the head lacks is refused, listing its materials."""
+    materials = list(materials)
+    face_material = np.asarray(face_material)
+    if face_materials:
+        missing = [name for name in face_materials if name not in materials]
+        if missing:
+            raise InputError(f"--face-materials {', '.join(missing)}: the head has no such "
+                             f"material (it has {', '.join(materials) or 'none'})")
+        chosen = [materials.index(name) for name in face_materials]
+    elif len(materials) <= 1:
+        chosen = [0]
+    else:
+        named = [i for i, name in enumerate(materials) if _FACE.search(name.lower())]
+        chosen = named[:1] or [0]
+    mapped = np.isin(face_material, chosen) & (udim_tiles(uv, faces) == 1001)
+    table = np.array([_colour(name) for name in materials] or [PLAIN_GREY], np.float32)
+    colours = table[np.clip(face_material, 0, len(table) - 1)]
+    return Paint(mapped, colours)
