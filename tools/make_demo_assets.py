@@ -1,10 +1,12 @@
-"""Write the bundled demo face: head mesh, skin maps, wrinkle layers, masks, MetaHuman maps and masks.
+"""Write the bundled demo face: head mesh and its blendshapes, skin maps, wrinkle layers, masks, MetaHuman maps and masks.
 
     .venv/bin/python tools/make_demo_assets.py --out maps --size 1024 --preview docs/assets.png
 
 Deterministic: the same arguments write the same bytes. The layout is documented in
 ``facerig.demo.layout.LANDMARKS`` and ``facerig.demo.regions.REGIONS``, written to
-``<out>/layout.json``.
+``<out>/layout.json``. ``head.glb`` is the head with the ARKit blendshapes of
+``facerig.demo.shapes`` as named morph targets; it is packed with pygltflib (the ``test``
+extra), which the asset tool alone needs.
 """
 
 from __future__ import annotations
@@ -19,22 +21,25 @@ import numpy as np
 import trimesh
 from trimesh.exchange.obj import export_obj
 
-from facerig.demo import creases, head, layout, regions, skin
+from facerig.demo import creases, head, layout, regions, shapes, skin
 from facerig.demo.layout import face_crop
 from facerig.maps.blend import blend_stack
 from facerig.maps.normals import from_heights
 from facerig.review.contactsheet import Card, contact_sheet
 from facerig.errors import InputError
-from facerig.io.files import ensure_folder, write_text
+from facerig.heads.head import Shapes
+from facerig.io.files import atomic_target, ensure_folder, write_text
 from facerig.io.images import read_image, write_image
 from facerig.io.mapfiles import read_mask, read_normals, write_normals
 from facerig.review.stills import render_views
 from facerig.review.mapviews import diffuse, encoded_rgb
 from facerig.paper.testmaps import uv_grid
 
-__all__ = ["write_assets", "preview", "main"]
+__all__ = ["head_glb", "write_assets", "preview", "main"]
 
 _OBJ_DIGITS = 5
+_FLOAT, _UINT32 = 5126, 5125  # glTF component types
+_ARRAY_BUFFER, _ELEMENT_ARRAY_BUFFER = 34962, 34963
 
 
 def _write_mesh(path: Path, mesh: head.HeadMesh) -> None:
@@ -44,6 +49,84 @@ def _write_mesh(path: Path, mesh: head.HeadMesh) -> None:
     text = export_obj(tm, include_normals=True, include_color=False, include_texture=True,
                       write_texture=False, digits=_OBJ_DIGITS, header="facerig demo head")
     write_text(path, text)
+
+
+def head_glb(mesh: head.HeadMesh, shapes: Shapes) -> bytes:
+    """The head as a GLB (glTF 2.0 binary): one mesh with POSITION, NORMAL and TEXCOORD_0,
+    the skin maps beside it as its material's textures, and one morph target per shape,
+    named in ``mesh.extras.targetNames`` (where three.js and Blender read them), at weight
+    0. Each target's POSITION and NORMAL deltas are sparse accessors: only the vertices a
+    shape moves, and those whose normals it turns, are stored."""
+    import pygltflib as gl  # the asset tool's own dependency
+
+    blob = bytearray()
+    views: list[gl.BufferView] = []
+    accessors: list[gl.Accessor] = []
+
+    def view(data: np.ndarray, target: int | None = None) -> int:
+        views.append(gl.BufferView(buffer=0, byteOffset=len(blob), byteLength=data.nbytes,
+                                   target=target))
+        blob.extend(np.ascontiguousarray(data).tobytes())  # 4-byte values: aligned
+        return len(views) - 1
+
+    def accessor(data: np.ndarray, kind: str, *, target: int | None = _ARRAY_BUFFER,
+                 bounds: bool = False) -> int:
+        accessors.append(gl.Accessor(
+            bufferView=view(data, target), componentType=_FLOAT if data.dtype == np.float32
+            else _UINT32, count=len(data), type=kind,
+            min=data.min(axis=0).tolist() if bounds else None,
+            max=data.max(axis=0).tolist() if bounds else None))
+        return len(accessors) - 1
+
+    def sparse(delta: np.ndarray, *, bounds: bool) -> int:
+        """A VEC3 accessor of ``delta`` (Nx3 float32) holding only its nonzero rows."""
+        at = np.flatnonzero(delta.any(axis=1)).astype(np.uint32)
+        accessors.append(gl.Accessor(
+            byteOffset=None, componentType=_FLOAT, count=len(delta), type="VEC3",
+            min=delta.min(axis=0).tolist() if bounds else None,
+            max=delta.max(axis=0).tolist() if bounds else None,
+            sparse=gl.Sparse(count=len(at),
+                             indices=gl.AccessorSparseIndices(bufferView=view(at),
+                                                              componentType=_UINT32),
+                             values=gl.AccessorSparseValues(bufferView=view(delta[at])))))
+        return len(accessors) - 1
+
+    positions = mesh.vertices.astype(np.float32)
+    normals = mesh.normals.astype(np.float32)
+    uv = np.stack([mesh.uv[:, 0], 1.0 - mesh.uv[:, 1]], axis=1).astype(np.float32)  # glTF: v down
+    attributes = gl.Attributes(POSITION=accessor(positions, "VEC3", bounds=True),
+                               NORMAL=accessor(normals, "VEC3"),
+                               TEXCOORD_0=accessor(uv, "VEC2"))
+    indices = accessor(mesh.faces.reshape(-1).astype(np.uint32), "SCALAR",
+                       target=_ELEMENT_ARRAY_BUFFER)
+    targets = []
+    for delta in shapes.dense(len(positions)):
+        moved = head.welded_normals(mesh, mesh.vertices + delta).astype(np.float32)
+        targets.append(gl.Attributes(POSITION=sparse(delta, bounds=True),
+                                     NORMAL=sparse(moved - normals, bounds=False)))
+    primitive = gl.Primitive(attributes=attributes, indices=indices, material=0,
+                             targets=targets)
+    textures = [gl.Texture(sampler=0, source=i) for i in range(2)]
+    material = gl.Material(
+        name="face", normalTexture=gl.NormalMaterialTexture(index=1),
+        pbrMetallicRoughness=gl.PbrMetallicRoughness(
+            baseColorTexture=gl.TextureInfo(index=0), metallicFactor=0.0, roughnessFactor=0.55))
+    gltf = gl.GLTF2(
+        asset=gl.Asset(generator="facerig tools/make_demo_assets.py", version="2.0"),
+        scene=0, scenes=[gl.Scene(nodes=[0])], nodes=[gl.Node(mesh=0, name="head")],
+        meshes=[gl.Mesh(name="head", primitives=[primitive], weights=[0.0] * len(shapes),
+                        extras={"targetNames": list(shapes.names)})],
+        materials=[material], textures=textures,
+        samplers=[gl.Sampler(magFilter=9729, minFilter=9987, wrapS=10497, wrapT=33071)],
+        images=[gl.Image(uri="base_albedo.png"), gl.Image(uri="base_normal.png")],
+        accessors=accessors, bufferViews=views, buffers=[gl.Buffer(byteLength=len(blob))])
+    gltf.set_binary_blob(bytes(blob))
+    return b"".join(gltf.save_to_bytes())
+
+
+def _write_bytes(path: Path, data: bytes) -> None:
+    with atomic_target(path) as tmp:
+        tmp.write_bytes(data)
 
 
 def _layout_record(size: int) -> dict:
@@ -94,7 +177,9 @@ def write_assets(out: Path, size: int, *, mesh_columns: int = 192, mesh_rows: in
         for zone in layout.METAHUMAN_ZONES[wm]:
             covered = np.maximum(covered, np.round(masks[layout.metahuman_mask(wm, zone)] * 255))
         _write_layer(out / "metahuman", wm, sum(heights[r] for r in parts), covered)
-    _write_mesh(out / "head.obj", head.head_mesh(mesh_columns, mesh_rows))
+    mesh = head.head_mesh(mesh_columns, mesh_rows)
+    _write_mesh(out / "head.obj", mesh)
+    _write_bytes(out / "head.glb", head_glb(mesh, shapes.head_shapes(mesh)))
     record = _layout_record(size)
     write_text(out / "layout.json", json.dumps(record, indent=1) + "\n")
     return record

@@ -12,7 +12,7 @@ from facerig.demo.layout import LANDMARKS, gauss
 from facerig.errors import InputError
 from facerig.maps.ramps import smoothstep
 
-__all__ = ["HEAD_SCALE", "HeadMesh", "uv_to_direction", "head_mesh"]
+__all__ = ["HEAD_SCALE", "HeadMesh", "uv_to_direction", "surface_at", "welded_normals", "head_mesh"]
 
 #: Metres per model unit: the crown-to-chin height is about 0.23 m.
 HEAD_SCALE = 0.12
@@ -104,19 +104,37 @@ def _relief(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     return out
 
 
-def _surface(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+def surface_at(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The neutral head's surface point (metres) at texture coordinates (u, v)."""
     d = uv_to_direction(u, v)
     return d * (_base_radius(d) + _relief(u, v))[..., None] * HEAD_SCALE
 
 
 @dataclass(frozen=True)
 class HeadMesh:
-    """A triangle mesh with one UV and one normal per vertex (float64 arrays, int64 faces)."""
+    """A triangle mesh with one UV and one normal per vertex (float64 arrays, int64 faces);
+    ``welded`` numbers each vertex's place on the welded surface, where the copies a seam
+    or a pole splits are one."""
 
     vertices: np.ndarray
     faces: np.ndarray
     uv: np.ndarray
     normals: np.ndarray
+    welded: np.ndarray
+
+
+def _welded_normals(welded: np.ndarray, faces: np.ndarray, vertices: np.ndarray) -> np.ndarray:
+    import trimesh  # for its vertex normals; kept off the import of the demo package
+
+    first = np.unique(welded, return_index=True)[1]  # each welded vertex's first copy
+    tm = trimesh.Trimesh(vertices[first], welded[faces], process=False)
+    return np.asarray(tm.vertex_normals)[welded]
+
+
+def welded_normals(mesh: HeadMesh, vertices: np.ndarray) -> np.ndarray:
+    """Unit vertex normals of ``mesh`` moved to ``vertices``, averaged over the welded
+    surface as :func:`head_mesh`'s are, so they stay smooth across seams and poles."""
+    return _welded_normals(mesh.welded, mesh.faces, vertices)
 
 
 def head_mesh(columns: int = 256, rows: int = 192) -> HeadMesh:
@@ -127,30 +145,13 @@ def head_mesh(columns: int = 256, rows: int = 192) -> HeadMesh:
     triangle gets its own pole vertex at the middle of its edge's u, so no face has zero
     UV area. Normals are averaged over the welded surface, so they are smooth across seams.
     """
-    import trimesh  # for its vertex normals; kept off the import of the demo package
-
     if columns < 3 or rows < 3:
         raise InputError(f"head mesh needs at least 3 columns and 3 rows, got {columns}x{rows}")
     u = np.linspace(0.0, 1.0, columns + 1)
     v = np.linspace(0.0, 1.0, rows + 1)[1:-1]
     uu, vv = np.meshgrid(u, v)  # (rows - 1) x (columns + 1)
-    ring = _surface(uu, vv)
-    bottom, top = _surface(np.array([0.5, 0.5]), np.array([0.0, 1.0]))
-
-    # Welded topology: grid (rows - 1) x columns (the seam column folds onto column 0), then poles.
-    grid = np.arange((rows - 1) * columns).reshape(rows - 1, columns)
-    south, north = grid.size, grid.size + 1
-    a, b = grid[:-1], np.roll(grid, -1, axis=1)[:-1]
-    c, d = np.roll(grid, -1, axis=1)[1:], grid[1:]
-    quads = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3),
-                            np.stack([a, c, d], -1).reshape(-1, 3)])
-    ring_lo, ring_hi = grid[0], grid[-1]
-    caps_lo = np.stack([np.full(columns, south), np.roll(ring_lo, -1), ring_lo], -1)
-    caps_hi = np.stack([ring_hi, np.roll(ring_hi, -1), np.full(columns, north)], -1)
-    welded_faces = np.concatenate([quads, caps_lo, caps_hi])
-    welded_vertices = np.concatenate([ring[:, :-1].reshape(-1, 3), [bottom, top]])
-    welded = trimesh.Trimesh(welded_vertices, welded_faces, process=False)
-    welded_normals = np.asarray(welded.vertex_normals)
+    ring = surface_at(uu, vv)
+    bottom, top = surface_at(np.array([0.5, 0.5]), np.array([0.0, 1.0]))
 
     # Split copy: a seam column with u = 1 and one pole vertex per cap triangle.
     split = np.arange((rows - 1) * (columns + 1)).reshape(rows - 1, columns + 1)
@@ -170,8 +171,11 @@ def head_mesh(columns: int = 256, rows: int = 192) -> HeadMesh:
     ])
     vertices = np.concatenate([ring.reshape(-1, 3), np.repeat([bottom], columns, 0),
                                np.repeat([top], columns, 0)])
-    welded_of_split = np.concatenate([
+    # Welded numbering: the seam column folds onto column 0, each pole's copies onto one.
+    grid = np.arange((rows - 1) * columns).reshape(rows - 1, columns)
+    welded = np.concatenate([
         np.concatenate([grid, grid[:, :1]], axis=1).reshape(-1),
-        np.full(columns, south), np.full(columns, north),
+        np.full(columns, grid.size), np.full(columns, grid.size + 1),
     ])
-    return HeadMesh(vertices, faces.astype(np.int64), uv, welded_normals[welded_of_split])
+    faces = faces.astype(np.int64)
+    return HeadMesh(vertices, faces, uv, _welded_normals(welded, faces, vertices), welded)

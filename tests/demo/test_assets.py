@@ -1,11 +1,13 @@
 """The bundled demo face: the generator's determinism, and the committed maps/ against
 the asset contract (sizes, depths, masks inside the face region, layers flat outside
-their masks, the mesh's UVs, each wrinkle in its place in the UV layout)."""
+their masks, the mesh's UVs, each wrinkle in its place in the UV layout, the head's
+blendshapes in head.glb as the generator makes them now)."""
 
 from __future__ import annotations
 
 import importlib.util
 import json
+import struct
 from collections.abc import Callable
 from pathlib import Path
 
@@ -13,7 +15,8 @@ import numpy as np
 import pytest
 import trimesh
 
-from facerig.demo import layout
+from facerig.demo import head, layout, shapes
+from facerig.heads.head import Head, deform
 from facerig.io.images import read_image
 from facerig.io.mapfiles import read_mask
 from facerig.paper.testmaps import uv_grid
@@ -73,7 +76,8 @@ def test_generator_is_deterministic_and_keeps_the_contract_at_small_sizes(tmp_pa
     tool.write_assets(first, 128, mesh_columns=48, mesh_rows=40)
     assert tool.main(["--out", str(second), "--size", "128"]) == 0
     a, b = _files(first), _files(second)
-    a.pop("head.obj"), b.pop("head.obj")  # the CLI writes the full-resolution mesh
+    for mesh in ("head.obj", "head.glb"):  # the CLI writes the full-resolution mesh
+        a.pop(mesh), b.pop(mesh)
     assert sorted(a) == sorted(b) and a == b
     tool.write_assets(second, 128, mesh_columns=48, mesh_rows=40)
     assert _files(first) == _files(second)
@@ -130,7 +134,7 @@ def test_every_file_of_the_contract_is_there_at_its_size_and_depth(
         path = MAPS / relative
         assert disk_format(path) == fmt, relative
         assert read_image(path).shape == (SIZE, SIZE, channels), relative
-    assert (MAPS / "head.obj").is_file()
+    assert (MAPS / "head.obj").is_file() and (MAPS / "head.glb").is_file()
     total = sum(p.stat().st_size for p in MAPS.rglob("*") if p.is_file())
     assert total < 30e6
 
@@ -328,3 +332,108 @@ def test_mesh_relief_follows_the_landmarks(mesh: trimesh.Trimesh) -> None:
     assert z("nose_tip") > z("nose_bridge") > z("eye_L")
     assert z("cheek_L") > z("eye_L") and z("brow_L") > z("eye_L")
     assert abs(z("eye_L") - z("eye_R")) < 1e-3
+
+
+# ---------------------------------------------------------------- the head's blendshapes
+
+_DTYPES = {5125: "<u4", 5126: "<f4"}
+_WIDTH = {"SCALAR": 1, "VEC2": 2, "VEC3": 3}
+
+
+def _read_glb(data: bytes) -> tuple[dict, bytes]:
+    """A GLB's JSON and BIN chunks, read here from the specification (glTF 2.0, 4.4)."""
+    magic, version, length = struct.unpack_from("<4sII", data)
+    assert (magic, version, length) == (b"glTF", 2, len(data))
+    size, kind = struct.unpack_from("<I4s", data, 12)
+    assert kind == b"JSON"
+    doc = json.loads(data[20:20 + size])
+    bin_size, bin_kind = struct.unpack_from("<I4s", data, 20 + size)
+    assert bin_kind == b"BIN\0"
+    return doc, data[28 + size:28 + size + bin_size]
+
+
+def _accessor(doc: dict, blob: bytes, index: int) -> np.ndarray:
+    """An accessor's values, with sparse substitution (zeros where it has no buffer view)."""
+    acc = doc["accessors"][index]
+    shape = (acc["count"], _WIDTH[acc["type"]])
+
+    def read(view: int, dtype: str, count: int, width: int, offset: int = 0) -> np.ndarray:
+        bv = doc["bufferViews"][view]
+        start = bv.get("byteOffset", 0) + offset
+        return np.frombuffer(blob, dtype, count * width, start).reshape(count, width)
+
+    values = (read(acc["bufferView"], _DTYPES[acc["componentType"]], *shape)
+              if "bufferView" in acc else np.zeros(shape, np.float32)).copy()
+    if "sparse" in acc:
+        sp = acc["sparse"]
+        at = read(sp["indices"]["bufferView"], _DTYPES[sp["indices"]["componentType"]],
+                  sp["count"], 1)[:, 0]
+        values[at] = read(sp["values"]["bufferView"], "<f4", sp["count"], shape[1])
+    return values
+
+
+@pytest.fixture(scope="module")
+def glb() -> tuple[dict, bytes]:
+    return _read_glb((MAPS / "head.glb").read_bytes())
+
+
+@pytest.fixture(scope="module")
+def demo_mesh() -> head.HeadMesh:
+    return head.head_mesh(192, 160)  # what write_assets writes by default
+
+
+def test_committed_head_glb_is_what_the_generator_makes_now(demo_mesh: head.HeadMesh) -> None:
+    made = _tool().head_glb(demo_mesh, shapes.head_shapes(demo_mesh))
+    assert made == (MAPS / "head.glb").read_bytes(), \
+        "maps/head.glb is stale: run tools/make_demo_assets.py"
+
+
+def test_head_glb_holds_the_head_and_a_named_target_per_shape(
+    glb: tuple[dict, bytes], demo_mesh: head.HeadMesh, mesh: trimesh.Trimesh,
+) -> None:
+    doc, blob = glb
+    assert doc["asset"]["version"] == "2.0" and len(doc["meshes"]) == 1
+    gmesh = doc["meshes"][0]
+    assert gmesh["extras"]["targetNames"] == list(shapes.SHAPE_NAMES)
+    assert gmesh["weights"] == [0.0] * len(shapes.SHAPE_NAMES)
+    (prim,) = gmesh["primitives"]
+    attrs = prim["attributes"]
+    positions = _accessor(doc, blob, attrs["POSITION"])
+    assert np.array_equal(positions, demo_mesh.vertices.astype(np.float32))
+    assert np.abs(positions - mesh.vertices).max() < 1e-5  # head.obj: the same head
+    uv = _accessor(doc, blob, attrs["TEXCOORD_0"])
+    assert np.array_equal(uv[:, 1], (1.0 - demo_mesh.uv[:, 1]).astype(np.float32))  # v down
+    normals = _accessor(doc, blob, attrs["NORMAL"])
+    assert np.abs(np.linalg.norm(normals, axis=1) - 1).max() < 1e-5
+    faces = _accessor(doc, blob, prim["indices"]).reshape(-1, 3)
+    assert np.array_equal(faces, demo_mesh.faces)
+    # Every target's POSITION and NORMAL deltas are sparse, and its bounds are exact.
+    for target in prim["targets"]:
+        for key in ("POSITION", "NORMAL"):
+            acc = doc["accessors"][target[key]]
+            assert "bufferView" not in acc and acc["sparse"]["count"] < len(positions) / 4
+        delta = _accessor(doc, blob, target["POSITION"])
+        acc = doc["accessors"][target["POSITION"]]
+        assert acc["min"] == delta.min(axis=0).tolist() and acc["max"] == delta.max(axis=0).tolist()
+    # trimesh (which Blender-like loaders resemble) reads the same neutral head.
+    loaded = trimesh.load(MAPS / "head.glb", force="mesh", process=False)
+    assert np.array_equal(np.asarray(loaded.vertices, np.float32), positions)
+    assert np.array_equal(np.asarray(loaded.faces), faces)
+
+
+def test_head_glb_deforms_as_the_generator_at_random_weights(
+    glb: tuple[dict, bytes], demo_mesh: head.HeadMesh,
+) -> None:
+    doc, blob = glb
+    (prim,) = doc["meshes"][0]["primitives"]
+    positions = _accessor(doc, blob, prim["attributes"]["POSITION"])
+    targets = np.stack([_accessor(doc, blob, t["POSITION"]) for t in prim["targets"]])
+    made = shapes.head_shapes(demo_mesh)
+    n = len(positions)
+    generated = Head(positions, demo_mesh.faces.astype(np.uint32), np.arange(n, dtype=np.int32),
+                     demo_mesh.uv.astype(np.float32), np.zeros(len(demo_mesh.faces), np.int32),
+                     ("face",), made, "generator")
+    rng = np.random.default_rng(16)
+    for weights in (rng.random(len(made)), rng.random(len(made)) * (rng.random(len(made)) < 0.3)):
+        ours = positions + np.einsum("s,svk->vk", weights.astype(np.float32), targets)
+        assert np.abs(ours - deform(generated, weights)).max() < 2e-7  # float32 rounding
