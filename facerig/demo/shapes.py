@@ -99,12 +99,12 @@ _MIDLINE: dict[str, tuple[_Term, ...]] = {
     "browInnerUp": tuple(_T("glabella", (14, 11, 30), offset=(side, 5), slide=(0, 7))
                          for side in (-15, 15)),
 }
-_BLINKS = ("eyeBlinkLeft",)
+_BLINK = "eyeBlinkLeft"
 _JAW = "jawOpen"
 
 
 def _arkit_order() -> tuple[str, ...]:
-    lefts = (*_LEFT, *_BLINKS)
+    lefts = (*_LEFT, _BLINK)
     made = {*lefts, *(n.replace("Left", "Right") for n in lefts), *_MIDLINE, _JAW}
     return tuple(name for name in ARKIT_BLENDSHAPES if name in made)
 
@@ -125,11 +125,6 @@ def _falloff(offset: np.ndarray, widths: np.ndarray) -> np.ndarray:
     """A gaussian of the scaled distance, cut smoothly to 0 between 2 and 2.5 widths."""
     q2 = ((offset / widths) ** 2).sum(axis=-1)
     return np.exp(-q2) * (1.0 - smoothstep(q2, 4.0, 6.25))
-
-
-def _point(name: str) -> np.ndarray:
-    u, v = LANDMARKS[name]
-    return surface_at(np.array([u]), np.array([v]))[0]
 
 
 def _frame(uv: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -233,7 +228,7 @@ def _shape(mesh: HeadMesh, name: str) -> np.ndarray:
     """The delta (Nx3 metres, float64) of a Left, midline or jaw shape."""
     if name == _JAW:
         return _delta(mesh, np.zeros_like(mesh.uv), _jaw(mesh))
-    if name in _BLINKS:
+    if name == _BLINK:
         return _delta(mesh, _blink(mesh, LANDMARKS["eye_L"]), np.zeros_like(mesh.vertices))
     move = _terms(mesh, (_LEFT | _MIDLINE)[name], sided=name in _LEFT)
     return _delta(mesh, np.zeros_like(mesh.uv), move)
