@@ -136,6 +136,14 @@ def test_each_shape_moves_a_plausible_amount(mesh, made, name: str) -> None:
     assert 1 * MM < largest < 30 * MM, (name, largest)
 
 
+def face_normals(faces: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit face normals and twice the areas of ``faces`` over positions ``p``."""
+    p = p.astype(np.float64)
+    c = np.cross(p[faces[:, 1]] - p[faces[:, 0]], p[faces[:, 2]] - p[faces[:, 0]])
+    area = np.linalg.norm(c, axis=1)
+    return c / area[:, None], area
+
+
 def nearest(mesh: head.HeadMesh, uv: tuple[float, float]) -> int:
     return int(np.argmin(np.hypot(*(mesh.uv - uv).T)))
 
@@ -210,16 +218,9 @@ def test_no_triangle_turns_over_or_collapses_at_weight_one(demo_head: Head, made
     weights = np.zeros(len(made))
     weights[made.names.index(name)] = 1.0
     faces = demo_head.faces.astype(np.int64)
-
-    def face_normals(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        p = p.astype(np.float64)
-        c = np.cross(p[faces[:, 1]] - p[faces[:, 0]], p[faces[:, 2]] - p[faces[:, 0]])
-        area = np.linalg.norm(c, axis=1)
-        return c / area[:, None], area
-
-    n0, a0 = face_normals(demo_head.positions)
+    n0, a0 = face_normals(faces, demo_head.positions)
     posed = deform(demo_head, weights)
-    n1, a1 = face_normals(posed)
+    n1, a1 = face_normals(faces, posed)
     assert (a1 / a0).min() > 0.05, name  # the blink squeezes the opening to about 10 %
     assert np.einsum("ij,ij->i", n0, n1).min() > 0.3, name  # none turns past 73 degrees
     # The render surface of the posed head: unit normals facing the way the faces do.
@@ -227,3 +228,24 @@ def test_no_triangle_turns_over_or_collapses_at_weight_one(demo_head: Head, made
     assert np.abs(np.linalg.norm(drawn.normals, axis=1) - 1).max() < 1e-4
     corner = drawn.normals[faces].sum(axis=1)
     assert (np.einsum("ij,ij->i", corner, n1) > 0).all(), name
+
+
+@pytest.mark.parametrize("take", ["demo.csv", "demo.anim"])
+def test_the_bundled_takes_never_turn_a_face_over(demo_head: Head, made, take: str) -> None:
+    """Shapes combine as the takes drive them (a blink with a squint, a smile with a
+    cheek squint): every frame keeps its triangles the right way round."""
+    from facerig.rig.weights import load_curves
+
+    curves = {canonical_arkit(name): c for name, c in
+              load_curves(ROOT / "configs" / "performances" / take, 24).items()}
+    seconds = np.arange(0.0, max(c.end for c in curves.values() if c is not None), 1 / 12)
+    driven = [(s, curves[name]) for s, name in enumerate(made.names) if name in curves]
+    assert len(driven) >= 20
+    faces = demo_head.faces.astype(np.int64)
+    n0, a0 = face_normals(faces, demo_head.positions)
+    for t in seconds:
+        weights = np.zeros(len(made))
+        for s, curve in driven:
+            weights[s] = curve.evaluate(np.array([t]))[0]
+        n1, a1 = face_normals(faces, deform(demo_head, weights))
+        assert (a1 / a0).min() > 0.04 and np.einsum("ij,ij->i", n0, n1).min() > 0.3, t
