@@ -32,7 +32,8 @@ from facerig.rig.schema import MAP_KINDS, STANDARD_RANGE, Asset, Layer, Mask, Ri
 
 __all__ = ["RIG_LIMIT", "parse_rig", "load_rig"]
 
-_TOP_KEYS = ("name", "method", "convention", "base", "custom_inputs", "drivers", "layers", "poses")
+_TOP_KEYS = ("name", "method", "convention", "base", "custom_inputs", "drivers", "layers", "poses",
+             "shapes")
 _LAYER_KEYS = ("name", "maps", "mask", "weight", "range", "order", "modes")
 _MASK_KEYS = ("file", "channel")
 _TOLERANCE = 1e-9
@@ -251,8 +252,12 @@ class _Parser(ExpressionReader):
                 drivers[key] = self.expr(value, f"driver {key!r}")
         layers = self.layers(node["layers"]) if "layers" in node else []
         poses = self.poses(node["poses"]) if "poses" in node else {}
+        shapes = {}
+        if "shapes" in node:  # head shape -> the expression that drives it
+            for key, (_, value) in (self.mapping(node["shapes"], "shapes", ()) or {}).items():
+                shapes[key] = self.expr(value, f"shape {key!r}")
         rig = Rig(self.path, name, method, convention, base, dict(self.custom), drivers,
-                  tuple(sorted(layers, key=lambda layer: layer.order)), poses, ())
+                  tuple(sorted(layers, key=lambda layer: layer.order)), poses, (), shapes)
         return replace(rig, order=tuple(self.check_graph(rig)))
 
     def layers(self, node: Node) -> list[Layer]:

@@ -17,7 +17,7 @@ from facerig.errors import InputError, did_you_mean
 from facerig.io.yamltree import Mark, ProblemsError
 from facerig.maps.channels import CHANNEL_NAMES
 from facerig.maps.modes import DEFAULT_MODE
-from facerig.rig.drivers import Expr, Interval, evaluate_graph, references
+from facerig.rig.drivers import Expr, Interval, evaluate, evaluate_graph, references
 
 __all__ = ["MAP_KINDS", "STANDARD_RANGE", "RigError", "Asset", "Mask", "Layer", "Rig"]
 
@@ -74,7 +74,9 @@ class Layer:
 
 @dataclass(frozen=True)
 class Rig:
-    """A parsed, valid rig. ``layers`` are in stack order, coarse to fine."""
+    """A parsed, valid rig. ``layers`` are in stack order, coarse to fine; ``shapes`` are
+    the head shapes whose weight the rig gives itself, each an expression (the others
+    follow the take's input of their name)."""
 
     path: Path
     name: str
@@ -86,6 +88,7 @@ class Rig:
     layers: tuple[Layer, ...]
     poses: dict[str, dict[str, float]]
     order: tuple[str, ...] = field(repr=False)
+    shapes: dict[str, Expr] = field(default_factory=dict)
 
     @property
     def graph(self) -> dict[str, Expr]:
@@ -98,8 +101,8 @@ class Rig:
         then by the layer weights in stack order."""
         graph = self.graph
         seen = dict.fromkeys(
-            ref.name for expr in graph.values() for ref in references(expr)
-            if ref.name not in graph
+            ref.name for expr in (*graph.values(), *self.shapes.values())
+            for ref in references(expr) if ref.name not in graph
         )
         return list(seen)
 
@@ -129,13 +132,9 @@ class Rig:
         """The canonical spelling of an input in any of its spellings, or None."""
         return canonical_input(name, self.custom_inputs)
 
-    def evaluate(self, inputs: Mapping[str, np.ndarray | float]) -> dict[str, np.ndarray]:
-        """Each layer's weight per frame (stack order) from input values per frame.
-
-        Input names may be in any spelling; names that are not inputs of this rig are
-        ignored, inputs absent from ``inputs`` are 0. Weights are clipped to each layer's
-        range.
-        """
+    def _values(self, inputs: Mapping[str, np.ndarray | float]
+                ) -> tuple[dict[str, np.ndarray], int]:
+        """Inputs by canonical name, each checked finite, and their frame count."""
         values: dict[str, np.ndarray] = {}
         for name, value in inputs.items():
             key = self.canonical(name)
@@ -151,7 +150,9 @@ class Rig:
         lengths = {len(v) for v in values.values()}
         if len(lengths) > 1:
             raise InputError(f"inputs have different frame counts: {sorted(lengths)}")
-        frames = lengths.pop() if lengths else 1
+        return values, lengths.pop() if lengths else 1
+
+    def _graph(self, values: dict[str, np.ndarray], frames: int) -> dict[str, np.ndarray]:
         limits = {layer.name: layer.range for layer in self.layers}
         with np.errstate(over="ignore", invalid="ignore"):
             computed = evaluate_graph(self.graph, list(self.order), values, frames, limits)
@@ -161,7 +162,35 @@ class Rig:
                 raise InputError(f"{self.path}: layer {layer.name!r} weight overflows at frame "
                                  f"index {bad[0]} ({bad.size} such): its inputs leave their "
                                  f"declared ranges")
+        return computed
+
+    def evaluate(self, inputs: Mapping[str, np.ndarray | float]) -> dict[str, np.ndarray]:
+        """Each layer's weight per frame (stack order) from input values per frame.
+
+        Input names may be in any spelling; names that are not inputs of this rig are
+        ignored, inputs absent from ``inputs`` are 0. Weights are clipped to each layer's
+        range.
+        """
+        values, frames = self._values(inputs)
+        computed = self._graph(values, frames)
         return {layer.name: computed[layer.name] for layer in self.layers}
+
+    def evaluate_shapes(self, inputs: Mapping[str, np.ndarray | float]
+                        ) -> dict[str, np.ndarray]:
+        """The weight per frame of each head shape in :attr:`shapes`, from input values per
+        frame (as :meth:`evaluate` takes them); a shape's expression may name inputs,
+        drivers and layers (their clipped weights). Not clipped: a shape may overshoot."""
+        values, frames = self._values(inputs)
+        known = {**values, **self._graph(values, frames)}
+        shapes = {}
+        for name, expr in self.shapes.items():
+            with np.errstate(over="ignore", invalid="ignore"):
+                shapes[name] = evaluate(expr, known, frames)
+            bad = np.flatnonzero(~np.isfinite(shapes[name]))
+            if bad.size:
+                raise InputError(f"{self.path}: shape {name!r} weight overflows at frame "
+                                 f"index {bad[0]} ({bad.size} such)")
+        return shapes
 
     def pose_weights(self, pose: str) -> dict[str, float]:
         """Each layer's weight in a named pose; the error for an unknown pose lists them all."""

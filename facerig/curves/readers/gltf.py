@@ -4,7 +4,9 @@ Follows the Khronos glTF 2.0 specification (sections 3.6 "Buffers, buffer views 
 accessors", 3.11 "Animations" and appendix C "Animation sampler interpolation modes"):
 
 * binary data comes from a GLB's ``BIN`` chunk, a base64 ``data:`` URI, or an external
-  file named by a relative URI (read through the ``load_uri`` callback);
+  file named by a relative URI (read through the ``load_uri`` callback); a buffer view
+  compressed by ``EXT_meshopt_compression`` (what gltfpack writes) is decoded with the
+  ``meshoptimizer`` package, its filters (octahedral, quaternion, exponential) undone;
 * accessors are read with numpy, honouring ``byteStride``, ``normalized`` integer weights
   (``c / 127``, ``c / 255``, ``c / 32767``, ``c / 65535``) and sparse substitution;
 * channels whose ``target.path`` is ``weights`` become one curve per morph target, named
@@ -32,9 +34,10 @@ from urllib.parse import unquote
 import numpy as np
 
 from facerig.curves.curve import MAX_FILE_KEYS, MAX_KEYS, Curve, slope_angle
-from facerig.errors import InputError, located
+from facerig.errors import InputError, located, require
 
-__all__ = ["parse_gltf", "COMPONENT_TYPES", "INTERPOLATIONS", "MAX_TARGETS"]
+__all__ = ["parse_gltf", "GltfDocument", "mesh_target_names", "COMPONENT_TYPES",
+           "INTERPOLATIONS", "MAX_TARGETS"]
 
 #: glTF componentType -> (little-endian dtype, divisor for normalized integers).
 COMPONENT_TYPES: dict[int, tuple[str, float]] = {
@@ -47,6 +50,10 @@ INTERPOLATIONS = ("LINEAR", "STEP", "CUBICSPLINE")
 #: The most morph targets a mesh may animate (ARKit has 52, a film face a thousand or so).
 MAX_TARGETS = 65_536
 _GLB_MAGIC, _JSON_CHUNK, _BIN_CHUNK = b"glTF", 0x4E4F534A, 0x004E4942
+_MESHOPT_MODES = ("ATTRIBUTES", "TRIANGLES", "INDICES")
+#: EXT_meshopt_compression filters and the meshoptimizer function that undoes each.
+_MESHOPT_FILTERS = {"NONE": "", "OCTAHEDRAL": "decode_filter_oct",
+                    "QUATERNION": "decode_filter_quat", "EXPONENTIAL": "decode_filter_exp"}
 
 
 def _finite(text: str) -> float:
@@ -66,7 +73,7 @@ def _shown(value: Any) -> str:
     return text if len(text) <= 40 else f"{text[:40]}..."
 
 
-class _Document:
+class GltfDocument:
     """A glTF document whose every member is checked for its shape as it is read: each
     getter names what it expected and where (``accessor 3: count``)."""
 
@@ -93,6 +100,7 @@ class _Document:
         if not isinstance(version, str) or not version.startswith("2."):
             raise self.error(f"glTF version {version!r}; expected 2.x")
         self.buffers: dict[int, bytes] = {}
+        self._decoded: dict[int, bytes] = {}
 
     def error(self, message: str) -> InputError:
         return InputError(f"{self.source}: {message}")
@@ -203,12 +211,62 @@ class _Document:
         except (OSError, ValueError) as exc:
             raise self.error(f"{where}: the file {uri[:80]!r} cannot be read ({exc})") from None
 
+    def _meshopt(self, view_index: int, spec: Any, name: str) -> bytes:
+        """The bytes of a buffer view that ``EXT_meshopt_compression`` compresses, decoded
+        (and cached): ``count`` items of ``byteStride`` bytes."""
+        if view_index in self._decoded:
+            return self._decoded[view_index]
+        where = f"{name} EXT_meshopt_compression"
+        if not isinstance(spec, dict):
+            raise self.error(f"{where} is not an object")
+        source = self.buffer(spec.get("buffer"), where)
+        start = self.count(spec, "byteOffset", where, 0)
+        length = self.count(spec, "byteLength", where, minimum=1)
+        stride = self.count(spec, "byteStride", where, minimum=1)
+        count = self.count(spec, "count", where, minimum=1)
+        mode = self.member(spec, "mode", str, where)
+        filter_ = self.member(spec, "filter", str, where, "NONE")
+        if start + length > len(source):
+            raise self.error(f"{where}: {length} bytes at {start} run past the end of its "
+                             f"buffer ({len(source)} bytes)")
+        if count * stride > MAX_FILE_KEYS * 12:
+            raise self.error(f"{where}: {count:,} items of {stride} bytes, past the limit of "
+                             f"{MAX_FILE_KEYS * 12:,} bytes a view may decode to")
+        if mode not in _MESHOPT_MODES or filter_ not in _MESHOPT_FILTERS:
+            raise self.error(f"{where}: mode {_shown(mode)} / filter {_shown(filter_)}; expected "
+                             f"a mode of {', '.join(_MESHOPT_MODES)} and a filter of "
+                             f"{', '.join(_MESHOPT_FILTERS)}")
+        meshopt = require("meshoptimizer", "reading glTF buffers compressed by "
+                          "EXT_meshopt_compression (gltfpack)")
+        encoded = source[start: start + length]
+        try:
+            if mode == "ATTRIBUTES":
+                raw = meshopt.decode_vertex_buffer(count, stride, encoded).reshape(-1)
+                raw = raw.view(np.uint8)
+            else:
+                decode = (meshopt.decode_index_buffer if mode == "TRIANGLES"
+                          else meshopt.decode_index_sequence)
+                # written as ``stride``-byte indices into the start of a uint32 array
+                raw = decode(count, stride, encoded).view(np.uint8)[: count * stride]
+            if filter_ != "NONE":
+                raw = getattr(meshopt, _MESHOPT_FILTERS[filter_])(raw, count, stride)
+        except (ValueError, RuntimeError) as exc:
+            raise self.error(f"{where}: cannot be decoded ({exc})") from None
+        self._decoded[view_index] = raw.tobytes()
+        return self._decoded[view_index]
+
     def _view(self, view_index: Any, offset: int, dtype: np.dtype, count: int, width: int,
               where: str) -> np.ndarray:
         view = self.item("bufferViews", view_index, where)
         name = f"bufferView {view_index}"
-        data = self.buffer(view.get("buffer"), name)
-        view_offset = self.count(view, "byteOffset", name, 0)
+        extensions = view.get("extensions")
+        compressed = (extensions.get("EXT_meshopt_compression")
+                      if isinstance(extensions, dict) else None)
+        if compressed is not None:
+            data, view_offset = self._meshopt(view_index, compressed, name), 0
+        else:
+            data = self.buffer(view.get("buffer"), name)
+            view_offset = self.count(view, "byteOffset", name, 0)
         view_length = self.count(view, "byteLength", name, minimum=1)
         item = dtype.itemsize * width
         stride = self.count(view, "byteStride", name, item, minimum=item)
@@ -282,7 +340,7 @@ def _usable(names: object, count: int) -> bool:
             and all(isinstance(n, str) and n for n in names) and len(set(names)) == count)
 
 
-def _accessor_names(doc: _Document, targets: list[Any]) -> list[Any]:
+def _accessor_names(doc: GltfDocument, targets: list[Any]) -> list[Any]:
     """Each morph target's name from its accessors (POSITION's first), None where unnamed."""
     accessors = doc.items("accessors")
     names = []
@@ -301,15 +359,14 @@ def _extras_names(owner: dict[str, Any]) -> Any:
     return extras.get("targetNames") if isinstance(extras, dict) else None
 
 
-def _target_names(doc: _Document, node_index: Any, where: str) -> tuple[str, list[str]]:
-    """The node's name and its morph targets' names, from where exporters put them:
-    ``mesh.extras.targetNames``, the targets' accessor names, ``primitive.extras
-    .targetNames``, in that order; ``target<i>`` when none names every target once."""
-    node = doc.item("nodes", node_index, where)
-    if "mesh" not in node:
-        raise doc.error(f"{where}: node {node_index} animates weights but has no mesh")
-    mesh = doc.item("meshes", node["mesh"], f"node {node_index}")
-    name = f"mesh {node['mesh']}"
+def mesh_target_names(doc: GltfDocument, mesh_index: Any, where: str
+                      ) -> tuple[list[str], bool]:
+    """A mesh's morph-target names from where exporters put them: ``mesh.extras
+    .targetNames``, the targets' accessor names, ``primitive.extras.targetNames``, in that
+    order; ``target<i>`` when none names every target once. Also whether some place gave
+    a name for each target but one name twice (which a head refuses)."""
+    mesh = doc.item("meshes", mesh_index, where)
+    name = f"mesh {mesh_index}"
     primitives = doc.member(mesh, "primitives", list, name, [{}]) or [{}]
     primitive = primitives[0]
     if not isinstance(primitive, dict):
@@ -322,12 +379,22 @@ def _target_names(doc: _Document, node_index: Any, where: str) -> tuple[str, lis
                   _extras_names(primitive))
     names = next((c for c in candidates if _usable(c, count)),
                  [f"target{i}" for i in range(count)])
+    repeated = any(isinstance(c, list) and len(c) == count and len(set(c)) < count
+                   and all(isinstance(n, str) and n for n in c) for c in candidates)
+    return [str(n) for n in names], repeated
+
+
+def _target_names(doc: GltfDocument, node_index: Any, where: str) -> tuple[str, list[str]]:
+    """The node's name and its mesh's morph-target names (:func:`mesh_target_names`)."""
+    node = doc.item("nodes", node_index, where)
+    if "mesh" not in node:
+        raise doc.error(f"{where}: node {node_index} animates weights but has no mesh")
+    names, _ = mesh_target_names(doc, node["mesh"], f"node {node_index}")
     node_name = node.get("name")
-    return (node_name if isinstance(node_name, str) else f"node{node_index}",
-            [str(n) for n in names])
+    return (node_name if isinstance(node_name, str) else f"node{node_index}", names)
 
 
-def _choose(doc: _Document, animations: list[Any], animation: int | str | None) -> int:
+def _choose(doc: GltfDocument, animations: list[Any], animation: int | str | None) -> int:
     """The index of the animation named or indexed (the first when None)."""
     if animation is None:
         return 0
@@ -375,7 +442,7 @@ def parse_gltf(data: bytes, *, source: str | os.PathLike = "<gltf>",
 
     Keyed by target name; a name animated on two nodes becomes ``node.target``.
     """
-    doc = _Document(data, str(source), load_uri)
+    doc = GltfDocument(data, str(source), load_uri)
     animations = doc.items("animations")
     if not animations:
         raise doc.error("holds no animations")

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from facerig.errors import InputError
 from facerig.heads.head import Head, surface
+from facerig.heads.readers.gltf import read_gltf
 from facerig.heads.readers.meshfile import read_meshfile
 from facerig.heads.readers.obj import read_obj, read_obj_folder
 from facerig.heads.surface import SurfaceMesh
@@ -40,8 +41,8 @@ FOLDER = HeadFormat("folder of OBJ files (a neutral and one per shape)", read_ob
 READERS: dict[str, HeadFormat] = {
     ".obj": HeadFormat("OBJ mesh", read_obj, False),
     ".ply": HeadFormat("PLY mesh", read_meshfile, False),
-    ".glb": HeadFormat("glTF binary", read_meshfile, False),
-    ".gltf": HeadFormat("glTF", read_meshfile, False),
+    ".glb": HeadFormat("glTF binary", read_gltf, True),
+    ".gltf": HeadFormat("glTF", read_gltf, True),
 }
 
 

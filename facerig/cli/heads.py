@@ -1,0 +1,73 @@
+"""Verbs on heads: ``deform``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from facerig.curves.readers.livelink import GAP_RULES
+from facerig.curves.timing import parse_fps, parse_frame_range
+
+__all__ = ["register"]
+
+
+def _deform(args: argparse.Namespace) -> None:
+    from facerig.heads import load_head
+    from facerig.heads.frames import shape_weights
+    from facerig.heads.sequence import check_deformable, check_sequence, write_sequence
+    from facerig.io.sequences import parse_sequence
+    from facerig.rig import load_rig
+    from facerig.rig.weights import curve_frames, load_curves
+
+    def say(line: str) -> None:
+        if not args.quiet:
+            print(line, file=sys.stderr, flush=True)
+
+    sequence = parse_sequence(args.output)
+    check_sequence(sequence)
+    fps = parse_fps(args.fps)
+    take_fps = None if args.take_fps is None else parse_fps(args.take_fps)
+    frames = None if args.frames is None else parse_frame_range(args.frames)
+    head = load_head(args.head, neutral=args.neutral, report=say)
+    check_deformable(head)
+    rig = None if args.rig is None else load_rig(args.rig)
+    curves = load_curves(args.curves, fps, take_fps=take_fps, gaps=args.gaps,
+                         animation=args.animation, report=say)
+    if frames is None:
+        frames = curve_frames(curves, fps, source=str(args.curves))
+    table = shape_weights(head.shapes.names, curves, fps, frames, rig=rig,
+                          source=str(args.curves))
+    for line in table.match.notes(str(args.head)):
+        say(line)
+    write_sequence(head, table, sequence, progress=not args.quiet)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "deform", help="a head's blendshapes driven by curves, one mesh file a frame",
+        description="Deform HEAD (a folder of OBJ files: a neutral and one per shape; or a "
+                    "glTF/GLB with morph targets) by CURVES (.anim, Live Link Face .csv, "
+                    "keyframes, glTF) and write each frame's mesh (OBJ, PLY or GLB), UVs and "
+                    "materials kept. Shapes take the input of their name in any spelling "
+                    "(eyeBlink_L is eyeBlinkLeft); a rig's shapes section overrides that.",
+    )
+    p.add_argument("head", metavar="HEAD")
+    p.add_argument("curves", metavar="CURVES")
+    p.add_argument("-o", "--output", required=True, metavar="head.####.obj",
+                   help="frame template: #### (or %%04d, $F4) is the frame number; .obj, "
+                        ".ply or .glb")
+    p.add_argument("--frames", metavar="RANGE",
+                   help="frames to write, e.g. 1001-1240 or 1-100x2 (default: the curves' span)")
+    p.add_argument("--rig", metavar="RIG", help="a rig whose shapes section drives some shapes")
+    p.add_argument("--neutral", metavar="NAME",
+                   help="the neutral's file in a folder head (default generic_neutral_mesh.obj "
+                        "or neutral.obj)")
+    p.add_argument("--fps", default="24", metavar="F",
+                   help="frame rate, and of curve files in frames that state none (default 24)")
+    p.add_argument("--take-fps", metavar="F", help="a Live Link Face take's timecode rate")
+    p.add_argument("--gaps", choices=GAP_RULES,
+                   help="how curves cross a take's tracking dropouts (default: hold)")
+    p.add_argument("--animation", metavar="NAME|INDEX",
+                   help="the glTF animation to read, by name or index (default: the first)")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    p.set_defaults(func=_deform)
