@@ -28,6 +28,7 @@ from facerig.maps.normals import from_heights
 from facerig.review.contactsheet import Card, contact_sheet
 from facerig.errors import InputError
 from facerig.heads.head import Shapes
+from facerig.heads.surface import tangent_mesh
 from facerig.io.files import atomic_target, ensure_folder, write_text
 from facerig.io.images import read_image, write_image
 from facerig.io.mapfiles import read_mask, read_normals, write_normals
@@ -52,11 +53,12 @@ def _write_mesh(path: Path, mesh: head.HeadMesh) -> None:
 
 
 def head_glb(mesh: head.HeadMesh, shapes: Shapes) -> bytes:
-    """The head as a GLB (glTF 2.0 binary): one mesh with POSITION, NORMAL and TEXCOORD_0,
-    the skin maps beside it as its material's textures, and one morph target per shape,
-    named in ``mesh.extras.targetNames`` (where three.js and Blender read them), at weight
-    0. Each target's POSITION and NORMAL deltas are sparse accessors: only the vertices a
-    shape moves, and those whose normals it turns, are stored."""
+    """The head as a GLB (glTF 2.0 binary): one mesh with POSITION, NORMAL, TANGENT
+    (MikkTSpace, as facerig draws it) and TEXCOORD_0, the skin maps beside it as its
+    material's textures, and one morph target per shape, named in ``mesh.extras.targetNames``
+    (where three.js and Blender read them), at weight 0. Each target's POSITION and NORMAL
+    deltas are sparse accessors: only the vertices a shape moves, and those whose normals
+    it turns, are stored."""
     import pygltflib as gl  # the asset tool's own dependency
 
     blob = bytearray()
@@ -94,8 +96,10 @@ def head_glb(mesh: head.HeadMesh, shapes: Shapes) -> bytes:
     positions = mesh.vertices.astype(np.float32)
     normals = mesh.normals.astype(np.float32)
     uv = np.stack([mesh.uv[:, 0], 1.0 - mesh.uv[:, 1]], axis=1).astype(np.float32)  # glTF: v down
+    # No UV triangle is mirrored, so the tangents split no vertex.
+    tangents = tangent_mesh(mesh.vertices, mesh.faces, mesh.uv, normals=mesh.normals).tangents
     attributes = gl.Attributes(POSITION=accessor(positions, "VEC3", bounds=True),
-                               NORMAL=accessor(normals, "VEC3"),
+                               NORMAL=accessor(normals, "VEC3"), TANGENT=accessor(tangents, "VEC4"),
                                TEXCOORD_0=accessor(uv, "VEC2"))
     indices = accessor(mesh.faces.reshape(-1).astype(np.uint32), "SCALAR",
                        target=_ELEMENT_ARRAY_BUFFER)

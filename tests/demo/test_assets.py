@@ -337,7 +337,7 @@ def test_mesh_relief_follows_the_landmarks(mesh: trimesh.Trimesh) -> None:
 # ---------------------------------------------------------------- the head's blendshapes
 
 _DTYPES = {5125: "<u4", 5126: "<f4"}
-_WIDTH = {"SCALAR": 1, "VEC2": 2, "VEC3": 3}
+_WIDTH = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4}
 
 
 def _read_glb(data: bytes) -> tuple[dict, bytes]:
@@ -405,6 +405,10 @@ def test_head_glb_holds_the_head_and_a_named_target_per_shape(
     assert np.array_equal(uv[:, 1], (1.0 - demo_mesh.uv[:, 1]).astype(np.float32))  # v down
     normals = _accessor(doc, blob, attrs["NORMAL"])
     assert np.abs(np.linalg.norm(normals, axis=1) - 1).max() < 1e-5
+    tangents = _accessor(doc, blob, attrs["TANGENT"])  # one per vertex: none split
+    assert tangents.shape == (len(positions), 4) and set(np.unique(tangents[:, 3])) == {1.0}
+    assert np.abs(np.linalg.norm(tangents[:, :3], axis=1) - 1).max() < 1e-5
+    assert np.abs(np.einsum("ij,ij->i", tangents[:, :3], normals)).max() < 1e-5
     faces = _accessor(doc, blob, prim["indices"]).reshape(-1, 3)
     assert np.array_equal(faces, demo_mesh.faces)
     # Every target's POSITION and NORMAL deltas are sparse, and its bounds are exact.
