@@ -156,16 +156,21 @@ def _bounds(values: np.ndarray, limit: int, six: bool, gaps: np.ndarray
 
 
 @njit(**_OPTIONS)
-def _room(gaps: np.ndarray, count: int, d: int, steps: int, limit: int) -> int:
-    """How many of a line's steps (d over ``steps``) the gaps can hold the texel-free
-    stretch of (s - 2 r long, one per step, s apart)."""
+def _room(gaps: np.ndarray, count: int, d: int, steps: int, limit: int, needed: int
+          ) -> bool:
+    """Whether the gaps can hold the texel-free stretches (s - 2 r long, s apart) of
+    ``needed`` of a line's steps (d over ``steps``)."""
     stretch = UNITS * d - 2 * limit * steps  # in 1/(UNITS steps) of a level
+    if stretch <= 0:
+        return True
     room = 0
     for k in range(count):
         free = UNITS * steps * gaps[k]
         if free >= stretch:
-            room += 1 if stretch <= 0 else (free - stretch) // (UNITS * d) + 1
-    return room
+            room += (free - stretch) // (UNITS * d) + 1
+            if room >= needed:
+                return True
+    return False
 
 
 @njit(**_OPTIONS)
@@ -214,16 +219,18 @@ def _search(x: np.ndarray, worst: int, best0: int, best1: int, margin: int,
                 return best0, best1
             if limit != seen:
                 low, high, count = _bounds(values, limit, six, gaps)
+                widest = 0
+                for k in range(count):
+                    widest = max(widest, gaps[k])
                 seen = limit
             spread = UNITS * (high - low) - 2 * limit
             if spread > 0:
                 d = max(d, -(-spread // UNITS))
                 if d > 255:
                     break
-                room = _room(gaps, count, d, steps, limit)
-                if room == 0:
-                    break
-                if room < -(-spread * steps // (UNITS * d)):
+                if UNITS * steps * widest < UNITS * d - 2 * limit * steps:
+                    break  # no gap holds one stretch, nor will at a larger d
+                if not _room(gaps, count, d, steps, limit, -(-spread * steps // (UNITS * d))):
                     d += 1
                     continue
             first = max(0, -((limit - UNITS * (high - d)) // UNITS))
