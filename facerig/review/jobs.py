@@ -16,12 +16,13 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from facerig.errors import InputError
+from facerig.heads import load_head
+from facerig.io.bundled import BUNDLED_HEAD, BUNDLED_HEAD_SHAPES
 from facerig.maps.blend import resolve
 from facerig.review.environment import load_environment
 from facerig.review.frames import FixedSource, Shot, Take, TakeSource, pick_frames
 from facerig.review.lights import STUDIO, LightRig, environment_rig
 from facerig.review.motion import Motion, take_weights
-from facerig.heads import load_head
 from facerig.review.page import COMPARED_METHODS, Review, write_review
 from facerig.review.turntable import Turntable, check_output, render_turntable
 
@@ -66,11 +67,14 @@ class HeadSpec:
 
     def motion(self, take: Take | None, say: Callable[[str], None] | None = None) -> Motion:
         """The head's motion over ``take``'s frames (still without a take or when
-        ``static``); why it cannot move goes to ``say``, once."""
-        head = load_head(self.path)
+        ``static``); why it cannot move goes to ``say``, once. The bundled head moves as
+        its GLB (which holds its shapes) and holds still as its OBJ, as it always drew."""
         weights, note = None, ""
         if take is not None and take.curves is not None and not self.static:
+            head = load_head(BUNDLED_HEAD_SHAPES if self.path is None else self.path)
             weights, note = take_weights(head, take.curves, take.table.seconds)
+        if weights is None:
+            head = load_head(BUNDLED_HEAD if self.path is None else self.path)
         if note and say is not None:
             say(f"note: {note}")
         return Motion(head, weights, face_materials=self.face_materials, note=note)

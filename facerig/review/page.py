@@ -59,6 +59,15 @@ def table_rows(table, indices: np.ndarray):
                        {name: values[indices] for name, values in table.weights.items()})
 
 
+def _head_row(motion: Motion) -> str:
+    """What the head did: moved, with how many shapes, or held still and why."""
+    source = motion.head.source if motion.head is not None else "a surface"
+    if motion.moving:
+        driven = int(np.count_nonzero(np.any(motion.weights, axis=0)))
+        return f"{source}: moving, {driven} of {motion.weights.shape[1]} shapes driven"
+    return f"{source}: still" + (f" ({motion.note})" if motion.note else "")
+
+
 def _link(folder: Path, path: Path) -> str:
     return quote(Path(os.path.relpath(path, folder)).as_posix())
 
@@ -211,6 +220,7 @@ def write_review(
         ("take frames", f"{frames[0]}..{frames[-1]} ({len(frames)})"),
         ("turntable", f"{len(turntable.frames)} frames at {turntable.size} px, "
                       f"{shot.frame} framing, panels: {', '.join(turntable.panels)}"),
+        ("head", _head_row(motion)),
         ("layers", ", ".join(layer.name for layer in stack.layers)),
         ("maps", f"{stack.shape[1]}x{stack.shape[0]}, channels {', '.join(stack.channels)}"),
         ("compose", f"{seconds.get('compose', compose):.3f} s per frame (engine)"),

@@ -4,7 +4,9 @@ A rig's maps are painted for one material of a head (the face) in one UV tile: t
 1001 (docs/conventions.md, "UDIM": tile = 1001 + floor(u) + 10 floor(v)). Eyes, teeth,
 lashes and every part whose UVs sit in another tile (ICT-FaceKit gives each part its own)
 would sample the face's wrinkles where they do not belong, so they are drawn plain: the
-vertex normal, no normal map, one constant albedo per material.
+vertex normal, no normal map, one constant albedo per material. The see-through shells
+heads lay over the eyes (ICT-FaceKit's and MetaHuman's eye occlusion, lacrimal fluid, eye
+blend and edge) are left out: opaque, they would hide the eyes.
 """
 
 from __future__ import annotations
@@ -31,19 +33,21 @@ _COLOURS = (
 )
 
 _FACE = re.compile(r"(^|[^a-z])face")  # M_Face, face_skin; not surface
+_SHELLS = ("occlusion", "lacrimal", "eyeblend", "eyeedge", "eyeshell")
 
 
 @dataclass(frozen=True)
 class Paint:
-    """Per triangle: whether it wears the maps (``mapped``, F bool) and, where not, its
-    linear albedo (``colours``, Fx3 float32)."""
+    """Per triangle: whether it is drawn (``shown``, F bool), whether it wears the maps
+    (``mapped``) and, where not, its linear albedo (``colours``, Fx3 float32)."""
 
     mapped: np.ndarray
     colours: np.ndarray
+    shown: np.ndarray
 
     @property
     def plain(self) -> bool:
-        """Whether any triangle is drawn plain."""
+        """Whether any triangle is drawn plain or left out."""
         return not bool(self.mapped.all())
 
 
@@ -78,5 +82,7 @@ def paint(uv: np.ndarray, faces: np.ndarray, face_material: np.ndarray,
         chosen = named[:1] or [0]
     mapped = np.isin(face_material, chosen) & (udim_tiles(uv, faces) == 1001)
     table = np.array([_colour(name) for name in materials] or [PLAIN_GREY], np.float32)
-    colours = table[np.clip(face_material, 0, len(table) - 1)]
-    return Paint(mapped, colours)
+    index = np.clip(face_material, 0, len(table) - 1)
+    shells = np.array([any(word in name.lower() for word in _SHELLS) for name in materials]
+                      or [False])
+    return Paint(mapped, table[index], ~shells[index] | mapped)

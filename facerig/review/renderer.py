@@ -57,18 +57,19 @@ def _interleaved(mesh: SurfaceMesh) -> np.ndarray:
 
 
 def _groups(count: int, paint: Paint | None) -> tuple[np.ndarray | None, list]:
-    """The order to draw triangles in (None: as given) and the draws: ``(first, count,
-    colour)``, colour None for the mapped triangles."""
+    """The triangles to draw in order (None: all, as given) and the draws: ``(first,
+    count, colour)``, colour None for the mapped triangles."""
     if paint is None or not paint.plain:
         return None, [(0, count, None)]
     if len(paint.mapped) != count:
         raise InputError(f"a paint of {len(paint.mapped)} triangles for a mesh of {count}")
     colours, group = np.unique(paint.colours, axis=0, return_inverse=True)
     group = np.where(paint.mapped, -1, group.reshape(-1))
-    order = np.argsort(group, kind="stable")
+    order = np.flatnonzero(paint.shown)
+    order = order[np.argsort(group[order], kind="stable")]
     draws, first = [], 0
-    for value in np.unique(group):
-        size = int((group == value).sum())
+    for value in np.unique(group[order]):
+        size = int((group[order] == value).sum())
         draws.append((first, size, None if value < 0 else tuple(colours[value])))
         first += size
     return order, draws
@@ -99,8 +100,9 @@ class Renderer:
         self._context = GLContext()
         gl = self._gl = self._context.gl
         self._program = link_program(gl, VERTEX, FRAGMENT)
-        self._vertices, self._indices = len(mesh.positions), int(mesh.faces.size)
+        self._vertices = len(mesh.positions)
         self._order, self._draws = _groups(len(mesh.faces), paint)
+        self._indices = 3 * sum(count for _, count, _ in self._draws)
         self._buffers, self._vao = self._upload_mesh(mesh)
         self._surface = mesh  # the surface in the vertex buffer
         self._textures = {name: self._new_texture() for name in ("normal", "albedo")}
