@@ -446,3 +446,16 @@ def test_resource_bombs_in_a_rig_are_refused_with_the_limit(tmp_path):
                     + "{sum: [" * 40 + "jawOpen" + "]}" * 40 + "}\n")
     with pytest.raises(RigError, match="nested deeper than the 64-level limit"):
         load_rig(deep)
+
+
+def test_a_shapes_section_drives_head_shapes_and_is_checked() -> None:
+    rig = rig_of(MINIMAL + "shapes:\n  lipsTogether: {input: mouthClose, gain: 0.5}\n"
+                           "  browInnerUp_L: furrow\n")
+    assert list(rig.shapes) == ["lipsTogether", "browInnerUp_L"]
+    assert "mouthClose" in rig.inputs
+    shapes = rig.evaluate_shapes({"MouthClose": [0.0, 1.0], "browDownLeft": [1.0, 0.0]})
+    np.testing.assert_allclose(shapes["lipsTogether"], [0.0, 0.5])
+    np.testing.assert_allclose(shapes["browInnerUp_L"], [0.5, 0.0])
+    problems = problems_of(MINIMAL + "shapes:\n  jawDrop: jawOpn\n  jawDrop: jawOpen\n")
+    assert [line for line, _, _ in problems] == [7, 8]
+    assert "unknown input 'jawOpn'" in problems[0][2] and "given twice" in problems[1][2]

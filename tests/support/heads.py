@@ -1,5 +1,6 @@
-"""Real heads and glTF files beside the repository (test data, never committed): where
-they are, and the ICT-FaceKit head unpacked once for a run."""
+"""Heads for tests: a small OBJ head and its shapes written as text, and the real heads
+and glTF files beside the repository (test data, never committed): where they are, and
+the ICT-FaceKit head unpacked once for a run."""
 
 from __future__ import annotations
 
@@ -23,3 +24,49 @@ def unpack_ict(folder: Path) -> Path | None:
     subprocess.run(["tar", "-xJf", str(ICT_ARCHIVE), "-C", str(folder)], check=True,
                    timeout=300)
     return folder / "ICT-FaceKit" / "FaceXModel"
+
+
+# A quad and a pentagon sharing an edge, in two materials; vertex 2 sits on a UV seam
+# (two vt), so it is two render vertices.
+NEUTRAL = """\
+# a neutral
+mtllib m.mtl
+v 0 0 0
+v 1 0 0
+v 1 1 0
+v 0 1 0
+v 2 0 0
+v 2 1 0
+v 1.5 1.5 0
+vt 0 0
+vt 0.5 0
+vt 0.5 1
+vt 0 1
+vt 1 0
+vt 1 1
+vt 0.75 1
+vt 0.6 1
+usemtl skin
+f 1/1 2/2 3/3 4/4
+usemtl lips
+f 2/2 5/5 6/6 7/7 3/8
+"""
+
+
+def shape_text(moves: dict[int, tuple[float, float, float]], text: str = NEUTRAL) -> str:
+    lines, vertex = [], 0
+    for line in text.splitlines():
+        if line.startswith("v "):
+            if vertex in moves:
+                line = "v " + " ".join(f"{c:g}" for c in moves[vertex])
+            vertex += 1
+        lines.append(line)
+    return "\n".join(lines) + "\n"
+
+
+def folder_of(tmp_path: Path, files: dict[str, str]) -> Path:
+    folder = tmp_path / "head"
+    folder.mkdir()
+    for name, text in files.items():
+        (folder / name).write_text(text)
+    return folder

@@ -340,7 +340,7 @@ def read_obj_folder(folder: str | os.PathLike, *, neutral: str | None = None) ->
     """A folder of OBJ files: the neutral (``neutral``, a file name or stem; by default
     one of :data:`NEUTRAL_NAMES`) and one shape per other ``.obj``, named by its stem."""
     folder = Path(folder)
-    files = sorted(p for p in folder.iterdir() if p.suffix.lower() == ".obj" and p.is_file())
+    files = sorted(p for p in folder.iterdir() if p.suffix.lower() == ".obj" and not p.is_dir())
     if not files:
         raise InputError(f"{folder}: a folder without OBJ files; a head folder holds the "
                          f"neutral and one OBJ per shape")

@@ -3,60 +3,13 @@ neutral's topology, and every bad file named with its line."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
+from support.heads import NEUTRAL, folder_of, shape_text
 
 from facerig.errors import InputError
 from facerig.heads import deform, load_head
 from facerig.heads.readers.obj import read_obj, read_obj_folder
-
-# A quad and a pentagon sharing an edge, in two materials; vertex 2 sits on a UV seam
-# (two vt), so it is two render vertices.
-NEUTRAL = """\
-# a neutral
-mtllib m.mtl
-v 0 0 0
-v 1 0 0
-v 1 1 0
-v 0 1 0
-v 2 0 0
-v 2 1 0
-v 1.5 1.5 0
-vt 0 0
-vt 0.5 0
-vt 0.5 1
-vt 0 1
-vt 1 0
-vt 1 1
-vt 0.75 1
-vt 0.6 1
-usemtl skin
-f 1/1 2/2 3/3 4/4
-usemtl lips
-f 2/2 5/5 6/6 7/7 3/8
-"""
-
-
-def shape_text(moves: dict[int, tuple[float, float, float]], text: str = NEUTRAL) -> str:
-    lines, vertex = [], 0
-    for line in text.splitlines():
-        if line.startswith("v "):
-            if vertex in moves:
-                line = "v " + " ".join(f"{c:g}" for c in moves[vertex])
-            vertex += 1
-        lines.append(line)
-    return "\n".join(lines) + "\n"
-
-
-def folder_of(tmp_path: Path, files: dict[str, str]) -> Path:
-    folder = tmp_path / "head"
-    folder.mkdir()
-    for name, text in files.items():
-        (folder / name).write_text(text)
-    return folder
-
 
 def test_polygons_become_fans_with_their_materials(tmp_path):
     path = tmp_path / "n.obj"
