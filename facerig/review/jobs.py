@@ -69,15 +69,16 @@ class HeadSpec:
         """The head's motion over ``take``'s frames (still without a take or when
         ``static``); why it cannot move goes to ``say``, once. The bundled head moves as
         its GLB (which holds its shapes) and holds still as its OBJ, as it always drew."""
-        weights, note = None, ""
+        weights, notes = None, []
         if take is not None and take.curves is not None and not self.static:
             head = load_head(BUNDLED_HEAD_SHAPES if self.path is None else self.path)
-            weights, note = take_weights(head, take.curves, take.table.seconds)
+            weights, notes = take_weights(head, take)
         if weights is None:
             head = load_head(BUNDLED_HEAD if self.path is None else self.path)
-        if note and say is not None:
+        for note in notes if say is not None else ():
             say(f"note: {note}")
-        return Motion(head, weights, face_materials=self.face_materials, note=note)
+        return Motion(head, weights, face_materials=self.face_materials,
+                      note="; ".join(notes) if weights is None else "")
 
 
 def _take(rig_path: Path_, curves_path: Path_, frames: str | None, count: int | None,

@@ -9,8 +9,7 @@ once. The paint (which triangles wear the maps) is fixed per head.
 from __future__ import annotations
 
 import copy
-import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -19,35 +18,26 @@ from facerig.heads import Head, SurfaceMesh, deform, surface
 from facerig.review.paint import Paint, paint
 
 if TYPE_CHECKING:
-    from facerig.curves.curve import Curve
-
-_HALF = re.compile(r"_[LR]$")  # a shape split in halves takes the whole shape's input
+    from facerig.review.frames import Take
 
 __all__ = ["Motion", "take_weights"]
 
 
-def take_weights(head: Head, curves: Mapping[str, Curve], seconds: np.ndarray
-                 ) -> tuple[np.ndarray | None, str]:
-    """Each shape's weight at each of ``seconds`` (FxS float32) from the take's ``curves``,
-    and a note for a head that therefore holds still (no shapes; none driven): the shape
-    whose name canonicalises to a curve's input, or whose half (``browInnerUp_L``) does."""
-    from facerig.curves.names import canonical_input
+def take_weights(head: Head, take: Take) -> tuple[np.ndarray | None, list[str]]:
+    """Each of ``head``'s shapes' weight at each of ``take``'s frames (FxS float32, from its
+    curves, matched by :func:`facerig.heads.frames.shape_weights`, on the layer weights'
+    clock), or None for a head that therefore holds still; and the notes to show once:
+    why it holds still, or what is unmatched on either side."""
+    from facerig.heads.frames import shape_weights
 
     if not len(head.shapes):
-        return None, f"{head.source} has no shapes: the head renders still"
-    sampled = {canonical_input(name) or name: curve for name, curve in curves.items()}
-    weights = np.zeros((len(seconds), len(head.shapes)), np.float32)
-    driven = 0
-    for s, name in enumerate(head.shapes.names):
-        whole = _HALF.sub("", name)
-        key = canonical_input(name) or canonical_input(whole)
-        if key in sampled:
-            weights[:, s] = sampled[key].evaluate(np.asarray(seconds, np.float64))
-            driven += 1
-    if not driven:
-        return None, (f"the take drives none of the {len(head.shapes)} shapes of "
-                      f"{head.source}: the head renders still")
-    return weights, ""
+        return None, [f"{head.source} has no shapes: the head renders still"]
+    table = shape_weights(head.shapes.names, take.curves or {}, take.fps, take.table.frames,
+                          rig=take.rig, source=take.name or "the curves")
+    if not np.any(table.weights):
+        return None, [f"the take drives none of the {len(head.shapes)} shapes of "
+                      f"{head.source}: the head renders still"]
+    return table.weights, table.match.notes(head.source)
 
 
 class Motion:

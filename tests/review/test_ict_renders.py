@@ -11,15 +11,15 @@ import numpy as np
 import pytest
 from support.heads import ICT_ARCHIVE, unpack_ict
 
-from facerig.engine import Compositor, LayerStack
+from facerig.engine import Compositor
 from facerig.heads import load_head
 from facerig.io.bundled import BUNDLED_RIG
-from facerig.review.frames import FixedSource, Shot
+from facerig.review.frames import FixedSource, Shot, Take
 from facerig.review.framing import frame_mesh
 from facerig.review.motion import Motion, take_weights
 from facerig.review.turntable import play
 from facerig.rig import load_rig
-from facerig.rig.weights import load_curves
+from facerig.rig.weights import load_curves, rig_weights
 
 SIZE = 160
 #: neutral at frame 0, the jaw open at frame 1, both eyes shut at frame 2 (ARKit spellings)
@@ -29,6 +29,7 @@ channels:
   jawOpen: {keys: [{frame: 0, value: 0}, {frame: 1, value: 1}, {frame: 2, value: 0}]}
   eyeBlinkLeft: {keys: [{frame: 0, value: 0}, {frame: 2, value: 1}]}
   EyeBlinkRight: {keys: [{frame: 0, value: 0}, {frame: 2, value: 1}]}
+  browInnerUp: {keys: [{frame: 0, value: 0}]}
 """
 
 
@@ -56,10 +57,12 @@ def renders(tmp_path_factory: pytest.TempPathFactory):
     head = load_head(folder)
     keys = Path(tmp_path_factory.mktemp("take")) / "take.yaml"
     keys.write_text(TAKE)
-    weights, note = take_weights(head, load_curves(keys, 24.0), np.arange(3) / 24.0)
-    assert note == ""
-    stack = LayerStack.from_rig(load_rig(BUNDLED_RIG), channels=("normal", "albedo"))
-    maps = Compositor(stack)({})
+    rig, curves = load_rig(BUNDLED_RIG), load_curves(keys, 24.0)
+    take = Take.from_rig(rig, rig_weights(rig, curves, 24.0, frames=np.arange(3)), "take",
+                         24.0, curves)
+    weights, notes = take_weights(head, take)
+    assert weights is not None and not any("inputs with no shape" in n for n in notes)
+    maps = Compositor(take.stack)({})
     kept = Kept()
     motion = Motion(head, weights)
     play(FixedSource(maps["normal"], maps["albedo"], count=3), [kept], mesh=motion,

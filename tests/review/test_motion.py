@@ -8,11 +8,14 @@ import numpy as np
 import pytest
 
 from facerig.heads import Head, Shapes, deform, surface
-from facerig.review.frames import FixedSource, Shot
+from facerig.io.bundled import BUNDLED_RIG
+from facerig.review.frames import FixedSource, Shot, Take
 from facerig.review.framing import Framing
 from facerig.review.motion import Motion, take_weights
 from facerig.review.renderer import Renderer
 from facerig.review.turntable import play
+from facerig.rig import load_rig
+from facerig.rig.weights import load_curves, rig_weights
 
 SIZE = 64
 VIEW = Framing(np.zeros(3), 1.2, 2.0)
@@ -94,31 +97,28 @@ def test_frames_follow_the_shape_weights_and_weight_zero_is_the_still_head():
     assert np.array_equal(moving[1][upper], still[1][upper])
 
 
-def test_a_head_without_shapes_or_undriven_renders_still_and_says_why():
-    class Flat:  # a curve holding one value
-        def __init__(self, value):
-            self.value = value
+@pytest.fixture(scope="module")
+def take(tmp_path_factory: pytest.TempPathFactory) -> Take:
+    """The bundled rig over three frames of a take that drives browInnerUp only."""
+    keys = tmp_path_factory.mktemp("take") / "take.yaml"
+    keys.write_text("channels:\n  browInnerUp: {keys: [{frame: 0, value: 1}]}\n")
+    rig, curves = load_rig(BUNDLED_RIG), load_curves(keys, 24.0)
+    return Take.from_rig(rig, rig_weights(rig, curves, 24.0, frames=np.arange(3)), "take",
+                         24.0, curves)
 
-        def evaluate(self, seconds):
-            return np.full(len(seconds), self.value)
 
+def test_a_head_without_shapes_or_undriven_renders_still_and_says_why(take):
     head = grid_head()
-    weights, note = take_weights(head, {"browInnerUp": Flat(1.0)}, np.arange(3) / 24)
-    assert weights is None and "drives none of the 1 shapes of grid" in note
+    assert take_weights(head, take) == (
+        None, ["the take drives none of the 1 shapes of grid: the head renders still"])
     bare = Head(*[getattr(head, f) for f in ("positions", "faces", "vertex_source", "uv",
                                              "face_material", "materials")],
                 Shapes.none(), "bare")
-    assert take_weights(bare, {"jawOpen": Flat(1.0)}, np.arange(3) / 24) == (
-        None, "bare has no shapes: the head renders still")
+    assert take_weights(bare, take) == (None, ["bare has no shapes: the head renders still"])
     assert not Motion(bare, np.ones((3, 0))).moving
 
 
-@pytest.mark.parametrize("name,curve", [("jawOpen", "JawOpen"), ("eyeBlink_L", "eyeBlinkLeft"),
-                                        ("browInnerUp_R", "browInnerUp")])
-def test_shape_names_take_the_takes_spellings_and_halves(name, curve):
-    class Ramp:
-        def evaluate(self, seconds):
-            return np.asarray(seconds) * 24 / 2
-
-    weights, note = take_weights(grid_head((name,)), {curve: Ramp()}, np.arange(3) / 24)
-    assert note == "" and weights[:, 0].tolist() == [0.0, 0.5, 1.0]
+def test_a_driven_shape_takes_its_curve_on_the_takes_frames(take):
+    weights, notes = take_weights(grid_head(("browInnerUp_L", "jawOpen")), take)
+    assert weights.tolist() == [[1.0, 0.0]] * 3
+    assert notes == ["grid: 1 shapes no input drives, held at 0: jawOpen"]
