@@ -122,6 +122,14 @@ def tangent_mesh(
     )
 
 
+def _lists(owner: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """Each of ``count`` owners' items (the positions where ``owner`` names it, in order)
+    as one list: owner ``i``'s are ``items[starts[i]:starts[i + 1]]``."""
+    items = np.argsort(owner, kind="stable")
+    starts = np.concatenate([[0], np.cumsum(np.bincount(owner, minlength=count))])
+    return starts.astype(np.int64), items.astype(np.int64)
+
+
 class SurfacePlan:
     """The frames of one deforming mesh, drawn fast: what does not move (the triangles'
     UVs, which corners pool into which normal and tangent, the split where UVs mirror) is
@@ -143,7 +151,8 @@ class SurfacePlan:
         self.render_faces, self.render_uv = faces, uv
         self.source_faces = self.vertex_source[faces]
         self.groups = np.asarray(groups, np.int64)
-        self.group_count = int(self.groups.max()) + 1
+        self.group_starts, self.group_corners = _lists(
+            self.groups[self.source_faces].reshape(-1), int(self.groups.max()) + 1)
         corner_uv = uv[faces]
         d1, d2 = corner_uv[:, 1] - corner_uv[:, 0], corner_uv[:, 2] - corner_uv[:, 0]
         det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]  # twice the signed UV area
@@ -152,8 +161,8 @@ class SurfacePlan:
         self.dv1, self.dv2 = d2[:, 1] * scale, d1[:, 1] * scale
         keys = faces * 2 + (det < 0)[:, None]
         unique_keys, inverse = np.unique(keys.reshape(-1), return_inverse=True)
-        self.corner_out = inverse.reshape(-1)
         self.out_count = len(unique_keys)
+        self.out_starts, self.out_corners = _lists(inverse.reshape(-1), self.out_count)
         render = unique_keys // 2
         self.out_source = self.vertex_source[render]
         self.uv = uv[render].astype(np.float32)
@@ -168,9 +177,10 @@ class SurfacePlan:
         positions = np.empty((self.out_count, 3), np.float32)
         normals = np.empty((self.out_count, 3), np.float32)
         tangents = np.empty((self.out_count, 4), np.float32)
-        frame_surface(vertices, self.source_faces, self.groups, self.group_count, self.dv1,
-                      self.dv2, self.corner_out, self.out_source, self.out_count, self.sign,
-                      positions, normals, tangents)
+        frame_surface(vertices, self.source_faces, self.groups, self.group_starts,
+                      self.group_corners, self.dv1, self.dv2, self.out_starts,
+                      self.out_corners, self.out_source, self.sign, positions, normals,
+                      tangents)
         return SurfaceMesh(positions, normals, self.uv, tangents, self.faces)
 
     def reference(self, vertices: np.ndarray) -> SurfaceMesh:
