@@ -18,7 +18,7 @@ import numpy as np
 
 from facerig.engine import LayerStack, composite
 from facerig.engine.rigfiles import check_files
-from facerig.errors import InputError
+from facerig.errors import InputError, MissingBackend
 from facerig.gamekit import dds, texture
 from facerig.gamekit.config import PrepareConfig, load_config
 from facerig.gamekit.curvetables import curve_table_csv, curves_json
@@ -146,10 +146,10 @@ def plan_prepare(path: str | os.PathLike) -> Plan:
                 rig_weights(rig, load_curves(config.take, s.fps), s.fps, source=str(config.take))
             except InputError as exc:
                 problems.append(str(exc))
-        if s.dds:
+        if any(dds.BLOCK_FORMATS[f].etcpak for f in s.dds.values()):
             try:
                 dds._etcpak()
-            except Exception as exc:
+            except MissingBackend as exc:
                 problems.append(str(exc))
         if not problems:
             group_maps(rig, layout, problems)
