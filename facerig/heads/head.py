@@ -150,7 +150,8 @@ def surface(head: Head, vertices: np.ndarray | None = None) -> SurfaceMesh:
     """The render mesh of one frame (``vertices``: source vertices, the neutral when None):
     positions, angle-weighted normals pooled over each of :attr:`Head.normal_groups`, UVs
     and MikkTSpace tangents with their sign (:func:`~facerig.heads.surface.tangent_mesh`'s
-    rules)."""
+    rules). Triangle ``i`` of the surface is ``head.faces[i]`` (so ``head.face_material``
+    applies), over vertices split further where mirrored UV islands meet."""
     vertices = head.positions if vertices is None else np.asarray(vertices, np.float32)
     if vertices.shape != head.positions.shape:
         raise InputError(f"{head.source}: {vertices.shape} vertices for a head of "

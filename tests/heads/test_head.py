@@ -101,6 +101,9 @@ def test_tangents_keep_their_sign_across_a_mirrored_seam(weight):
     assert np.all(tangent[left, 0] < 0) and np.all(tangent[right, 0] > 0)
     seam = np.abs(mesh.positions[:, 0]) < 1e-6
     assert sorted(sign[seam]) == [-1] * 3 + [1] * 3
+    # triangle i is still the head's triangle i, over the split vertices
+    np.testing.assert_array_equal(mesh.positions[mesh.faces],
+                                  deform(head, np.array([weight]))[head.faces])
 
 
 def test_the_compiled_surface_is_the_numpy_reference():

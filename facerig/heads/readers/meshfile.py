@@ -12,7 +12,6 @@ import numpy as np
 
 from facerig.errors import InputError, located
 from facerig.heads.head import Head, Shapes
-from facerig.heads.surface import weld_groups
 
 __all__ = ["check_finite", "head_of_trimesh", "read_meshfile"]
 
@@ -57,9 +56,9 @@ def _material_name(part, index: int) -> str:
 
 def head_of_trimesh(mesh, source: str = "the mesh") -> Head:
     """A :class:`Head` without shapes of a ``trimesh.Trimesh`` or ``Scene`` (each part's
-    material kept, transforms applied); vertices at the same position share a source
-    vertex, so its normal. One without UVs, or with a value that is not finite, is
-    refused naming ``source``."""
+    material kept, transforms applied), one source vertex per vertex (those at one place
+    share a normal: :attr:`Head.normal_groups`). One without UVs, or with a value that is
+    not finite, is refused naming ``source``."""
     parts = mesh.dump() if hasattr(mesh, "dump") else [mesh]
     parts = [part for part in parts if len(getattr(part, "faces", ()))]
     if not parts:
@@ -80,15 +79,12 @@ def head_of_trimesh(mesh, source: str = "the mesh") -> Head:
         faces.append(np.asarray(part.faces, np.int64) + offset)
         face_material.append(np.full(len(part.faces), materials.index(name), np.int32))
         offset += len(part.vertices)
-    render_positions, uv = np.concatenate(positions), np.concatenate(uvs)
-    check_finite(source, render_positions, uv)
-    groups = weld_groups(render_positions)
-    first = np.zeros(groups.max() + 1, np.int64)
-    first[groups[::-1]] = np.arange(len(groups))[::-1]
+    vertices, uv = np.concatenate(positions), np.concatenate(uvs)
+    check_finite(source, vertices, uv)
     return Head(
-        positions=render_positions[first].astype(np.float32),
+        positions=vertices.astype(np.float32),
         faces=np.concatenate(faces).astype(np.uint32),
-        vertex_source=groups.astype(np.int32),
+        vertex_source=np.arange(len(vertices), dtype=np.int32),
         uv=uv.astype(np.float32),
         face_material=np.concatenate(face_material),
         materials=tuple(materials),
