@@ -32,7 +32,7 @@ ALLOWED: dict[str, set[str]] = {
     "demo": BELOW_ENGINE | {"gl", "workers", "heads", "batch", "review", "gamekit", "paper"},
 }
 HEAVY = ("trimesh", "pyrender", "matplotlib", "OpenImageIO", "numba", "dask", "distributed",
-         "scipy", "imageio_ffmpeg")
+         "scipy", "imageio_ffmpeg", "meshoptimizer")
 
 
 def _modules() -> dict[str, Path]:
