@@ -11,6 +11,7 @@ from support.heads import FACECAP, NEUTRAL, folder_of, shape_text
 
 from facerig.cli import main
 from facerig.heads import deform, load_head
+from facerig.heads.meshfiles import write_mesh
 
 TAKE = """\
 fps: 24
@@ -88,17 +89,21 @@ def bad_head(tmp_path: Path, case: str) -> tuple[Path, str]:
     if case in BAD_SHAPES:
         files, message = BAD_SHAPES[case]
         return folder_of(tmp_path, {"generic_neutral_mesh.obj": NEUTRAL, **files}), message
-    if case == "no shapes":
+    if case in ("no shapes", "glTF without targets"):
         still = tmp_path / "still.obj"
         still.write_text(NEUTRAL)
-        return still, "the head has no blendshapes"
+        if case == "no shapes":
+            return still, "the head has no blendshapes"
+        glb = write_mesh(tmp_path / "still.glb", load_head(still), load_head(still).positions)
+        return glb, "the head has no blendshapes"
     zero = tmp_path / "zero" / "generic_neutral_mesh.obj"  # a neutral that never ends
     zero.parent.mkdir()
     zero.symlink_to("/dev/zero")
     return zero.parent, "larger than the 256 MiB limit"
 
 
-@pytest.mark.parametrize("case", [*BAD_SHAPES, "no shapes", "over the limit"])
+@pytest.mark.parametrize("case", [*BAD_SHAPES, "no shapes", "glTF without targets",
+                                  "over the limit"])
 def test_a_bad_head_exits_2_and_writes_nothing(tmp_path, take, case, capsys):
     path, message = bad_head(tmp_path, case)
     out = tmp_path / "out"
