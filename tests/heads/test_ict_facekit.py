@@ -7,8 +7,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from support.heads import LIVELINK
 
+from facerig.curves.readers import read_curves
 from facerig.heads import deform, surface
+from facerig.heads.frames import shape_weights
+from facerig.rig.weights import curve_frames
 
 MATERIALS = ("M_Face", "M_BackHead", "M_GumsTongue", "M_Teeth", "M_ScleraLeft", "M_IrisLeft",
              "M_ScleraRight", "M_IrisRight", "M_LacrimalFluid", "M_EyeBlend", "M_EyeOcclusion",
@@ -84,3 +88,23 @@ def test_each_frame_has_unit_tangents_in_its_surface(ict_head, seed):
     reference = ict_head.plan.reference(deform(ict_head, weights))
     np.testing.assert_allclose(mesh.tangents, reference.tangents, atol=1e-5)
     np.testing.assert_allclose(mesh.normals, reference.normals, atol=1e-5)
+
+
+@pytest.mark.skipif(not LIVELINK.is_dir(), reason=f"no real Live Link takes here ({LIVELINK})")
+def test_a_real_take_closes_both_eyes_where_it_blinks(ict_head):
+    take = next(LIVELINK.glob("*alex_rom_3.csv"))
+    curves = read_curves(take)
+    frames = curve_frames(curves, 24.0)
+    table = shape_weights(ict_head.shapes.names, curves, 24.0, frames)
+    left, right = (ict_head.shape_index(f"eyeBlink_{side}") for side in "LR")
+    both = np.minimum(table.weights[:, left], table.weights[:, right])
+    frame = int(np.argmax(both))
+    assert both[frame] > 0.8
+    np.testing.assert_allclose(table.weights[frame, left],
+                               curves["EyeBlinkLeft"].evaluate(frames[frame] / 24.0), rtol=1e-6)
+    moved = deform(ict_head, table.weights[frame]) - ict_head.positions
+    for s in (left, right):  # each lid's most moved vertex closes by about the take's amount
+        deltas = ict_head.shapes.deltas[s]
+        most = int(np.argmax(np.abs(deltas[:, 1])))
+        lid = ict_head.shapes.indices[s][most]
+        assert moved[lid, 1] / deltas[most, 1] > 0.8 * both[frame]
