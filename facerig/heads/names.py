@@ -15,8 +15,9 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from facerig.curves.names import canonical_input, canonical_rotation
+from facerig.errors import InputError
 
-__all__ = ["ShapeMatch", "shape_key", "match_shapes"]
+__all__ = ["ShapeMatch", "shape_key", "check_distinct", "match_shapes"]
 
 _HALVES = ("_l", "_r", "left", "right")
 
@@ -25,6 +26,21 @@ def shape_key(name: str, custom: Iterable[str] = ()) -> str:
     """The name an input or shape is matched by: its canonical input name, else its own
     name in lower case."""
     return canonical_input(name, custom) or name.strip().lower()
+
+
+def check_distinct(names: Sequence[str], source: str,
+                   labels: Sequence[str] | None = None) -> None:
+    """Refuse a head with two shapes that are one input (``jawOpen`` and ``JawOpen``,
+    ``eyeBlink_L`` and ``eyeBlinkLeft``): one take channel would drive both. ``labels``
+    (the shapes' files) name them in the message where given."""
+    labels = names if labels is None else labels
+    seen: dict[str, int] = {}
+    for i, name in enumerate(names):
+        first = seen.setdefault(shape_key(name), i)
+        if first != i:
+            raise InputError(f"{source}: the shape {names[first]!r} is named twice "
+                             f"({labels[first]} and {labels[i]}); shape names are told apart "
+                             f"as input names are, without regard to case or to Left/_L")
 
 
 def _half_of(name: str, custom: Iterable[str]) -> str | None:

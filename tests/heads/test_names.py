@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import pytest
+
 from facerig.curves.names import ARKIT_BLENDSHAPES, ROTATIONS, apple_raw_name, livelink_name
-from facerig.heads.names import match_shapes
+from facerig.errors import InputError
+from facerig.heads.names import check_distinct, match_shapes
 
 # ICT-FaceKit's shapes: ARKit's with _L/_R, two split in halves, tongueOut missing, four extra
 ICT = tuple(sorted(
@@ -43,3 +46,9 @@ def test_shapes_the_rig_drives_are_neither_matched_nor_missing():
     match = match_shapes(("jawOpen", "lipsTogether"), ["jawOpen"], overridden=["lipsTogether"])
     assert match.drivers == ("jawOpen", None)
     assert match.by_rig == ("lipsTogether",) and match.unmatched_shapes == ()
+
+
+def test_two_shapes_of_one_input_are_refused():
+    with pytest.raises(InputError, match=r"'eyeBlink_L' is named twice \(a.obj and b.obj\)"):
+        check_distinct(["eyeBlink_L", "jawOpen", "EyeBlinkLeft"], "head", ["a.obj", "c", "b.obj"])
+    check_distinct(["browInnerUp_L", "browInnerUp_R", "cheekRaiser_L"], "head")

@@ -26,6 +26,7 @@ from facerig.curves.readers.gltf import GltfDocument, mesh_target_names
 from facerig.errors import InputError
 from facerig.heads.head import Head, Shapes
 from facerig.heads.limits import MAX_HEAD_FILE, MAX_VERTICES, check_delta_budget
+from facerig.heads.names import check_distinct
 from facerig.io.files import read_bytes
 
 __all__ = ["read_gltf"]
@@ -226,6 +227,7 @@ def read_gltf(path: str | os.PathLike, *, report: Callable[[str], None] | None =
             offset += count
     if not positions:
         raise doc.error("holds no triangle mesh in its scene")
+    check_distinct(list(shapes), str(path))
     if skipped and report is not None:
         report(f"{path}: {skipped} primitives of points or lines are skipped")
     return Head(

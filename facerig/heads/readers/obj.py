@@ -23,6 +23,7 @@ import numpy as np
 from facerig.errors import InputError, located
 from facerig.heads.head import Head, Shapes
 from facerig.heads.limits import MAX_SHAPES, MAX_VERTICES, check_delta_budget
+from facerig.heads.names import check_distinct
 from facerig.io.files import read_bytes
 
 __all__ = ["NEUTRAL_NAMES", "read_obj", "read_obj_folder"]
@@ -283,7 +284,8 @@ def _check_faces(data: bytes, source: str, vertex_count: int, neutral: _Neutral)
     """Refuse a shape whose faces are not the neutral's, naming the first that differs."""
     if _face_section(data) == _face_section(neutral.data):
         return
-    theirs, ours = _polygons(data, vertex_count, 2**62, source), neutral.polygons
+    theirs = _polygons(data, vertex_count, len(_record_lines(data, b"vt")), source)
+    ours = neutral.polygons
     if len(theirs.counts) != len(ours.counts):
         raise InputError(f"{source}: {len(theirs.counts):,} faces, where the neutral "
                          f"{neutral.path} has {len(ours.counts):,}; a shape has the "
@@ -349,13 +351,8 @@ def read_obj_folder(folder: str | os.PathLike, *, neutral: str | None = None) ->
     if len(shape_files) > MAX_SHAPES:
         raise InputError(f"{folder}: {len(shape_files):,} shapes, past the limit of "
                          f"{MAX_SHAPES:,}")
-    seen: dict[str, Path] = {}
-    for path in shape_files:
-        earlier = seen.setdefault(path.stem.lower(), path)
-        if earlier != path:
-            raise InputError(f"{folder}: the shape {path.stem!r} is named twice "
-                             f"({earlier.name} and {path.name}); shape names are told "
-                             f"apart without regard to case")
+    check_distinct([path.stem for path in shape_files], str(folder),
+                   [path.name for path in shape_files])
     head, reference = _read_neutral(neutral_path)
     names, indices, deltas = [], [], []
     stored = 0

@@ -93,11 +93,13 @@ def test_a_shape_named_twice_is_refused(tmp_path):
     folder = folder_of(tmp_path, {"generic_neutral_mesh.obj": NEUTRAL,
                                   "jawOpen.obj": shape_text({0: (0, -1, 0)}),
                                   "JawOpen.OBJ": shape_text({0: (0, -2, 0)})})
-    with pytest.raises(InputError, match="the shape 'jawOpen' is named twice"):
+    with pytest.raises(InputError,
+                       match=r"the shape 'JawOpen' is named twice \(JawOpen.OBJ and jawOpen.obj\)"):
         read_obj_folder(folder)
 
 
 def test_the_same_faces_written_otherwise_are_the_same(tmp_path):
-    respaced = shape_text({0: (0, -1, 0)}).replace("f 1/1 2/2 3/3 4/4", "f  1/1/1 2/2/1 3/3/1 4/4/1")
+    respaced = shape_text({0: (0, -1, 0)}).replace("f 1/1 2/2 3/3 4/4",
+                                                   "f  1/1/1 2/2/1 3/3/1 4/4/1")
     folder = folder_of(tmp_path, {"generic_neutral_mesh.obj": NEUTRAL, "down.obj": respaced})
     assert read_obj_folder(folder).shapes.indices[0].tolist() == [0]
