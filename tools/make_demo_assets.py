@@ -27,6 +27,7 @@ from facerig.maps.blend import blend_stack
 from facerig.maps.normals import from_heights
 from facerig.review.contactsheet import Card, contact_sheet
 from facerig.errors import InputError
+from facerig.heads import deform, load_head
 from facerig.heads.head import Shapes
 from facerig.heads.surface import tangent_mesh
 from facerig.io.files import atomic_target, ensure_folder, write_text
@@ -208,7 +209,8 @@ def _coloured(masks: list[np.ndarray]) -> np.ndarray:
 
 def preview(out: Path, path: Path, *, tile: int = 256) -> Path:
     """A contact sheet of the written assets: the head, the base maps, every layer (lit, with
-    its mask's outline) and mask, the MetaHuman maps and packed masks."""
+    its mask's outline) and mask, the MetaHuman maps and packed masks, and some of the
+    head's blendshapes."""
     albedo = read_image(out / "base_albedo.png")[..., :3]
     region = read_mask(out / "face_region.png")
     base = read_normals(out / "base_normal.png")
@@ -245,8 +247,32 @@ def preview(out: Path, path: Path, *, tile: int = 256) -> Path:
         face_crop(_coloured([read_mask(out / "metahuman" / "masks" / f"head_{m}_msk.png")
                              for m in dict.fromkeys(layout.metahuman_mask(wm, z) for z in zones)]))
         for wm, zones in layout.METAHUMAN_ZONES.items()]))
+    cards += _shape_cards(out / "head.glb", albedo, base, tile)
     sheet = contact_sheet(cards, columns=1, tile=tile)
     return write_image(path, sheet, bits=8, colorspace="sRGB")
+
+
+#: The shapes the contact sheet shows on head.glb, a card of five each.
+_SHOWN = ("browInnerUp", "browDownLeft", "eyeBlinkLeft", "eyeSquintLeft", "noseSneerLeft",
+          "mouthSmileLeft", "mouthFrownLeft", "jawOpen", "mouthPucker", "mouthFunnel")
+
+
+def _shape_cards(glb: Path, albedo: np.ndarray, base: np.ndarray, tile: int) -> list[Card]:
+    """head.glb as facerig reads it, each of :data:`_SHOWN` at weight 1 (the face, from a
+    little to the character's left)."""
+    head_file = load_head(glb)
+    faces = head_file.faces.astype(np.int64)
+    views = {}
+    for name in _SHOWN:
+        weights = np.zeros(len(head_file.shapes))
+        weights[head_file.shape_index(name)] = 1.0
+        posed = deform(head_file, weights)[head_file.vertex_source]
+        tm = trimesh.Trimesh(posed, faces, visual=trimesh.visual.TextureVisuals(uv=head_file.uv),
+                             process=False)
+        view = render_views(tm, albedo, normals=base, yaws=(25,), size=tile * 2)[0]
+        views[name] = view[tile * 2 // 5:tile * 7 // 5, tile // 2:tile * 3 // 2]  # the face
+    return [Card(f"head.glb at weight 1: {', '.join(group)}", [views[n] for n in group])
+            for group in (_SHOWN[:5], _SHOWN[5:])]
 
 
 def main(argv: list[str] | None = None) -> int:

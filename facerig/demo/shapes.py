@@ -68,7 +68,7 @@ _LEFT: dict[str, tuple[_Term, ...]] = {
     "eyeSquintLeft": (_T("eye_L", (16, 6, 20), offset=(0, -9), slide=(0, 3)),
                       _T("eye_L", (18, 7, 20), offset=(0, -15), push=1.2)),
     "eyeWideLeft": (_T("eye_L", (17, 6, 20), offset=(0, 10), slide=(0, 3)),),
-    "mouthSmileLeft": (_T("mouth_corner_L", (14, 11, 20), slide=(4, 4.5)),
+    "mouthSmileLeft": (_T("mouth_corner_L", (14, 12, 20), slide=(5.5, 6)),
                        _T("cheek_L", (16, 14, 25), offset=(0, -12), slide=(0, 2),
                           push=2.5)),
     "mouthFrownLeft": (_T("mouth_corner_L", (13, 11, 20), slide=(1, -4)),),
@@ -83,8 +83,8 @@ _LEFT: dict[str, tuple[_Term, ...]] = {
     "browOuterUpLeft": (_T("brow_L", (16, 11, 30), offset=(12, 0), slide=(0, 7)),),
     "cheekSquintLeft": (_T("cheek_L", (18, 12, 25), offset=(5, 5), slide=(0, 4),
                            push=2),),
-    "noseSneerLeft": (_T("nose_wing_L", (8, 8, 15), slide=(0, 3.5), push=0.5),
-                      _T("nose_wing_L", (9, 10, 20), offset=(3, 18), slide=(0, 3),
+    "noseSneerLeft": (_T("nose_wing_L", (9, 8, 15), slide=(0, 4.5), push=0.8),
+                      _T("nose_wing_L", (9, 10, 20), offset=(3, 18), slide=(0, 4),
                          push=1)),
 }
 _MIDLINE: dict[str, tuple[_Term, ...]] = {

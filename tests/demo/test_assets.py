@@ -16,7 +16,9 @@ import pytest
 import trimesh
 
 from facerig.demo import head, layout, shapes
+from facerig.heads import load_head
 from facerig.heads.head import Head, deform
+from facerig.io.bundled import BUNDLED_HEAD_SHAPES
 from facerig.io.images import read_image
 from facerig.io.mapfiles import read_mask
 from facerig.paper.testmaps import uv_grid
@@ -441,3 +443,21 @@ def test_head_glb_deforms_as_the_generator_at_random_weights(
     for weights in (rng.random(len(made)), rng.random(len(made)) * (rng.random(len(made)) < 0.3)):
         ours = positions + np.einsum("s,svk->vk", weights.astype(np.float32), targets)
         assert np.abs(ours - deform(generated, weights)).max() < 2e-7  # float32 rounding
+
+
+def test_facerigs_gltf_reader_reads_head_glb_as_the_generator_made_it(
+    demo_mesh: head.HeadMesh,
+) -> None:
+    read = load_head(BUNDLED_HEAD_SHAPES)
+    made = shapes.head_shapes(demo_mesh)
+    assert read.shapes.names == made.names
+    assert np.array_equal(read.positions[read.vertex_source], demo_mesh.vertices.astype(np.float32))
+    assert np.abs(read.uv - demo_mesh.uv).max() < 1e-7  # flipped back to v up
+    for name, ours, theirs in zip(made.names, made.deltas, read.shapes.deltas):
+        assert ours.shape == theirs.shape, name  # as sparse as the generator made it
+    rng = np.random.default_rng(7)
+    for weights in (rng.random(len(made)), np.zeros(len(made))):
+        expected = demo_mesh.vertices.astype(np.float32) + np.einsum(
+            "s,svk->vk", weights.astype(np.float32), made.dense(len(demo_mesh.vertices)))
+        assert np.abs(deform(read, weights)[read.vertex_source] - expected).max() < 2e-7
+    assert np.array_equal(deform(read, np.zeros(len(made))), read.positions)
