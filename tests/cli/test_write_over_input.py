@@ -18,7 +18,7 @@ from facerig.batch import plan_bake
 from facerig.cli import main
 from facerig.errors import InputError
 from support.bake import write_rig
-from test_gamekit import make_config
+from support.gamekit import make_config
 
 
 FACERIG = [sys.executable, "-m", "facerig"]

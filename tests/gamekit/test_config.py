@@ -1,5 +1,6 @@
 """The prepare config as YAML: read by the guarded tree reader, every problem placed at
-FILE:LINE:COLUMN, hostile files refused at once through the real CLI."""
+FILE:LINE:COLUMN, hostile files refused at once through the real CLI, and its settings
+laid over the preset's."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import time
 import pytest
 
 from facerig.gamekit.config import load_config
+from facerig.gamekit.presets import NAME_TEMPLATES, settings
 from facerig.io.yamltree import MAX_NODES, QUOTED
 
 from support.paths import ROOT
@@ -93,3 +95,14 @@ def test_a_setting_written_wrong_takes_its_default_and_the_rest_still_apply(tmp_
     config.write_text("rig: r.yaml\npreset: unreal\nformat: exr\nmips: true\n")
     loaded, problems = load_config(config)
     assert len(problems) == 1 and loaded.settings.format == "png" and loaded.settings.mips
+
+
+def test_a_config_field_overrides_the_preset_and_names_merge_key_by_key(tmp_path):
+    config = tmp_path / "c.yaml"
+    config.write_text("rig: r.yaml\npreset: unreal\nconvention: gl\nnames: {shader: 'X_{rig}'}\n")
+    loaded, problems = load_config(config)
+    s = loaded.settings
+    assert problems == [] and s.convention == "gl" and s.format == "tga"
+    assert s.names["shader"] == "X_{rig}"
+    assert s.names["base_normal"] == settings("unreal").names["base_normal"] == "T_{rig}_N"
+    assert settings("generic").names["mip"] == NAME_TEMPLATES["mip"][0]

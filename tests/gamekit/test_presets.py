@@ -1,12 +1,14 @@
-"""The game presets: each reads clean and holds only settings, and ``facerig presets
---settings`` is built from the table of settings."""
+"""The game presets: each reads clean and holds only settings, every engine's preset loads
+with its convention and packing, and ``facerig presets --settings`` is built from the
+table of settings."""
 
 from __future__ import annotations
 
 import subprocess
 import sys
 
-from facerig.gamekit.presets import PRESET_FOLDER, SETTINGS, preset_names, read_settings
+from facerig.gamekit.presets import (PRESET_FOLDER, SETTINGS, preset_names, read_settings,
+                                     settings)
 
 from support.paths import ROOT
 
@@ -28,3 +30,11 @@ def test_settings_help_is_built_from_the_table():
         line = next(x for x in result.stdout.splitlines() if x.split()[:1] == [setting.name])
         assert setting.expected in line and setting.help in line
     assert "(default [glsl])" in result.stdout and "(default true)" in result.stdout
+
+
+def test_every_preset_loads_and_unreal_is_directx_grouped_per_wrinkle_map():
+    assert set(preset_names()) >= {"unreal", "unity", "godot", "generic"}
+    unreal = settings("unreal")
+    assert unreal.convention == "dx" and unreal.power_of_two
+    assert (unreal.groups, unreal.masks) == ("by_map", "by_group")
+    assert settings("unity").convention == settings("godot").convention == "gl"

@@ -1,5 +1,6 @@
-"""The generated GLSL, compiled and run on a full-screen quad through pyrender's EGL
-context with the exported textures, against the engine's offline frame: every method."""
+"""The generated GLSL, compiled and run by glrun on a full-screen quad in the headless EGL
+context with the exported textures, against the engine's offline frame: every method. The
+snippets as text: test_shader.py."""
 
 from __future__ import annotations
 
@@ -19,10 +20,9 @@ from facerig.maps.blend import method_names
 from facerig.maps.colour import srgb_to_linear
 from facerig.maps.normals import encode
 
-from test_gamekit import make_config
+from support.gamekit import STEP, make_config
 
 WEIGHTS = {"brow_L": 0.8, "brow_R": 0.35, "cheek_L": 1.0, "cheek_R": 0.55}
-STEP = 1 / 255
 
 
 def _textures(plan, out: Path) -> dict[str, np.ndarray]:
