@@ -10,7 +10,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from support.bake import write_rig
+from support.gamekit import make_config
 
 
 def _absent(modules: tuple[str, ...], code: str) -> subprocess.CompletedProcess:
@@ -46,6 +49,38 @@ def test_dds_without_etcpak_fails_when_written_not_when_imported(tmp_path: Path)
     assert "facerig.errors.MissingBackend: DDS output needs etcpak, which is not available" \
            in run.stderr
     assert run.stderr.rstrip().endswith("install it with `pip install etcpak`")
+
+
+def _prepare_without_etcpak(config: Path) -> subprocess.CompletedProcess:
+    return _absent(("etcpak",), "from facerig.cli import main; "
+                   f"sys.exit(main(['prepare', {str(config)!r}, '--quiet']))")
+
+
+def test_prepare_of_bc5_normals_needs_no_etcpak(tmp_path: Path) -> None:
+    """BC5 is facerig's own encoder (gamekit/bc4.py): a config whose DDS are only normals
+    is prepared on a machine without etcpak."""
+    run = _prepare_without_etcpak(make_config(tmp_path, "dds: [normal]\n"))
+    assert run.returncode == 0, run.stderr
+    written = sorted(p.name for p in (tmp_path / "out").glob("*.dds"))
+    assert written == ["tiny_base_normal.dds", "tiny_brow_layer.dds", "tiny_brow_normal.dds",
+                       "tiny_cheek_layer.dds", "tiny_cheek_normal.dds"]
+    for name in written:
+        raw = (tmp_path / "out" / name).read_bytes()
+        assert raw[:4] == b"DDS " and raw[84:88] == b"ATI2", name
+
+
+# prepare lists the missing etcpak among the config's problems (an InputError, exit 2);
+# strict: this passes, and the mark must go, once it raises MissingBackend (exit 1)
+@pytest.mark.xfail(strict=True, reason="prepare reports a missing etcpak as an input "
+                                       "problem, exit 2")
+@pytest.mark.parametrize("kinds", ["[normal, colour]", "{mask: bc7}"])
+def test_prepare_of_etcpak_formats_without_it_fails_with_the_hint_and_writes_nothing(
+        tmp_path: Path, kinds: str) -> None:
+    run = _prepare_without_etcpak(make_config(tmp_path, f"dds: {kinds}\n"))
+    assert run.returncode == 1, run.stderr
+    assert "DDS output needs etcpak, which is not available" in run.stderr
+    assert run.stderr.rstrip().endswith("install it with `pip install etcpak`")
+    assert not (tmp_path / "out").exists()
 
 
 def test_the_cli_imports_no_optional_backend() -> None:
