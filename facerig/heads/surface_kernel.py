@@ -1,9 +1,12 @@
-"""One frame's normals and tangents in three parallel passes (numba, ``parallel=True``,
-``cache=True``): each triangle's corner angles, normal and ``dP/du``; each normal group's
-corners gathered into its normal; each output vertex's corners gathered into its tangent.
-Corners are gathered through index lists fixed per mesh (:class:`facerig.heads.surface
-.SurfacePlan`), never scattered, so no two threads write one place and the sums run in
-the same order whatever the thread count. The maths is the numpy reference's
+"""One frame's normals and tangents in three passes (numba, ``cache=True``): each
+triangle's corner angles, normal and ``dP/du``; each normal group's corners gathered into
+its normal; each output vertex's corners gathered into its tangent. Corners are gathered
+through index lists fixed per mesh (:class:`facerig.heads.surface.SurfacePlan`), never
+scattered, so each pass could run its items on threads in any order and give the same
+sums. It runs serially: a frame is one task of a pipeline that already runs frames on
+several processes (a turntable's ``--workers``), where threads inside each would only
+compete for the cores (on 2 cores, 7 ms a frame serially, 13-36 ms on threads that then
+slow what follows them). The maths is the numpy reference's
 (:func:`~facerig.heads.surface.vertex_normals`, :func:`~facerig.heads.surface
 .tangent_mesh`), in float64. This module imports numba: import it only inside the
 function that draws.
@@ -14,7 +17,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 __all__ = ["frame_surface"]
 
@@ -30,7 +33,7 @@ def _angle(ax: float, ay: float, az: float, bx: float, by: float, bz: float) -> 
     return math.acos(min(1.0, max(-1.0, cosine)))
 
 
-@njit(parallel=True, cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy")
 def frame_surface(vertices: np.ndarray, source_faces: np.ndarray, groups: np.ndarray,
                   group_starts: np.ndarray, group_corners: np.ndarray, dv1: np.ndarray,
                   dv2: np.ndarray, out_starts: np.ndarray, out_corners: np.ndarray,
@@ -44,7 +47,7 @@ def frame_surface(vertices: np.ndarray, source_faces: np.ndarray, groups: np.nda
     angles = np.empty(3 * face_count)
     face_normal = np.empty((face_count, 3))
     face_tangent = np.empty((face_count, 3))
-    for f in prange(face_count):
+    for f in range(face_count):
         a, b, c = source_faces[f, 0], source_faces[f, 1], source_faces[f, 2]
         e1x, e1y, e1z = (vertices[b, 0] - vertices[a, 0], vertices[b, 1] - vertices[a, 1],
                          vertices[b, 2] - vertices[a, 2])
@@ -67,7 +70,7 @@ def frame_surface(vertices: np.ndarray, source_faces: np.ndarray, groups: np.nda
 
     group_count = group_starts.shape[0] - 1
     pooled = np.empty((group_count, 3))
-    for g in prange(group_count):
+    for g in range(group_count):
         sx = sy = sz = 0.0
         for i in range(group_starts[g], group_starts[g + 1]):
             corner = group_corners[i]
@@ -78,7 +81,7 @@ def frame_surface(vertices: np.ndarray, source_faces: np.ndarray, groups: np.nda
         length = max(math.sqrt(sx * sx + sy * sy + sz * sz), _TINY)
         pooled[g, 0], pooled[g, 1], pooled[g, 2] = sx / length, sy / length, sz / length
 
-    for o in prange(out_starts.shape[0] - 1):
+    for o in range(out_starts.shape[0] - 1):
         s = out_source[o]
         g = groups[s]
         nx, ny, nz = pooled[g, 0], pooled[g, 1], pooled[g, 2]
