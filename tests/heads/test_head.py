@@ -132,3 +132,15 @@ def test_vertices_at_one_place_share_a_normal_unless_a_shape_parts_them():
                         (np.array([[0, 0, 0.5]], np.float32),)))
     groups = apart.normal_groups
     assert groups[2] != groups[6] and groups[0] == groups[4]
+
+
+def test_shape_by_shape_is_the_dense_product(monkeypatch):
+    """Heads past DENSE_LIMIT add shape by shape: the same vertices."""
+    import facerig.heads.head as head_module
+
+    weights = np.array([0.25, -1.5], np.float32)
+    dense = deform(quad_head(), weights)
+    monkeypatch.setattr(head_module, "DENSE_LIMIT", 0)
+    head = quad_head()
+    assert head._blend is None
+    np.testing.assert_allclose(deform(head, weights), dense, rtol=1e-7)
