@@ -103,3 +103,16 @@ def test_the_same_faces_written_otherwise_are_the_same(tmp_path):
                                                    "f  1/1/1 2/2/1 3/3/1 4/4/1")
     folder = folder_of(tmp_path, {"generic_neutral_mesh.obj": NEUTRAL, "down.obj": respaced})
     assert read_obj_folder(folder).shapes.indices[0].tolist() == [0]
+
+
+def test_crlf_normals_and_groups_change_nothing(tmp_path):
+    plain, other = tmp_path / "plain.obj", tmp_path / "other.obj"
+    plain.write_text(NEUTRAL)
+    text = NEUTRAL.replace("f 1/1 2/2 3/3 4/4", "o part\ng g1\ns 1\nvn 0 0 1\n"
+                                                "f 1/1/1 2/2/1 3/3/1 4/4/1")
+    other.write_bytes(text.replace("f 2/2 5/5 6/6 7/7 3/8", "f 2/2/1 5/5/1 6/6/1 7/7/1 3/8/1")
+                      .replace("\n", "\r\n").encode())
+    a, b = read_obj(plain), read_obj(other)
+    for name in ("positions", "faces", "vertex_source", "uv", "face_material"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    assert a.materials == b.materials == ("skin", "lips")
