@@ -58,7 +58,7 @@ def etcpak_bc5(codes: np.ndarray) -> bytes:
     """etcpak's BC5 of HxWx2 codes."""
     rgba = np.zeros(codes.shape[:2] + (4,), np.uint8)
     rgba[..., :2], rgba[..., 3] = codes, 255
-    return dds._etcpak().compress_bc5(rgba.tobytes(), codes.shape[1], codes.shape[0])
+    return dds.require_etcpak().compress_bc5(rgba.tobytes(), codes.shape[1], codes.shape[0])
 
 
 def _channel_blocks(data: bytes) -> np.ndarray:
@@ -157,7 +157,7 @@ def main(argv: list[str] | None = None) -> None:
         rgba = np.zeros((4, 4 * len(sample), 4), np.uint8)
         rgba[..., 0] = sample.reshape(-1, 4, 4).transpose(1, 0, 2).reshape(4, -1)
         rgba[..., 3] = 255
-        theirs_sample = _channel_blocks(dds._etcpak().compress_bc5(
+        theirs_sample = _channel_blocks(dds.require_etcpak().compress_bc5(
             rgba.tobytes(), rgba.shape[1], 4))[:len(sample)]
         for encoder, blocks in (("etcpak", theirs_sample),
                                 ("facerig bc4", bc4.encode_blocks(sample))):

@@ -32,7 +32,7 @@ from facerig.errors import InputError, require
 from facerig.gamekit import bc4
 from facerig.io.files import atomic_target
 
-__all__ = ["BlockFormat", "BLOCK_FORMATS", "compress", "write_dds"]
+__all__ = ["BlockFormat", "BLOCK_FORMATS", "require_etcpak", "compress", "write_dds"]
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,8 @@ _DDPF_FOURCC = 0x4
 _DDSCAPS_TEXTURE, _DDSCAPS_COMPLEX, _DDSCAPS_MIPMAP = 0x1000, 0x8, 0x400000
 
 
-def _etcpak():
+def require_etcpak():
+    """etcpak, which BC1, BC3 and BC7 need, or :class:`MissingBackend` with its hint."""
     return require("etcpak", "DDS output")
 
 
@@ -89,7 +90,7 @@ def compress(pixels: np.ndarray, block_format: str) -> bytes:
     spec = BLOCK_FORMATS[block_format]
     if spec.etcpak is None:
         return bc4.encode(rgba[..., :spec.channels])
-    etcpak = _etcpak()
+    etcpak = require_etcpak()
     function = getattr(etcpak, spec.etcpak)
     if block_format == "bc7":  # channels are data: equal RGBA weights, not perceptual YCbCr
         params = etcpak.BC7CompressBlockParams()

@@ -18,7 +18,7 @@ import numpy as np
 
 from facerig.engine import LayerStack, composite
 from facerig.engine.rigfiles import check_files
-from facerig.errors import InputError, MissingBackend
+from facerig.errors import InputError
 from facerig.gamekit import dds, texture
 from facerig.gamekit.config import PrepareConfig, load_config
 from facerig.gamekit.curvetables import curve_table_csv, curves_json
@@ -146,11 +146,6 @@ def plan_prepare(path: str | os.PathLike) -> Plan:
                 rig_weights(rig, load_curves(config.take, s.fps), s.fps, source=str(config.take))
             except InputError as exc:
                 problems.append(str(exc))
-        if any(dds.BLOCK_FORMATS[f].etcpak for f in s.dds.values()):
-            try:
-                dds._etcpak()
-            except MissingBackend as exc:
-                problems.append(str(exc))
         if not problems:
             group_maps(rig, layout, problems)
         files = _file_names(config, rig, layout, "albedo" in rig.base, size)
@@ -161,6 +156,8 @@ def plan_prepare(path: str | os.PathLike) -> Plan:
     if problems:
         raise InputError(f"{len(problems)} problem(s) in {path}:\n" +
                          "\n".join(f"  {p}" for p in problems))
+    if any(dds.BLOCK_FORMATS[f].etcpak for f in s.dds.values()):
+        dds.require_etcpak()  # the machine's lack (exit 1), told once the input is sound
     return Plan(config, rig, layout, size, tuple(files))
 
 

@@ -113,7 +113,7 @@ def test_bc5_beats_etcpak_on_a_normal_map_as_two_decoders_read_it(tmp_path):
     pixels = _normal_map(64)
     codes = np.rint(pixels[..., :2] * 255)
     errors = {}
-    for name, data in (("etcpak", dds._etcpak().compress_bc5(
+    for name, data in (("etcpak", dds.require_etcpak().compress_bc5(
             dds._rgba8(pixels).tobytes(), 64, 64)), ("facerig", dds.compress(pixels, "bc5"))):
         decoded = np.frombuffer(texture2ddecoder.decode_bc5(data, 64, 64), np.uint8)
         errors[name] = np.abs(decoded.reshape(64, 64, 4)[..., [2, 1]] - codes)

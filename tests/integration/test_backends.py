@@ -69,10 +69,6 @@ def test_prepare_of_bc5_normals_needs_no_etcpak(tmp_path: Path) -> None:
         assert raw[:4] == b"DDS " and raw[84:88] == b"ATI2", name
 
 
-# prepare lists the missing etcpak among the config's problems (an InputError, exit 2);
-# strict: this passes, and the mark must go, once it raises MissingBackend (exit 1)
-@pytest.mark.xfail(strict=True, reason="prepare reports a missing etcpak as an input "
-                                       "problem, exit 2")
 @pytest.mark.parametrize("kinds", ["[normal, colour]", "{mask: bc7}"])
 def test_prepare_of_etcpak_formats_without_it_fails_with_the_hint_and_writes_nothing(
         tmp_path: Path, kinds: str) -> None:
