@@ -1,51 +1,28 @@
-"""One mesh file without blendshapes, read with trimesh (PLY, STL, OFF, and OBJ or glTF
-where no other reader is asked): UVs required, every position and UV finite (a NaN would
-draw nothing and say nothing), each part's material kept."""
+"""One mesh file without blendshapes, read with trimesh (PLY; and any ``trimesh`` mesh or
+scene a caller holds): UVs required, every position and UV finite (a NaN would draw
+nothing and say nothing), each part's material kept."""
 
 from __future__ import annotations
 
-import math
 import os
-from pathlib import Path
 
 import numpy as np
 
-from facerig.errors import InputError, located
+from facerig.errors import InputError
 from facerig.heads.head import Head, Shapes
 
 __all__ = ["check_finite", "head_of_trimesh", "read_meshfile"]
 
 
-def _obj_line(path: Path, record: str) -> int | None:
-    """The line of the first ``record`` (``v`` or ``vt``) of an OBJ file holding a value
-    that is not finite."""
-    with path.open(encoding="utf-8", errors="replace") as lines:
-        for number, line in enumerate(lines, 1):
-            fields = line.split()
-            if not fields or fields[0] != record:
-                continue
-            try:
-                values = [float(field) for field in fields[1:4 if record == "v" else 3]]
-            except ValueError:
-                continue
-            if not all(math.isfinite(value) for value in values):
-                return number
-    return None
-
-
 def check_finite(source: str, positions: np.ndarray, uv: np.ndarray) -> None:
-    """Refuse a position or UV that is NaN or infinite, naming the first (and its OBJ line)."""
-    for what, record, values in (("vertex position", "v", positions), ("UV", "vt", uv)):
+    """Refuse a position or UV that is NaN or infinite, naming the first."""
+    for what, values in (("vertex position", positions), ("UV", uv)):
         bad = np.flatnonzero(~np.isfinite(values).all(axis=1))
-        if not len(bad):
-            continue
-        path = Path(source)
-        line = _obj_line(path, record) if path.suffix.lower() == ".obj" and path.is_file() \
-            else None
-        first = ", ".join(f"{value:g}" for value in values[bad[0]])
-        raise InputError(f"{located(source, line)}: the {what} of vertex {bad[0]} is not "
-                         f"finite ({first}; {len(bad)} of {len(values)} vertices are not); a "
-                         f"mesh's positions and UVs are finite numbers")
+        if bad.size:
+            first = ", ".join(f"{value:g}" for value in values[bad[0]])
+            raise InputError(f"{source}: the {what} of vertex {bad[0]} is not finite ({first}; "
+                             f"{bad.size} of {len(values)} vertices are not); a mesh's "
+                             f"positions and UVs are finite numbers")
 
 
 def _material_name(part, index: int) -> str:
