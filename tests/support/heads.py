@@ -14,6 +14,8 @@ SHARED = ROOT.parent / "shared"
 ICT_ARCHIVE = SHARED / "heads" / "ICT-FaceKit.tar.xz"
 FACECAP = SHARED / "real" / "gltf" / "dynamic98__Sound_Substitution_2022__face__models__facecap.glb"
 LIVELINK = SHARED / "real" / "livelink"
+MORPH_STRESS = (SHARED / "real" / "gltf" / "assimp__assimp__test__models__glTF2__MorphStressTest"
+                / "MorphStressTest.gltf")
 
 
 def unpack_ict(folder: Path) -> Path | None:

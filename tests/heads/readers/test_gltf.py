@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from support.heads import FACECAP
+from support.heads import FACECAP, MORPH_STRESS
 
 from facerig.curves.readers import read_curves
 from facerig.errors import InputError
@@ -108,3 +108,14 @@ def test_facecap_reads_with_its_52_arkit_shapes_and_plays_its_animation():
     assert drop[:, 1].min() < -0.05 * np.ptp(head.positions[:, 1])  # the chin goes down
     curves = read_curves(FACECAP)
     assert set(curves) == set(head.shapes.names)
+
+
+@pytest.mark.skipif(not MORPH_STRESS.is_file(), reason=f"no MorphStressTest here ({MORPH_STRESS})")
+def test_a_gltf_with_an_external_buffer_reads_its_eight_keys():
+    """Khronos's MorphStressTest: a .gltf beside its .bin, 8 targets named on the mesh."""
+    head = load_head(MORPH_STRESS)
+    assert head.shapes.names == tuple(f"Key {n}" for n in range(1, 9))
+    assert head.materials == ("Base", "TestMaterial") and head.positions.shape == (1_528, 3)
+    for s in range(8):
+        weights = np.eye(8)[s]
+        assert np.abs(deform(head, weights) - head.positions).max() > 0.01
