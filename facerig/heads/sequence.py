@@ -10,7 +10,7 @@ import numpy as np
 from facerig.errors import InputError
 from facerig.heads.frames import ShapeTable
 from facerig.heads.head import Head, deform
-from facerig.heads.meshfiles import check_mesh_path, write_mesh
+from facerig.heads.meshfiles import check_mesh_path, mesh_writer
 from facerig.io.files import check_writable
 from facerig.io.sequences import SequencePath
 
@@ -48,11 +48,11 @@ def write_sequence(head: Head, table: ShapeTable, sequence: SequencePath, *,
 
         bar = tqdm(total=len(table.frames), unit="frame", desc="deform", file=sys.stderr,
                    dynamic_ncols=True)
+    write = mesh_writer(sequence.template, head)
     written = []
     try:
         for frame, weights in zip(table.frames, table.weights):
-            written.append(write_mesh(sequence.path(int(frame)), head,
-                                      deform(head, np.asarray(weights))))
+            written.append(write(sequence.path(int(frame)), deform(head, np.asarray(weights))))
             if bar is not None:
                 bar.update(1)
     finally:
