@@ -71,3 +71,14 @@ def test_a_face_material_the_head_lacks_is_refused(tmp_path: Path) -> None:
     assert done.returncode == 2
     assert "--face-materials M_Face: the head has no such material (it has face)" in done.stderr
     assert not list(tmp_path.iterdir())
+
+
+def test_a_dask_address_where_nothing_answers_fails_before_writing(tmp_path: Path) -> None:
+    pytest.importorskip("distributed")
+    argv = [sys.executable, "-m", "facerig", "turntable", "--dask", "tcp://127.0.0.1:9",
+            "--rig", str(BUNDLED_RIG), "--curves", str(BUNDLED_TAKE), *SMALL,
+            "-o", str(tmp_path / "out" / "t.####.png")]
+    done = subprocess.run(argv, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 1
+    assert "--dask tcp://127.0.0.1:9: no Dask scheduler answered there" in done.stderr
+    assert not (tmp_path / "out").exists()
