@@ -24,7 +24,7 @@ def _deform(args: argparse.Namespace) -> None:
             print(line, file=sys.stderr, flush=True)
 
     sequence = parse_sequence(args.output)
-    check_sequence(sequence)
+    check_sequence(sequence, mkdir=args.mkdir)
     fps = parse_fps(args.fps)
     take_fps = None if args.take_fps is None else parse_fps(args.take_fps)
     frames = None if args.frames is None else parse_frame_range(args.frames)
@@ -69,5 +69,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="how curves cross a take's tracking dropouts (default: hold)")
     p.add_argument("--animation", metavar="NAME|INDEX",
                    help="the glTF animation to read, by name or index (default: the first)")
+    p.add_argument("--mkdir", action="store_true", help="create a missing output folder")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
     p.set_defaults(func=_deform)

@@ -11,19 +11,22 @@ from facerig.errors import InputError
 from facerig.heads.frames import ShapeTable
 from facerig.heads.head import Head, deform
 from facerig.heads.meshfiles import check_mesh_path, mesh_writer
-from facerig.io.files import check_writable
+from facerig.io.files import check_writable, ensure_folder
 from facerig.io.sequences import SequencePath
 
 __all__ = ["check_sequence", "check_deformable", "write_sequence"]
 
 
-def check_sequence(sequence: SequencePath) -> None:
+def check_sequence(sequence: SequencePath, *, mkdir: bool = False) -> None:
     """Refuse a frame template no mesh writer has, or whose folder takes no file, before
-    anything is read."""
+    anything is read; ``mkdir`` makes a missing folder (removed again if the verb fails)."""
     check_mesh_path(sequence.template)
     folder = sequence.path(0).parent
-    if not folder.is_dir():
-        raise InputError(f"{sequence.template}: the output folder {folder} does not exist")
+    if mkdir:
+        ensure_folder(folder)
+    elif not folder.is_dir():
+        raise InputError(f"{sequence.template}: the output folder {folder} does not exist "
+                         f"(--mkdir makes it)")
     check_writable(folder)
 
 

@@ -126,3 +126,16 @@ def test_facecap_plays_its_own_animation(tmp_path, capsys):
                  "--quiet"]) == 0
     first, later = (load_head(tmp_path / f"face.{n:04d}.glb") for n in (1, 120))
     assert np.abs(first.positions - later.positions).max() > 1e-3
+
+
+def test_a_missing_folder_is_refused_unless_asked_for_and_removed_on_failure(tmp_path, head,
+                                                                              take, capsys):
+    out = tmp_path / "new" / "f.####.obj"
+    assert main(["deform", str(head), str(take), "-o", str(out), "--quiet"]) == 2
+    assert "does not exist (--mkdir makes it)" in capsys.readouterr().err
+    still = tmp_path / "still.obj"
+    still.write_text(NEUTRAL)
+    assert main(["deform", str(still), str(take), "-o", str(out), "--mkdir", "--quiet"]) == 2
+    assert not (tmp_path / "new").exists()
+    assert main(["deform", str(head), str(take), "-o", str(out), "--mkdir", "--quiet"]) == 0
+    assert len(list((tmp_path / "new").iterdir())) == 3
