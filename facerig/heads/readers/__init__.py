@@ -28,21 +28,20 @@ __all__ = ["HeadFormat", "FOLDER", "READERS", "head_format", "load_head", "load_
 
 @dataclass(frozen=True)
 class HeadFormat:
-    """A head format: its name, its reader, and whether it carries blendshapes."""
+    """A head format: its name (for messages) and its reader."""
 
     name: str
-    reader: Callable[[Path], Head]
-    shapes: bool
+    reader: Callable[..., Head]
 
 
 #: The format of a folder.
-FOLDER = HeadFormat("folder of OBJ files (a neutral and one per shape)", read_obj_folder, True)
+FOLDER = HeadFormat("folder of OBJ files (a neutral and one per shape)", read_obj_folder)
 #: Head formats by lower-case file extension.
 READERS: dict[str, HeadFormat] = {
-    ".obj": HeadFormat("OBJ mesh", read_obj, False),
-    ".ply": HeadFormat("PLY mesh", read_meshfile, False),
-    ".glb": HeadFormat("glTF binary", read_gltf, True),
-    ".gltf": HeadFormat("glTF", read_gltf, True),
+    ".obj": HeadFormat("OBJ mesh", read_obj),
+    ".ply": HeadFormat("PLY mesh", read_meshfile),
+    ".glb": HeadFormat("glTF binary", read_gltf),
+    ".gltf": HeadFormat("glTF", read_gltf),
 }
 
 
@@ -78,7 +77,8 @@ def load_head(path: str | os.PathLike | None = None, *, neutral: str | None = No
     given = {key: value for key, value in options.items() if value is not None}
     wrong = [key for key in given if key not in _accepts(fmt.reader) and key != "report"]
     if wrong:
-        raise InputError(f"{path}: a {fmt.name} takes no {wrong[0]!r}")
+        raise InputError(f"{path}: the option {wrong[0]!r} does not apply to this format "
+                         f"({fmt.name})")
     return fmt.reader(path, **{k: v for k, v in given.items() if k in _accepts(fmt.reader)})
 
 
