@@ -148,11 +148,11 @@ def _shared(p: argparse.ArgumentParser, count_help: str) -> None:
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "turntable", help="a lit head turning while a performance plays",
-        description="Render MESH turning one revolution under a key/fill/rim light rig (or an "
-                    "HDR environment, --env) while "
-                    "RIG, driven by CURVES, plays through the engine (or fixed --maps), one GL "
-                    "context for every frame. Writes the PNG sequence and, beside it, an MP4 "
-                    "(H.264), a GIF and a contact sheet.",
+        description="Render HEAD turning one revolution under a key/fill/rim light rig (or an "
+                    "HDR environment, --env) while RIG, driven by CURVES, plays through the "
+                    "engine (or fixed --maps) and the same curves move the head's blendshapes "
+                    "(--static holds it still); one GL context per worker. Writes the PNG "
+                    "sequence and, beside it, an MP4 (H.264), a GIF and a contact sheet.",
     )
     _shared(p, "turntable frames, spread evenly over the take (default 48, or every frame "
                "of --frames)")
