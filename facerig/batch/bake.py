@@ -6,6 +6,7 @@ again, atomically, as frames finish (at most every :data:`MANIFEST_EVERY` second
 the end). A frame finished but not yet in the
 manifest when the bake is killed is baked again on ``--resume``: same inputs, same bytes.
 The temporary file a killed worker was writing is removed at the end of the next bake.
+A UDIM rig bakes one sequence per tile and channel, frame by frame within each tile.
 """
 
 from __future__ import annotations
@@ -19,7 +20,13 @@ from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
 
-from facerig.batch.manifest import FrameRecord, Manifest, read_manifest, write_manifest
+from facerig.batch.manifest import (
+    FrameRecord,
+    Manifest,
+    frame_key,
+    read_manifest,
+    write_manifest,
+)
 from facerig.batch.plan import BakePlan, Chunk, frame_ranges, plan_bake
 from facerig.batch.runners import Runner, cores, dask_runner, run_local
 from facerig.batch.worker import FrameTask
@@ -35,7 +42,9 @@ MANIFEST_EVERY = 0.5
 @dataclass(frozen=True)
 class BakeSummary:
     """What a bake did: frames baked and reused (from the manifest), files, time, where;
-    ``finished`` holds the second (from the start) each baked frame finished at."""
+    ``finished`` holds the second (from the start) each baked frame finished at. For a UDIM
+    rig (``tiles``) ``frames`` are the frame numbers, and a frame baked, reused or finished
+    is one tile's."""
 
     frames: list[int]
     baked: int
@@ -47,6 +56,7 @@ class BakeSummary:
     workers: int
     finished: tuple[float, ...] = ()
     notes: list[str] = field(default_factory=list)
+    tiles: tuple[int, ...] = ()
 
     @property
     def rate(self) -> float:
@@ -65,8 +75,12 @@ class BakeSummary:
 
     def lines(self) -> list[str]:
         """The summary a user reads at the end of a bake."""
-        lines = [f"baked {self.baked} of {len(self.frames)} frame(s) "
-                 f"({frame_ranges(self.frames)}) in {self.seconds:.1f} s, "
+        where = frame_ranges(self.frames)
+        if self.tiles:
+            where += f" in tiles {', '.join(map(str, self.tiles))}"
+        unit = "tile frame(s)" if self.tiles else "frame(s)"
+        lines = [f"baked {self.baked} of {len(self.frames) * max(1, len(self.tiles))} {unit} "
+                 f"({where}) in {self.seconds:.1f} s, "
                  f"{self.rate:.2f} frames/s, {self.workers} worker(s); "
                  f"{self.baked * len(self.channels)} file(s) written"]
         if self.steady_rate:
@@ -108,8 +122,8 @@ def run_plan(plan: BakePlan, *, workers: int | None = None, dask: str | None = N
     previous = read_manifest(manifest.path) if resume else None
     todo: list[FrameRecord] = []
     for record in plan.frames:
-        kept = manifest.trusted(previous, record, plan.outputs[record.frame])
-        manifest.frames[record.frame] = kept or record
+        kept = manifest.trusted(previous, record, plan.outputs[record.key])
+        manifest.frames[record.key] = kept or record
         if kept is None:
             todo.append(record)
     reused = len(plan.frames) - len(todo)
@@ -133,9 +147,10 @@ def _run_tasks(plan: BakePlan, run: Runner, tasks: list[FrameTask], reused: int,
     written = time.monotonic()
     try:
         for result in run(plan.spec, plan.encoding, tasks):
-            record = manifest.frames[result.frame]
+            record = manifest.frames[frame_key(result.frame, result.tile)]
             files = {c: r.beside(manifest.folder) for c, r in result.files.items()}
-            manifest.frames[result.frame] = FrameRecord(record.frame, record.weights, files)
+            manifest.frames[record.key] = FrameRecord(record.frame, record.weights, files,
+                                                      record.tile)
             used.add(result.worker)
             finished.append(time.perf_counter() - start)
             bar.update(1)
@@ -150,9 +165,10 @@ def _run_tasks(plan: BakePlan, run: Runner, tasks: list[FrameTask], reused: int,
     bar.close()
     write_manifest(manifest)
     _clear_temporaries(plan)
-    return BakeSummary([r.frame for r in plan.frames], len(tasks), reused, plan.channels,
-                       {c: plan.sequence.pattern(c) for c in plan.channels}, manifest.path,
-                       time.perf_counter() - start, len(used), tuple(finished), plan.notes)
+    return BakeSummary(list(dict.fromkeys(r.frame for r in plan.frames)), len(tasks), reused,
+                       plan.channels, {c: plan.sequence.pattern(c) for c in plan.channels},
+                       manifest.path, time.perf_counter() - start, len(used), tuple(finished),
+                       plan.notes, plan.rig.tiles)
 
 
 def bake(

@@ -2,7 +2,8 @@
 
 It records the tool and its version, the command, the sha256 of the rig, of the curves
 and of every map file read, the encoding, and for each frame its layer weights and, once
-written, each channel's file (size, modification time, sha256). ``--resume`` trusts a
+written, each channel's file (size, modification time, sha256); a UDIM rig's frames are
+recorded tile by tile, and resume so. ``--resume`` trusts a
 frame only where the version, the rig's and maps' hashes, the encoding and the frame's
 weights match the bake about to run, and its files are whole (the curves' hash is kept
 for the record: a frame whose weights did not change is the same frame). The manifest is
@@ -36,7 +37,9 @@ __all__ = [
     "MANIFEST_KIND",
     "SOURCE_KEYS",
     "FileRecord",
+    "FrameKey",
     "FrameRecord",
+    "frame_key",
     "Manifest",
     "check_unchanged",
     "record_file",
@@ -101,23 +104,40 @@ def record_file(path: Path) -> FileRecord:
 
 @dataclass(frozen=True)
 class FrameRecord:
-    """A frame: its layer weights and, once written, each channel's file."""
+    """A frame (of one UDIM tile, for a rig with tiles): its layer weights and, once
+    written, each channel's file."""
 
     frame: int
     weights: dict[str, float]
     files: dict[str, FileRecord] = field(default_factory=dict)
+    tile: int | None = None
+
+    @property
+    def key(self) -> FrameKey:
+        """What the manifest knows it by (:func:`frame_key`)."""
+        return frame_key(self.frame, self.tile)
+
+
+#: A frame's number, or for a UDIM tile's frame ``(number, tile)``.
+FrameKey = int | tuple[int, int]
+
+
+def frame_key(frame: int, tile: int | None) -> FrameKey:
+    """The key of ``frame`` of ``tile`` in :attr:`Manifest.frames`: the frame's number
+    where the rig has no tiles (``frames[61]``), ``(frame, tile)`` where it has."""
+    return frame if tile is None else (frame, tile)
 
 
 @dataclass
 class Manifest:
     """What a bake is made of (``source``, :data:`SOURCE_KEYS`: compared whole on resume),
     what else it records (``info``: the command, the curves, the frame rate) and what it
-    has made (``frames``, in bake order)."""
+    has made (``frames`` by :attr:`FrameRecord.key`, in bake order)."""
 
     path: Path
     source: dict
     info: dict
-    frames: dict[int, FrameRecord]
+    frames: dict[FrameKey, FrameRecord]
 
     @property
     def folder(self) -> Path:
@@ -131,7 +151,7 @@ class Manifest:
         disk; else None."""
         if previous is None or previous.source != self.source:
             return None
-        old = previous.frames.get(frame.frame)
+        old = previous.frames.get(frame.key)
         if old is None or old.weights != frame.weights:
             return None
         for channel, path in outputs.items():
@@ -139,12 +159,12 @@ class Manifest:
             if record is None or record.path != os.path.relpath(path, self.folder) \
                     or not record.whole(self.folder):
                 return None
-        return FrameRecord(old.frame, old.weights, {c: old.files[c] for c in outputs})
+        return FrameRecord(old.frame, old.weights, {c: old.files[c] for c in outputs}, old.tile)
 
     def to_json(self) -> str:
         """The manifest's text: kind and format, the tool, ``info``, ``source``, frames."""
-        frames = [{"frame": r.frame, "weights": r.weights,
-                   "files": {c: vars(f) for c, f in r.files.items()}}
+        frames = [{"frame": r.frame, **({} if r.tile is None else {"tile": r.tile}),
+                   "weights": r.weights, "files": {c: vars(f) for c, f in r.files.items()}}
                   for r in self.frames.values()]
         document = {"kind": MANIFEST_KIND, "format": _FORMAT, "tool": "facerig",
                     **self.info, **self.source, "frames": frames}
@@ -165,8 +185,10 @@ def read_manifest(path: Path) -> Manifest | None:
         frames = {}
         for item in document["frames"]:
             files = {c: FileRecord(**f) for c, f in item["files"].items()}
-            frames[int(item["frame"])] = FrameRecord(int(item["frame"]), dict(item["weights"]),
-                                                     files)
+            tile = item.get("tile")
+            record = FrameRecord(int(item["frame"]), dict(item["weights"]), files,
+                                 None if tile is None else int(tile))
+            frames[record.key] = record
         source = {key: document[key] for key in SOURCE_KEYS}
     except (KeyError, TypeError, ValueError):
         return None

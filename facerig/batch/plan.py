@@ -5,7 +5,9 @@ manifest records and each worker checks once it has read its stack
 (:mod:`facerig.batch.manifest` says why).
 
 The frames are the range given, or else the curves' span; only the span is held to the
-limit on a take's length, so a range within a take of days is baked.
+limit on a take's length, so a range within a take of days is baked. A UDIM rig's frames
+are planned tile by tile (every frame of tile 1001, then of 1002, ...), one sequence per
+tile and channel, its template holding ``<UDIM>``.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from facerig import __version__
-from facerig.batch.manifest import FrameRecord, Manifest
+from facerig.batch.manifest import FrameKey, FrameRecord, Manifest, frame_key
 from facerig.batch.outputs import FrameFormat, check_encoding
 from facerig.batch.worker import FrameTask, StackSpec
 from facerig.curves.curve import Curve
@@ -32,7 +34,7 @@ from facerig.io.files import (
     inputs_kept,
     sha256_file,
 )
-from facerig.io.sequences import SequencePath, parse_sequence
+from facerig.io.sequences import UDIM, SequencePath, check_tile_output, parse_sequence
 from facerig.rig import Problem, Rig, RigError, load_rig
 from facerig.rig.weights import curve_frames, load_curves, rig_weights
 
@@ -54,23 +56,24 @@ class Chunk:
 @dataclass
 class BakePlan:
     """A checked bake: its sequence, channels and encoding, each frame's record (weights)
-    and files, the manifest it will write, and what workers need to build their stacks."""
+    and files (by :attr:`FrameRecord.key`), the manifest it will write, and
+    what workers need to build their stacks."""
 
     rig: Rig
     sequence: SequencePath
     channels: tuple[str, ...]
     encoding: FrameFormat
     frames: list[FrameRecord]
-    outputs: dict[int, dict[str, Path]]
+    outputs: dict[FrameKey, dict[str, Path]]
     manifest: Manifest
     spec: StackSpec
     notes: list[str] = field(default_factory=list)
 
     def task(self, record: FrameRecord) -> FrameTask:
         """The worker's task for one frame."""
-        outputs = self.outputs[record.frame]
+        outputs = self.outputs[record.key]
         return FrameTask(record.frame, tuple(record.weights.items()),
-                         tuple((c, str(p)) for c, p in outputs.items()))
+                         tuple((c, str(p)) for c, p in outputs.items()), record.tile)
 
 
 def frame_ranges(frames: Sequence[int]) -> str:
@@ -108,7 +111,8 @@ def _check_files(rig: Rig, channels: Sequence[str]) -> list[Path]:
         raise InputError(f"{rig.path}: the base has no {', '.join(lacking)} map to bake; "
                          f"it has {', '.join(rig.base)}")
     problems, files = [], {}
-    for _, kind, asset in rig.assets():
+    assets = [item for tile_rig in rig.per_tile().values() for item in tile_rig.assets()]
+    for _, kind, asset in assets:
         if kind not in (*channels, "normal", "mask") or asset.path in files:
             continue
         files[asset.path] = None
@@ -199,18 +203,24 @@ def plan_bake(
                          f"baked; put {{channel}} in it (e.g. face_{{channel}}.####.exr)")
     with inputs_kept() as read:  # the rig, its maps and the curves, as they are read
         rig = load_rig(rig_path)
-        encoding = check_encoding(sequence.path(0, channels[0]), channels, bits=bits,
-                                  compression=compression, convention=rig.convention)
+        check_tile_output("-o", template, rig.tiles, rig.path,
+                          f"face_{{channel}}.{UDIM}.####.exr")
+        tiles = rig.tiles or (None,)
+        encoding = check_encoding(sequence.path(0, channels[0], tiles[0]), channels,
+                                  bits=bits, compression=compression, convention=rig.convention)
         inputs = _check_files(rig, channels)
         notes: list[str] = []
         numbers, weights = _weights(rig, Path(curves_path), fps, frames, chunk, notes)
-    outputs = {int(f): {c: sequence.path(int(f), c).absolute() for c in channels}
-               for f in numbers}
+    outputs = {frame_key(int(f), tile): {c: sequence.path(int(f), c, tile).absolute()
+                                         for c in channels}
+               for tile in tiles for f in numbers}
     name = ".manifest.json" if chunk is None else f".chunk{chunk.index}.manifest.json"
     manifest_path = Path(manifest) if manifest is not None else sequence.beside(name)
-    for frame, files in outputs.items():
-        for channel, path in files.items():
-            read.refuse(path, f"-o {template}: frame {frame}'s {channel} file {path}")
+    for tile in tiles:
+        of = "" if tile is None else f" of tile {tile}"
+        for frame in numbers:
+            for channel, path in outputs[frame_key(int(frame), tile)].items():
+                read.refuse(path, f"-o {template}: frame {frame}{of}'s {channel} file {path}")
     read.refuse(manifest_path, f"the manifest {manifest_path}")
     _check_outputs([p for files in outputs.values() for p in files.values()]
                    + [manifest_path.absolute()], mkdir)
@@ -226,9 +236,12 @@ def plan_bake(
     info = {"command": list(command), "rig": str(rig_path), "curves": str(curves_path),
             "curves_sha256": sha256_file(curves_path), "fps": fps, "channels": list(channels),
             "sequences": {c: sequence.pattern(c) for c in channels},
-            "range": frame_ranges(numbers.tolist())}
-    records = [FrameRecord(int(f), {layer: float(w[i]) for layer, w in weights.items()})
-               for i, f in enumerate(numbers)]
+            "range": frame_ranges(numbers.tolist()), **({"tiles": list(rig.tiles)}
+                                                        if rig.tiles else {})}
+    layer_weights = [{layer: float(w[i]) for layer, w in weights.items()}
+                     for i in range(len(numbers))]
+    records = [FrameRecord(int(f), layer_weights[i], tile=tile)
+               for tile in tiles for i, f in enumerate(numbers)]
     planned = {rig.path: rig_sha, **maps}  # what each worker checks once it has read them
     spec = StackSpec(str(rig.path.absolute()), channels, repair,
                      tuple((str(path.absolute()), sha) for path, sha in planned.items()))

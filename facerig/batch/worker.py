@@ -2,7 +2,8 @@
 or a Dask worker. Every argument is plain data (it travels by pickle); each process
 builds its :class:`~facerig.engine.LayerStack` once, on its first frame, checks that the
 rig and maps it read still hash as the plan recorded (see :mod:`facerig.batch.manifest`),
-and keeps it for every later frame of the same rig and inputs.
+and keeps it for every later frame of the same rig and inputs. A UDIM rig's frames come
+tile by tile, each tile a stack of its own, so a process holds one tile's maps at a time.
 """
 
 from __future__ import annotations
@@ -40,22 +41,25 @@ class StackSpec:
 
 @dataclass(frozen=True)
 class FrameTask:
-    """One frame to bake: its number, its layer weights and each channel's file."""
+    """One frame to bake: its number, its layer weights, each channel's file, and its
+    UDIM tile (None: the rig has none)."""
 
     frame: int
     weights: tuple[tuple[str, float], ...]
     outputs: tuple[tuple[str, str], ...]
+    tile: int | None = None
 
 
 @dataclass(frozen=True)
 class FrameResult:
     """A frame baked: its number, each channel's file (absolute paths), the worker (host
-    and process), and the seconds taken."""
+    and process), the seconds taken, and its tile."""
 
     frame: int
     files: dict[str, FileRecord]
     worker: str
     seconds: float
+    tile: int | None = None
 
 
 # per process: the compositor of the stack last built, and a lock for its callers
@@ -73,21 +77,30 @@ def _limit_threads(threads: int) -> None:
     oiio.attribute("exr_threads", threads)
 
 
-def _stack(spec: StackSpec) -> tuple[Compositor, threading.Lock]:
+def _stack(spec: StackSpec, tile: int | None) -> tuple[Compositor, threading.Lock]:
     from facerig.engine import Compositor, LayerStack
     from facerig.rig import load_rig
 
-    key = (spec.rig, spec.channels, spec.repair, spec.hashes)
+    key = (spec.rig, spec.channels, spec.repair, spec.hashes, tile)
     with _lock:
         if key not in _stacks:
             if spec.threads is not None:
                 _limit_threads(spec.threads)
-            _stacks.clear()  # one rig at a time: a long-lived worker does not pile up stacks
-            stack = LayerStack.from_rig(load_rig(spec.rig), channels=spec.channels,
-                                        repair=spec.repair)
-            check_unchanged(dict(spec.hashes))  # what was read is what the manifest records
+            _stacks.clear()  # one rig (tile) at a time: a long-lived worker piles up none
+            rig = load_rig(spec.rig)
+            stack = LayerStack.from_rig(rig if tile is None else rig.tile(tile),
+                                        channels=spec.channels, repair=spec.repair)
+            read = {os.path.abspath(path) for path in [spec.rig, *stack.files()]}
+            # what was read is what the manifest records (another tile's files are not read)
+            check_unchanged({path: sha for path, sha in spec.hashes
+                             if os.path.abspath(path) in read})
             _stacks[key] = (Compositor(stack, channels=spec.channels), threading.Lock())
         return _stacks[key]
+
+
+def _name(task: FrameTask) -> str:
+    """The frame as errors name it: ``frame 12``, or ``frame 12 of tile 1002``."""
+    return f"frame {task.frame}" + ("" if task.tile is None else f" of tile {task.tile}")
 
 
 def run_frame(spec: StackSpec, encoding: FrameFormat, task: FrameTask) -> FrameResult:
@@ -98,18 +111,18 @@ def run_frame(spec: StackSpec, encoding: FrameFormat, task: FrameTask) -> FrameR
     """
     start = time.perf_counter()
     try:
-        compositor, lock = _stack(spec)
+        compositor, lock = _stack(spec, task.tile)
         with lock:  # a Compositor keeps the previous frame: one caller at a time
             frame = compositor(dict(task.weights))
         outputs = {channel: Path(path) for channel, path in task.outputs}
         write_frame(outputs, frame, encoding)
         files = {channel: record_file(path) for channel, path in outputs.items()}
     except InputError as exc:
-        raise InputError(f"frame {task.frame}: {exc}") from None
+        raise InputError(f"{_name(task)}: {exc}") from None
     except FacerigError as exc:
-        raise FacerigError(f"frame {task.frame}: {exc}") from None
+        raise FacerigError(f"{_name(task)}: {exc}") from None
     except OSError as exc:
-        raise FacerigError(f"frame {task.frame}: {exc}") from None
+        raise FacerigError(f"{_name(task)}: {exc}") from None
     return FrameResult(task.frame, files, f"{os.uname().nodename}:{os.getpid()}",
-                       time.perf_counter() - start)
+                       time.perf_counter() - start, task.tile)
 

@@ -63,7 +63,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("curves", metavar="CURVES")
     p.add_argument("-o", "--output", required=True, metavar="TEMPLATE",
                    help="frame files: one of ####, %%04d, $F4, @@@@ for the frame, {channel} "
-                        "for the channel (e.g. out/face_{channel}.####.exr)")
+                        "for the channel, <UDIM> for the tile of a UDIM rig (e.g. "
+                        "out/face_{channel}.####.exr, out/face_{channel}.<UDIM>.####.exr)")
     p.add_argument("--frames", metavar="RANGE",
                    help="frames to bake, e.g. 1001-1240 or 1-100x2 (default: the curves' span)")
     p.add_argument("--fps", default="24", metavar="F",

@@ -28,7 +28,14 @@ def _validate(args: argparse.Namespace) -> None:
     print(f"  drivers {_names(rig.drivers)}")
     print(f"  layers, coarse to fine {_names([layer.name for layer in rig.layers])}")
     print(f"  poses {_names(rig.poses)}")
-    print(f"  files ({len(rig.files)}) all present, readable and the base normal map's size")
+    if rig.tiles:
+        print(f"  UDIM tiles {_names([str(tile) for tile in rig.tiles])}")
+        for layer in rig.layers:
+            tiles = layer.maps["normal"].tiles
+            if tiles and tiles != rig.tiles:
+                print(f"    layer {layer.name} only in {', '.join(map(str, tiles))}")
+    size = "each tile's base normal map's size" if rig.tiles else "the base normal map's size"
+    print(f"  files ({len(rig.files)}) all present, readable and {size}")
 
 
 def _weights(args: argparse.Namespace) -> None:
@@ -51,14 +58,17 @@ def _weights(args: argparse.Namespace) -> None:
 
 
 def _pose(args: argparse.Namespace) -> None:
-    from facerig.engine.rigfiles import pose_normals
+    from facerig.engine.rigfiles import pose_tiles
     from facerig.io.images import resolve_bits
     from facerig.io.mapfiles import write_normals
+    from facerig.io.sequences import UDIM, check_tile_output, fill_tile
 
     resolve_bits(args.output, args.bits)  # refuse an impossible depth before reading anything
     rig = load_rig(args.rig)
-    normals = pose_normals(rig, args.name, repair=args.repair)
-    write_normals(args.output, normals, convention=rig.convention, bits=args.bits)
+    check_tile_output("-o", args.output, rig.tiles, rig.path, f"joy_normal.{UDIM}.png")
+    for tile, normals in pose_tiles(rig, args.name, repair=args.repair).items():
+        path = args.output if tile is None else fill_tile(args.output, tile)
+        write_normals(path, normals, convention=rig.convention, bits=args.bits)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -103,7 +113,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("rig", metavar="RIG")
     p.add_argument("name", metavar="NAME")
-    p.add_argument("-o", "--output", required=True, metavar="OUT")
+    p.add_argument("-o", "--output", required=True, metavar="OUT",
+                   help="the normal map; for a UDIM rig, <UDIM> where each tile's number goes "
+                        "(e.g. joy_normal.<UDIM>.png)")
     add_bits_option(p)
     add_repair_option(p)
     p.set_defaults(func=_pose)

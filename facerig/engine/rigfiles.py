@@ -1,5 +1,5 @@
 """The files a rig names, through the engine: checking them all, and the normal maps of
-its poses.
+its poses (in each UDIM tile, for a rig with tiles).
 
 :func:`check_files` loads every map and mask a rig names as :class:`LayerStack` does (so
 "readable" means the pixels decode, not only the header) and reports, at the line and
@@ -19,7 +19,7 @@ from facerig.engine.composite import Compositor
 from facerig.engine.stack import LayerStack
 from facerig.rig import Problem, Rig, load_rig
 
-__all__ = ["check_files", "validate_rig", "poses_normals", "pose_normals"]
+__all__ = ["check_files", "validate_rig", "poses_normals", "pose_normals", "pose_tiles"]
 
 
 def check_files(rig: Rig) -> list[Problem]:
@@ -46,3 +46,10 @@ def poses_normals(
 def pose_normals(rig: Rig, pose: str, *, repair: bool = False) -> np.ndarray:
     """The composited normal map of one named pose (see :func:`poses_normals`)."""
     return poses_normals(rig, [pose], repair=repair)[pose]
+
+
+def pose_tiles(rig: Rig, pose: str, *, repair: bool = False) -> dict[int | None, np.ndarray]:
+    """The composited normal map of one named pose in each UDIM tile of ``rig``, by tile
+    (``{None: map}`` for a rig of one tile); each tile is a stack of its own."""
+    return {tile: pose_normals(tile_rig, pose, repair=repair)
+            for tile, tile_rig in rig.per_tile().items()}

@@ -1,6 +1,10 @@
 """A rig's maps loaded once: :class:`LayerStack` reads, decodes and checks every map and
 mask a rig names, and keeps each layer cropped to its region.
 
+A UDIM rig is composited tile by tile, one stack per tile: :meth:`LayerStack.from_rig`
+takes the rig of one tile (:meth:`~facerig.rig.Rig.tile`), where a layer the tile lacks
+has no maps and an empty region.
+
 Every file is read once however many layers name it, and each problem (a file missing or
 unreadable, a normal map that does not decode, a mask channel the file lacks, a size that
 differs from the base normal map) is reported where the rig names the file; all of them
@@ -235,7 +239,12 @@ class LayerStack:
     def from_rig(cls, rig: Rig, *, channels: Sequence[str] | None = None,
                  repair: bool = False) -> LayerStack:
         """Load ``rig``'s maps for ``channels`` (default: normal and every kind the base
-        names); ``repair`` fixes unusable normal texels instead of refusing them."""
+        names); ``repair`` fixes unusable normal texels instead of refusing them. A UDIM
+        rig is refused: a stack holds one tile, ``rig.tile(number)``'s."""
+        if rig.tiles:
+            raise InputError(f"{rig.path}: its maps are UDIM tiles "
+                             f"({', '.join(map(str, rig.tiles))}), and this reads one map per "
+                             f"channel; bake, pose and validate take UDIM rigs")
         if channels is None:
             kinds = ["normal", *(kind for kind in COLOUR_KINDS if kind in rig.base)]
         else:
@@ -256,8 +265,11 @@ class LayerStack:
     @classmethod
     def check(cls, rig: Rig) -> list[Problem]:
         """Every problem with the files ``rig`` names (all kinds, the layers' included even
-        where the base lacks that kind), in file order; none when all are usable."""
-        _, problems = cls._load(rig, list(MAP_KINDS), repair=False)
+        where the base lacks that kind), in file order, each once (a file every UDIM tile
+        shares is read in each); none when all are usable."""
+        problems: dict[Problem, None] = {}
+        for tile_rig in rig.per_tile().values():
+            problems.update(dict.fromkeys(cls._load(tile_rig, list(MAP_KINDS), repair=False)[1]))
         return sorted(problems, key=lambda p: (p.line, p.column))
 
     @classmethod
@@ -273,6 +285,11 @@ class LayerStack:
         base = {kind: reader.channel(f"base {kind}", kind, asset) for kind, asset in named}
         layers = []
         for layer in rig.layers:
+            if not layer.maps:  # absent from this UDIM tile: changes nothing
+                if reader.shape is not None:
+                    nowhere = np.zeros(reader.shape, dtype=np.float32)
+                    layers.append(StackLayer(layer.name, region_of(nowhere, reader.shape), {}))
+                continue
             mask = None if layer.mask is None else reader.mask(layer)
             region = None if reader.shape is None else region_of(mask, reader.shape)
             maps = {}

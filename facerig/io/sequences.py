@@ -1,4 +1,5 @@
-"""Frame-sequence paths: the padding tokens of the field and ``{channel}`` naming.
+"""Frame-sequence paths: the padding tokens of the field, ``{channel}`` naming, and UDIM
+tiles (``<UDIM>``, as Mari writes it).
 
 A template names one file per frame through exactly one frame token in its file name:
 
@@ -11,6 +12,10 @@ A template names one file per frame through exactly one frame token in its file 
 ``albedo``...), so one template names every channel's sequence. A frame is written as
 printf writes it: ``-5`` with ``####`` is ``-005``, and a frame wider than the padding
 keeps all its digits.
+
+``<UDIM>`` anywhere in a template names the UV tile a sequence holds, as Mari, Nuke,
+RenderMan and Houdini number them: ``1001 + floor(u) + 10 floor(v)``. A map path holding ``<UDIM>`` names one file per tile;
+:func:`find_tiles` lists the tiles on disk, 1001 to 1100 (ten tiles across, ten up).
 """
 
 from __future__ import annotations
@@ -22,7 +27,8 @@ from pathlib import Path
 
 from facerig.errors import InputError, did_you_mean
 
-__all__ = ["FRAME_TOKENS", "SequencePath", "parse_sequence"]
+__all__ = ["FRAME_TOKENS", "UDIM", "TILES", "SequencePath", "parse_sequence", "fill_tile",
+           "find_tiles", "check_tile_output"]
 
 #: The frame tokens a template may hold, as the user would write each.
 FRAME_TOKENS = ("####", "%04d", "$F4", "@@@@")
@@ -31,6 +37,48 @@ _TOKEN = re.compile(r"#+|@+|%0?(\d*)d|\$F(\d*)")
 _FIELD = re.compile(r"\{([^{}]*)\}")
 _FIELDS = ("channel",)
 _SEPARATORS = "._- "
+#: The token a path names its UDIM tile by (Mari's spelling).
+UDIM = "<UDIM>"
+#: The tiles a map may have: u 0..9, v 0..9.
+TILES = range(1001, 1101)
+
+
+def fill_tile(path: str | os.PathLike, tile: int) -> Path:
+    """``path`` with its ``<UDIM>`` made ``tile``'s number."""
+    return Path(os.fspath(path).replace(UDIM, str(tile)))
+
+
+def find_tiles(path: str | os.PathLike) -> tuple[tuple[int, ...], list[str]]:
+    """The tiles of a ``<UDIM>`` path that exist on disk, in order, and the files that look
+    like tiles but are not one (a number outside 1001-1100), by name. ``<UDIM>`` must be in
+    the file name, once."""
+    folder, name = os.path.split(os.fspath(path))
+    if name.count(UDIM) != 1 or UDIM in folder:
+        raise InputError(f"{path}: {UDIM} must be in the file name, once")
+    head, tail = name.split(UDIM)
+    pattern = re.compile(re.escape(head) + r"(\d{4})" + re.escape(tail))
+    try:
+        names = sorted(os.listdir(folder or "."))
+    except OSError:
+        names = []
+    numbers = [(int(m.group(1)), n) for n in names if (m := pattern.fullmatch(n))]
+    return (tuple(t for t, _ in numbers if t in TILES),
+            [n for t, n in numbers if t not in TILES])
+
+
+def check_tile_output(option: str, path: str | os.PathLike, tiles: tuple[int, ...],
+                      source: str | os.PathLike, example: str) -> None:
+    """Refuse an output ``path`` (given as ``option``) that lacks ``<UDIM>`` where the maps
+    of ``source`` have ``tiles``, or that holds it where they have none; ``example`` is an
+    output that would do."""
+    text = os.fspath(path)
+    if tiles and UDIM not in text:
+        raise InputError(f"{option} {text}: {source}'s maps are UDIM tiles "
+                         f"({', '.join(map(str, tiles))}); put {UDIM} where the tile goes "
+                         f"(e.g. {example})")
+    if not tiles and UDIM in text:
+        raise InputError(f"{option} {text}: names a {UDIM} tile, but no map of {source} "
+                         f"does; take {UDIM} out")
 
 
 def _padding(token: re.Match) -> int:
@@ -60,23 +108,33 @@ class SequencePath:
         """Whether the template names its channel (``{channel}``)."""
         return "{channel}" in self.template
 
-    def path(self, frame: int, channel: str | None = None) -> Path:
-        """The file of ``frame`` (of ``channel``'s sequence where the template names one)."""
+    @property
+    def has_tile(self) -> bool:
+        """Whether the template names a UDIM tile (``<UDIM>``)."""
+        return UDIM in self.template
+
+    def path(self, frame: int, channel: str | None = None, tile: int | None = None) -> Path:
+        """The file of ``frame`` (of ``channel``'s sequence, and ``tile``'s, where the
+        template names them)."""
         if self.has_channel and channel is None:
             raise InputError(f"{self.template}: names a {{channel}}; say which")
+        if self.has_tile and tile is None:
+            raise InputError(f"{self.template}: names a {UDIM} tile; say which")
         number = f"{int(frame):0{self.padding}d}"
-        return Path(self._fill(self.head, channel) + number + self._fill(self.tail, channel))
+        return Path(self._fill(self.head, channel, tile) + number
+                    + self._fill(self.tail, channel, tile))
 
     def pattern(self, channel: str | None = None) -> str:
         """The template of one channel's sequence, with its frame token as ``####``
-        (``#`` for an unpadded one), as logs and the manifest show it."""
+        (``#`` for an unpadded one) and ``<UDIM>`` kept, as logs and the manifest show it."""
         token = "#" * max(1, self.padding)
         return self._fill(self.head, channel) + token + self._fill(self.tail, channel)
 
     def beside(self, suffix: str) -> Path:
-        """A file beside the sequence, named for it without frame or channel: the template
-        ``out/face_{channel}.####.exr`` and ``.manifest.json`` give ``out/face.manifest.json``."""
-        text = (self.head + self.tail).replace("{channel}", "")
+        """A file beside the sequence, named for it without frame, channel or tile: the
+        template ``out/face_{channel}.<UDIM>.####.exr`` and ``.manifest.json`` give
+        ``out/face.manifest.json``."""
+        text = (self.head + self.tail).replace("{channel}", "").replace(UDIM, "")
         folder, name = os.path.split(text)
         stem = name[: len(name) - len(self.suffix)]
         stem = re.sub(f"[{re.escape(_SEPARATORS)}]+", lambda m: m.group(0)[0], stem)
@@ -84,13 +142,16 @@ class SequencePath:
         return Path(folder or ".") / f"{stem}{suffix}"
 
     @staticmethod
-    def _fill(text: str, channel: str | None) -> str:
-        return text if channel is None else text.replace("{channel}", channel)
+    def _fill(text: str, channel: str | None, tile: int | None = None) -> str:
+        if channel is not None:
+            text = text.replace("{channel}", channel)
+        return text if tile is None else text.replace(UDIM, str(tile))
 
 
 def parse_sequence(template: str | os.PathLike) -> SequencePath:
-    """Parse a template holding one frame token in its file name, and only ``{channel}``
-    between braces; refuse any other with a message that says what was found."""
+    """Parse a template holding one frame token in its file name, only ``{channel}``
+    between braces and ``<UDIM>`` where a tile goes; refuse any other with a message that
+    says what was found."""
     text = os.fspath(template)
     for field in _FIELD.finditer(text):
         if field.group(1) not in _FIELDS:

@@ -4,14 +4,17 @@ their source positions, and the graph checks (cycles, weights that can leave the
 A rig file is composed into a node tree (:mod:`facerig.io.yamltree`) and checked as a
 whole: each problem is collected with its position and all are raised together in one
 :class:`~facerig.rig.schema.RigError`. The README's "The rig file" section documents the
-schema. This module reads only the YAML text; the files a rig names are checked by the
-engine.
+schema. This module reads the YAML text, and lists the tiles on disk of a map path that
+holds ``<UDIM>`` (the UDIM rules: the base normal map holds every tile any layer has, and
+each map of a layer every tile its normal map has); the files themselves are checked by
+the engine.
 """
 
 from __future__ import annotations
 
 import math
 import os
+import re
 from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
@@ -21,6 +24,7 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 from facerig.curves.names import canonical_input, standard_range
 from facerig.errors import InputError, did_you_mean
 from facerig.io.files import note_input, read_bytes
+from facerig.io.sequences import TILES, UDIM, fill_tile, find_tiles
 from facerig.io.yamltree import Mark, Problem, compose, describe, mark_of
 from facerig.maps.blend import METHODS
 from facerig.maps.channels import channel_value, parse_mask_spec
@@ -39,6 +43,8 @@ _MASK_KEYS = ("file", "channel")
 _TOLERANCE = 1e-9
 #: The largest rig file read: the bundled ones are a few KiB, a 1,000-layer rig under 1 MiB.
 RIG_LIMIT = 16 * 2**20
+#: Spellings of a tile token other than Mari's ``<UDIM>``, refused with a hint.
+_OTHER_UDIM = re.compile(r"<udim>|%\(udim\)d", re.IGNORECASE)
 
 
 class _Parser(ExpressionReader):
@@ -52,7 +58,27 @@ class _Parser(ExpressionReader):
         text = self.string(node, what)
         if text is None:
             return None
-        return Asset(self.rig_path(text), mark_of(node))
+        return self.file(text, node)
+
+    def file(self, text: str, node: Node) -> Asset:
+        """The asset a path names; for a ``<UDIM>`` path, with the tiles found on disk."""
+        path, mark = self.rig_path(text), mark_of(node)
+        if UDIM not in text:
+            if _OTHER_UDIM.search(text):
+                self.error(node, f"{text}: write the UDIM tile as {UDIM}")
+            return Asset(path, mark)
+        try:
+            tiles, strays = find_tiles(path)
+        except InputError as exc:
+            self.error(node, str(exc))
+            return Asset(path, mark)
+        if strays:
+            self.error(node, f"{path}: {', '.join(strays)} is no UDIM tile; tiles are "
+                             f"{TILES[0]} to {TILES[-1]}")
+        if not tiles:
+            self.error(node, f"{path}: no tile exists (looked for {fill_tile(path, TILES[0])} "
+                             f"to {fill_tile(path, TILES[-1]).name})")
+        return Asset(path, mark, tiles)
 
     def rig_path(self, text: str) -> Path:
         """A path named in the rig, against the rig's folder (``..`` folded away)."""
@@ -178,7 +204,7 @@ class _Parser(ExpressionReader):
             mark = mark_of(node)
             if channel is not None and node.style is None:  # plain scalar: point at the channel
                 mark = Mark(mark.line, mark.column + text.rindex(":") + 1)
-            return Mask(Asset(self.rig_path(path), mark_of(node)),
+            return Mask(self.file(path, node),
                         channel and channel_value(channel), mark)
         items = self.mapping(node, f"{what} mask", _MASK_KEYS, required=("file",))
         if not items or "file" not in items:
@@ -258,7 +284,50 @@ class _Parser(ExpressionReader):
                 shapes[key] = self.expr(value, f"shape {key!r}")
         rig = Rig(self.path, name, method, convention, base, dict(self.custom), drivers,
                   tuple(sorted(layers, key=lambda layer: layer.order)), poses, (), shapes)
+        if "normal" in base:
+            self.check_tiles(rig)
         return replace(rig, order=tuple(self.check_graph(rig)))
+
+    def check_tiles(self, rig: Rig) -> None:
+        """The UDIM rules: a rig has tiles where its base normal map holds ``<UDIM>``; the
+        base's other maps hold each of them, a layer's normal map only tiles the base has,
+        and a layer's other maps (and mask) each tile where the layer is. A path without
+        ``<UDIM>`` is the same file in every tile."""
+        base = rig.base["normal"]
+        if not base.tiles:
+            tiled = [(what, asset) for what, _, asset in rig.assets() if asset.tiles]
+            if tiled and UDIM not in str(base.path):  # else: its tiles' problem is told
+                what, asset = tiled[0]
+                self.error(asset.mark, f"{what} {asset.path} is per UDIM tile but the base "
+                                       f"normal map {base.path} is not; name its tiles with "
+                                       f"{UDIM} too")
+            return
+        for kind, asset in rig.base.items():
+            self.cover(asset, f"base {kind}", base.tiles, "the base normal map")
+        for layer in rig.layers:
+            normal = layer.maps.get("normal")
+            if normal is None:
+                continue
+            what = f"layer {layer.name!r}"
+            for tile in (tile for tile in normal.tiles if tile not in base.tiles):
+                self.error(normal.mark, f"{fill_tile(base.path, tile)}: does not exist: the "
+                                        f"base normal map has no tile {tile}, which {what} "
+                                        f"normal map {fill_tile(normal.path, tile)} has")
+            where = [tile for tile in base.tiles if not normal.tiles or tile in normal.tiles]
+            owner = "the layer's normal map" if normal.tiles else "the base normal map"
+            others = [(f"{what} {kind}", asset) for kind, asset in layer.maps.items()
+                      if kind != "normal"]
+            if layer.mask is not None:
+                others.append((f"{what} mask", layer.mask.file))
+            for name, asset in others:
+                self.cover(asset, name, where, owner)
+
+    def cover(self, asset: Asset, what: str, tiles: list[int] | tuple[int, ...],
+              owner: str) -> None:
+        """Report each of ``tiles`` that a ``<UDIM>`` asset lacks, naming the file."""
+        for tile in (tile for tile in tiles if asset.tiles and tile not in asset.tiles):
+            self.error(asset.mark, f"{fill_tile(asset.path, tile)}: does not exist: {what} "
+                                   f"has no tile {tile}, which {owner} has")
 
     def layers(self, node: Node) -> list[Layer]:
         if not isinstance(node, SequenceNode) or not node.value:
@@ -334,7 +403,8 @@ def load_rig(path: str | os.PathLike, *, check: Check | None = None) -> Rig:
     except UnicodeDecodeError as exc:
         raise InputError(f"{path}: exists but is not UTF-8 text ({exc.reason})") from None
     rig = parse_rig(text, path, check=check)
-    for what, _, asset in rig.assets():  # no output of the command may replace them
-        note_input(asset.path, f"the {what} map of {path}")
+    for tile_rig in rig.per_tile().values():  # no output of the command may replace them
+        for what, _, asset in tile_rig.assets():
+            note_input(asset.path, f"the {what} map of {path}")
     return rig
 

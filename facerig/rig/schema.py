@@ -7,13 +7,14 @@ These are plain frozen records; :mod:`facerig.rig.parse` builds them from YAML a
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
 from facerig.curves.names import canonical_input, standard_range
 from facerig.errors import InputError, did_you_mean
+from facerig.io.sequences import fill_tile
 from facerig.io.yamltree import Mark, ProblemsError
 from facerig.maps.channels import CHANNEL_NAMES
 from facerig.maps.modes import DEFAULT_MODE
@@ -33,10 +34,18 @@ class RigError(ProblemsError):
 
 @dataclass(frozen=True)
 class Asset:
-    """A file the rig names, resolved against the rig's folder, and where it was named."""
+    """A file the rig names, resolved against the rig's folder, and where it was named;
+    ``tiles`` are the UDIM tiles on disk of a path holding ``<UDIM>`` (none: one file)."""
 
     path: Path
     mark: Mark = field(compare=False)
+    tiles: tuple[int, ...] = ()
+
+    def in_tile(self, tile: int) -> Asset:
+        """The asset as tile ``tile`` reads it: its tile's file, or itself without tiles."""
+        if not self.tiles:
+            return self
+        return Asset(fill_tile(self.path, tile), self.mark)
 
 
 @dataclass(frozen=True)
@@ -71,6 +80,16 @@ class Layer:
         """How this layer's ``kind`` map (albedo, roughness, cavity) applies: its mode."""
         return self.modes.get(kind, DEFAULT_MODE)
 
+    def in_tile(self, tile: int) -> Layer:
+        """The layer in UDIM tile ``tile``: its maps and mask that tile's files, or, where
+        its normal map has no such tile, no maps and no mask (absent: it changes nothing)."""
+        normal = self.maps.get("normal")
+        if normal is not None and normal.tiles and tile not in normal.tiles:
+            return replace(self, maps={}, mask=None)
+        mask = None if self.mask is None else replace(self.mask,
+                                                      file=self.mask.file.in_tile(tile))
+        return replace(self, maps={k: a.in_tile(tile) for k, a in self.maps.items()}, mask=mask)
+
 
 @dataclass(frozen=True)
 class Rig:
@@ -89,6 +108,25 @@ class Rig:
     poses: dict[str, dict[str, float]]
     order: tuple[str, ...] = field(repr=False)
     shapes: dict[str, Expr] = field(default_factory=dict)
+
+    @property
+    def tiles(self) -> tuple[int, ...]:
+        """The rig's UDIM tiles, its base normal map's; none for a rig of one tile."""
+        return self.base["normal"].tiles
+
+    def tile(self, tile: int) -> Rig:
+        """The one-tile rig of UDIM tile ``tile``: every ``<UDIM>`` path made that tile's
+        file, each layer as :meth:`Layer.in_tile` has it. Weights and drivers are the rig's."""
+        if tile not in self.tiles:
+            raise InputError(f"{self.path}: no tile {tile}; its tiles are "
+                             f"{', '.join(map(str, self.tiles)) or '(none: no <UDIM> maps)'}")
+        return replace(self, base={k: a.in_tile(tile) for k, a in self.base.items()},
+                       layers=tuple(layer.in_tile(tile) for layer in self.layers))
+
+    def per_tile(self) -> dict[int | None, Rig]:
+        """Each UDIM tile's rig (:meth:`tile`) by tile; ``{None: self}`` for a rig of one
+        tile, so callers treat both alike."""
+        return {tile: self.tile(tile) for tile in self.tiles} if self.tiles else {None: self}
 
     @property
     def graph(self) -> dict[str, Expr]:
@@ -120,8 +158,9 @@ class Rig:
     @property
     def files(self) -> list[Path]:
         """Every file the rig names (maps and masks), once each: the base's, then each layer's
-        in stack order."""
-        return list(dict.fromkeys(asset.path for _, _, asset in self.assets()))
+        in stack order, tile by tile for a UDIM rig."""
+        return list(dict.fromkeys(asset.path for rig in self.per_tile().values()
+                                  for _, _, asset in rig.assets()))
 
     def input_range(self, name: str) -> Interval:
         """The declared range of a custom input; 0..1 for ARKit and FACS inputs, -1..1 for
