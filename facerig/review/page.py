@@ -167,9 +167,9 @@ def write_review(
     ``turntable`` reuses one already rendered inside ``folder``; otherwise ``count`` frames
     spread over the take are rendered as ``shot`` shoots them under ``lights`` on ``mesh``
     (a still surface, or a head's motion over every frame of the take), on ``workers`` or
-    ``dask`` (see :func:`~facerig.review.turntable.render_turntable`). ``bake_frame`` (default: the frame
-    where the weights peak) is the frame the method strip (at most 384 px a panel) and the
-    baked maps show.
+    ``dask`` (see :func:`~facerig.review.turntable.render_turntable`). ``bake_frame``
+    (default: the frame where the weights peak) is the frame the method strip (at most 384
+    px a panel, on that frame's surface) and the baked maps show.
     """
     from facerig.engine import composite
     from facerig.review.plots import plot_weights
