@@ -345,3 +345,116 @@ def test_full_disk_leaves_whole_frames_only(rig, tmp_path: Path, mounted, capsys
     assert 0 < len(frames) < 12 and not [n for n in written if n.startswith(".")]
     for name in frames:  # every frame on disk is whole: the reference's bytes
         assert (out / name).read_bytes() == (reference / name).read_bytes()
+
+
+# --- UDIM tiles --------------------------------------------------------------------------
+
+def test_a_udim_bake_is_each_tile_s_own_bake_byte_for_byte(tmp_path: Path, capsys) -> None:
+    """Tile 1001 has both layers, tile 1002 only ``squint`` (``raise`` has no tile there):
+    each tile's sequence is the bake of the plain rig naming that tile's maps."""
+    from support.udim import write_udim_rig
+
+    rig_path, keys = write_udim_rig(tmp_path)
+    out = tmp_path / "out"
+    code, printed, err = run(capsys, "bake", rig_path, keys, "-o",
+                             out / "face_{channel}.<UDIM>.####.exr", "--frames", "1-4",
+                             "--channels", "normal,albedo", "--mkdir")
+    assert code == 0, err
+    assert printed.splitlines()[0].startswith("baked 8 of 8 tile frame(s) (1-4 in tiles 1001, "
+                                              "1002) in ")
+    assert f"normal    {out / 'face_normal.<UDIM>.####.exr'}" in printed
+    names = sorted(p.name for p in out.iterdir())
+    assert names == ["face.manifest.json"] + sorted(
+        f"face_{c}.{t}.{f:04d}.exr" for c in ("albedo", "normal") for t in (1001, 1002)
+        for f in range(1, 5))
+    for tile in (1001, 1002):
+        plain = tmp_path / f"plain{tile}"
+        code, _, err = run(capsys, "bake", tmp_path / f"tile{tile}.yaml", keys, "-o",
+                           plain / "face_{channel}.####.exr", "--frames", "1-4",
+                           "--channels", "normal,albedo", "--mkdir")
+        assert code == 0, err
+        for name, data in folder_bytes(plain).items():
+            channel, frame = name.split(".")[0], name.split(".")[1]
+            assert (out / f"{channel}.{tile}.{frame}.exr").read_bytes() == data, name
+    assert (out / "face_normal.1001.0004.exr").read_bytes() != \
+        (out / "face_normal.1002.0004.exr").read_bytes()
+
+    document = json.loads((out / "face.manifest.json").read_text())
+    assert document["tiles"] == [1001, 1002]
+    assert document["sequences"]["albedo"] == str(out / "face_albedo.<UDIM>.####.exr")
+    assert [(f["frame"], f["tile"]) for f in document["frames"]] == \
+        [(f, t) for t in (1001, 1002) for f in range(1, 5)]
+    assert "raise.1001.png" in document["inputs"] and "base.1002.png" in document["inputs"]
+    frames = read_manifest(out / "face.manifest.json").frames
+    assert frames[2, 1002].files["normal"].path == "face_normal.1002.0002.exr"
+    assert frames[2, 1002].weights == frames[2, 1001].weights
+
+
+def test_a_udim_bake_resumes_tile_frame_by_tile_frame(tmp_path: Path) -> None:
+    from support.udim import write_udim_rig
+
+    rig_path, keys = write_udim_rig(tmp_path)
+    out = tmp_path / "out"
+    out.mkdir()
+    template = out / "n.<UDIM>.####.exr"
+    first = bake(rig_path, keys, template, frames="1-6")
+    assert (first.baked, first.reused, first.tiles) == (12, 0, (1001, 1002))
+    clean = folder_bytes(out)
+    (out / "n.1002.0003.exr").unlink()
+    (out / "n.1001.0005.exr").write_bytes(clean["n.1001.0005.exr"][:100])
+    again = bake(rig_path, keys, template, frames="1-6", resume=True, workers=2)
+    assert (again.baked, again.reused) == (2, 10)
+    assert folder_bytes(out) == clean
+    # a map of one tile changes: the manifest's inputs are one record for the whole bake,
+    # so no tile's frames are trusted, until they are baked from it
+    write_image(tmp_path / "squint_mask.1002.png", np.ones((32, 32)), bits=8)
+    assert bake(rig_path, keys, template, frames="1-6", resume=True).reused == 0
+    assert bake(rig_path, keys, template, frames="1-6", resume=True).reused == 12
+
+
+@pytest.mark.parametrize("rig_name, template, message", [
+    ("rig.yaml", "n.####.exr", r"-o {out}/n.####.exr: {tmp}/rig.yaml's maps are UDIM tiles "
+                               r"\(1001, 1002\); put <UDIM> where the tile goes \(e.g. "
+                               r"face_\{{channel\}}.<UDIM>.####.exr\)"),
+    ("tile1001.yaml", "n.<UDIM>.####.exr", r"-o {out}/n.<UDIM>.####.exr: names a <UDIM> "
+                                           r"tile, but no map of {tmp}/tile1001.yaml does; "
+                                           r"take <UDIM> out"),
+])
+def test_udim_in_the_output_exactly_where_the_rig_has_tiles(
+        tmp_path: Path, capsys, rig_name: str, template: str, message: str) -> None:
+    from support.udim import write_udim_rig
+
+    _, keys = write_udim_rig(tmp_path)
+    out = tmp_path / "out"
+    out.mkdir()
+    code, _, err = run(capsys, "bake", tmp_path / rig_name, keys, "-o", out / template)
+    assert code == 2
+    assert re.search(message.format(out=re.escape(str(out)), tmp=re.escape(str(tmp_path))), err)
+    assert list(out.iterdir()) == []
+
+
+def test_a_udim_frame_equals_the_pose_of_each_tile(tmp_path: Path, capsys) -> None:
+    """The keys hold the pose ``raised``: each tile's frame is ``facerig pose``'s map of that
+    tile, and tile 1002's is the fold of its base and squint alone (raise is not there)."""
+    from support.udim import write_udim_rig
+
+    rig_path, _ = write_udim_rig(tmp_path)
+    held = tmp_path / "held.yaml"
+    held.write_text("channels:\n  browInnerUp: {keys: [{frame: 1, value: 1.0}]}\n"
+                    "  eyeSquint_L: {keys: [{frame: 1, value: 0.4}]}\n")
+    code, _, err = run(capsys, "bake", rig_path, held, "-o", tmp_path / "f.<UDIM>.#.png",
+                       "--frames", "3", "-q")
+    assert code == 0, err
+    code, _, err = run(capsys, "pose", rig_path, "raised", "-o", tmp_path / "pose.png")
+    assert code == 2 and "put <UDIM> where the tile goes (e.g. joy_normal.<UDIM>.png)" in err
+    assert not (tmp_path / "pose.png").exists()
+    code, _, err = run(capsys, "pose", rig_path, "raised", "-o", tmp_path / "pose.<UDIM>.png")
+    assert code == 0, err
+    for tile in (1001, 1002):
+        assert (tmp_path / f"f.{tile}.3.png").read_bytes() == \
+            (tmp_path / f"pose.{tile}.png").read_bytes()
+    mask = read_image(tmp_path / "squint_mask.1002.png")[..., 0]
+    expected = blend_stack(read_normals(tmp_path / "base.1002.png"),
+                           [read_normals(tmp_path / "squint.png")], "compound",
+                           weights=[0.2], masks=[mask])
+    np.testing.assert_allclose(read_normals(tmp_path / "f.1002.3.png"), expected, atol=1e-4)

@@ -97,6 +97,22 @@ def test_a_map_changed_after_the_read_changes_no_frame(tmp_path: Path) -> None:
     assert read_manifest(tmp_path / "n.manifest.json").source["inputs"]["squint.png"] == planned
 
 
+def test_a_tile_s_map_changed_after_the_plan_stops_that_tile(tmp_path: Path) -> None:
+    """Each UDIM tile's stack checks the files it read: tile 1001's frames are made from
+    its unchanged maps; tile 1002's base, rewritten after the plan, stops the bake there,
+    named, before any of its frames is made."""
+    from support.udim import write_udim_rig
+
+    rig_path, keys = write_udim_rig(tmp_path)
+    plan = plan_bake(rig_path, keys, tmp_path / "n.<UDIM>.####.png", fps=24.0, frames="1-2")
+    write_normals(tmp_path / "base.1002.png", tilted_normals(np.random.default_rng(1), 32, 0.3))
+    with pytest.raises(InputError, match=f"frame 1 of tile 1002: {tmp_path / 'base.1002.png'}: "
+                                         f"changed since the bake was planned"):
+        run_plan(plan, workers=1, progress=False)
+    assert sorted(p.name for p in tmp_path.glob("n.*.png")) == ["n.1001.0001.png",
+                                                                "n.1001.0002.png"]
+
+
 # --- frames: a range within a long take ----------------------------------------------------
 
 def test_a_range_is_baked_from_curves_whose_span_is_past_the_limit(tmp_path: Path,

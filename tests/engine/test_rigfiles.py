@@ -141,3 +141,33 @@ def test_configs_files_when_the_demo_maps_exist(name: str) -> None:
     if not (CONFIGS.parent / "maps" / "base_normal.png").exists():
         pytest.skip("demo maps not generated")
     assert check_files(load_rig(CONFIGS / f"{name}.yaml")) == []
+
+
+def test_a_pose_in_each_udim_tile_is_the_pose_of_that_tile_s_maps(tmp_path: Path) -> None:
+    from facerig.engine.rigfiles import pose_tiles
+    from support.udim import write_udim_rig
+
+    rig = load_rig(write_udim_rig(tmp_path)[0])
+    tiles = pose_tiles(rig, "raised")
+    assert list(tiles) == [1001, 1002]
+    for tile, normals in tiles.items():
+        plain = load_rig(tmp_path / f"tile{tile}.yaml")
+        np.testing.assert_array_equal(normals, pose_normals(plain, "raised"))
+    assert not np.array_equal(tiles[1001], tiles[1002])
+    plain = load_rig(tmp_path / "tile1001.yaml")
+    np.testing.assert_array_equal(pose_tiles(plain, "raised")[None],
+                                  pose_normals(plain, "raised"))
+
+
+def test_validate_lists_a_udim_rig_s_tiles(tmp_path: Path, capsys) -> None:
+    from facerig.cli import main
+    from support.udim import write_udim_rig
+
+    rig_path, _ = write_udim_rig(tmp_path)
+    assert main(["validate", str(rig_path)]) == 0
+    printed = capsys.readouterr().out
+    assert "  UDIM tiles (2) 1001, 1002\n    layer raise only in 1001\n" in printed
+    assert "files (10) all present, readable and each tile's base normal map's size" in printed
+    (tmp_path / "masks.1001.png").unlink()
+    assert main(["validate", str(rig_path)]) == 2
+    assert f"{tmp_path / 'masks.<UDIM>.png'}: no tile exists" in capsys.readouterr().err

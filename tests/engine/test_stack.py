@@ -100,3 +100,36 @@ def test_from_maps_checks_its_colour_maps(colour, modes, message):
     flat[..., 2] = 1
     with pytest.raises(InputError, match=message):
         LayerStack.from_maps(flat, [flat], method="compound", colour=colour, modes=modes)
+
+
+def test_each_udim_tile_is_the_stack_of_its_own_maps(tmp_path: Path):
+    from support.udim import write_udim_rig
+
+    rig = load_rig(write_udim_rig(tmp_path)[0])
+    weights = {"raise": 0.8, "squint": 0.6}
+    for tile in rig.tiles:
+        stack = LayerStack.from_rig(rig.tile(tile), channels=["normal", "albedo"])
+        plain = LayerStack.from_rig(load_rig(tmp_path / f"tile{tile}.yaml"),
+                                    channels=["normal", "albedo"])
+        assert [layer.name for layer in stack.layers] == ["raise", "squint"]  # every weight
+        frame = composite(stack, weights)
+        expected = composite(plain, {layer.name: weights[layer.name] for layer in plain.layers})
+        for kind in ("normal", "albedo"):
+            np.testing.assert_array_equal(frame[kind], expected[kind])
+    absent = LayerStack.from_rig(rig.tile(1002)).layers[0]  # raise: no maps in tile 1002
+    assert absent.region.empty and absent.maps == {}
+    with pytest.raises(InputError, match=r"rig.yaml: its maps are UDIM tiles \(1001, 1002\)"):
+        LayerStack.from_rig(rig)
+
+
+def test_udim_problems_name_the_tile_s_file_once(tmp_path: Path):
+    from support.udim import write_udim_rig
+
+    rig_path, _ = write_udim_rig(tmp_path)
+    write_image(tmp_path / "base_albedo.1002.png", np.zeros((16, 16, 3)), bits=8)
+    (tmp_path / "squint.png").write_bytes(b"not an image")  # read in both tiles: told once
+    problems = LayerStack.check(load_rig(rig_path))
+    assert [(p.line, p.message.split(":")[0]) for p in problems] == [
+        (2, f"base albedo {tmp_path / 'base_albedo.1002.png'} is 16x16 but the base normal "
+            f"map {tmp_path / 'base.1002.png'} is 32x32"),
+        (9, str(tmp_path / "squint.png"))]

@@ -1,5 +1,6 @@
-"""Frame-sequence templates: every padding token of the field, {channel}, the file beside
-the sequence, and the errors for templates with no frame token, two, or a stray field."""
+"""Frame-sequence templates: every padding token of the field, {channel}, <UDIM> tiles, the
+file beside the sequence, and the errors for templates with no frame token, two, or a
+stray field; the tiles of a <UDIM> map path found on disk."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from facerig.errors import InputError
-from facerig.io.sequences import parse_sequence
+from facerig.io.sequences import check_tile_output, find_tiles, parse_sequence
 
 
 @pytest.mark.parametrize("template, frame, expected", [
@@ -46,6 +47,7 @@ def test_channel_names_each_sequence() -> None:
     ("out/{channel}/face.$F4.exr", "out/face.manifest.json"),
     ("out/####.exr", "out/sequence.manifest.json"),
     ("shot_010-{channel}-v2.@@@@.png", "shot_010-v2.manifest.json"),
+    ("out/face_{channel}.<UDIM>.####.exr", "out/face.manifest.json"),
 ])
 def test_file_beside_the_sequence(template: str, manifest: str) -> None:
     assert parse_sequence(template).beside(".manifest.json") == Path(manifest)
@@ -73,3 +75,37 @@ def test_every_token_writes_the_frame_it_reads(frame: int, width: int, style: st
     digits = name[len("shot."):-len(".exr")]
     assert int(digits) == frame
     assert digits == f"{frame:0{width}d}"  # printf's zero padding, sign included
+
+
+def test_udim_names_each_tile_s_sequence() -> None:
+    sequence = parse_sequence("out/<UDIM>/face_{channel}.<UDIM>.####.exr")
+    assert sequence.has_tile and sequence.has_channel
+    assert sequence.path(7, "normal", 1002) == Path("out/1002/face_normal.1002.0007.exr")
+    assert sequence.pattern("albedo") == "out/<UDIM>/face_albedo.<UDIM>.####.exr"
+    with pytest.raises(InputError, match="names a <UDIM> tile; say which"):
+        sequence.path(7, "normal")
+    assert not parse_sequence("face.####.exr").has_tile
+
+
+def test_tiles_on_disk(tmp_path: Path) -> None:
+    for name in ("n.1001.exr", "n.1012.exr", "n.1100.exr", "n.1101.exr", "n.0999.exr",
+                 "n.101.exr", "n.1002.exr.tmp", "m.1003.exr"):
+        (tmp_path / name).touch()
+    assert find_tiles(tmp_path / "n.<UDIM>.exr") == ((1001, 1012, 1100),
+                                                     ["n.0999.exr", "n.1101.exr"])
+    assert find_tiles(tmp_path / "gone" / "n.<UDIM>.exr") == ((), [])
+    for bad in ("<UDIM>/n.<UDIM>.exr", "n.<UDIM>.<UDIM>.exr"):
+        with pytest.raises(InputError, match="<UDIM> must be in the file name, once"):
+            find_tiles(tmp_path / bad)
+
+
+def test_an_output_names_tiles_exactly_where_the_maps_have_them() -> None:
+    check_tile_output("-o", "out/n.<UDIM>.png", (1001, 1002), "rig.yaml", "n.<UDIM>.png")
+    check_tile_output("-o", "out/n.png", (), "rig.yaml", "n.<UDIM>.png")
+    with pytest.raises(InputError, match=r"^-o out/n.png: rig.yaml's maps are UDIM tiles "
+                                         r"\(1001, 1002\); put <UDIM> where the tile goes "
+                                         r"\(e.g. n.<UDIM>.png\)$"):
+        check_tile_output("-o", "out/n.png", (1001, 1002), "rig.yaml", "n.<UDIM>.png")
+    with pytest.raises(InputError, match=r"^-o out/n.<UDIM>.png: names a <UDIM> tile, but no "
+                                         r"map of rig.yaml does; take <UDIM> out$"):
+        check_tile_output("-o", "out/n.<UDIM>.png", (), "rig.yaml", "n.<UDIM>.png")

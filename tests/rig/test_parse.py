@@ -459,3 +459,92 @@ def test_a_shapes_section_drives_head_shapes_and_is_checked() -> None:
     problems = problems_of(MINIMAL + "shapes:\n  jawDrop: jawOpn\n  jawDrop: jawOpen\n")
     assert [line for line, _, _ in problems] == [7, 8]
     assert "unknown input 'jawOpn'" in problems[0][2] and "given twice" in problems[1][2]
+
+
+UDIM_RIG = """
+base: {normal: base.<UDIM>.exr}
+layers:
+  - name: raise
+    maps: {normal: raise.<UDIM>.exr}
+    mask: mask.<UDIM>.png:G
+    weight: browInnerUp
+  - name: squint
+    maps: {normal: squint.exr}
+    weight: eyeSquintLeft
+"""
+
+
+def touch(folder: Path, *names: str) -> None:
+    """Empty files: a rig's tiles are found by name; their pixels are the engine's to read."""
+    for name in names:
+        (folder / name).touch()
+
+
+def test_udim_paths_take_the_tiles_on_disk(tmp_path: Path) -> None:
+    touch(tmp_path, "base.1001.exr", "base.1002.exr", "base.1011.exr", "raise.1002.exr",
+          "mask.1002.png", "squint.exr", "base.1001.exr.bak", "notes.txt")
+    rig = rig_of(UDIM_RIG, tmp_path / "rig.yaml")
+    assert rig.tiles == (1001, 1002, 1011)
+    assert rig.layers[0].maps["normal"].tiles == (1002,)
+    alone = rig.tile(1001)  # raise has no tile 1001: no maps, no mask there
+    assert alone.tiles == () and alone.layers[0].maps == {} and alone.layers[0].mask is None
+    assert alone.base["normal"].path == tmp_path / "base.1001.exr"
+    assert alone.layers[1].maps["normal"].path == tmp_path / "squint.exr"  # every tile's
+    assert rig.tile(1002).layers[0].mask.file.path == tmp_path / "mask.1002.png"
+    assert rig.tile(1002).layers[0].mask.index == 1
+    assert alone.evaluate({"browInnerUp": 1.0}) == rig.evaluate({"browInnerUp": 1.0})
+    assert list(rig.per_tile()) == [1001, 1002, 1011]
+    assert rig.files == [tmp_path / name for name in (
+        "base.1001.exr", "squint.exr", "base.1002.exr", "raise.1002.exr", "mask.1002.png",
+        "base.1011.exr")]
+    with pytest.raises(InputError, match=r"no tile 1003; its tiles are 1001, 1002, 1011"):
+        rig.tile(1003)
+    plain = rig_of(MINIMAL, tmp_path / "plain.yaml")
+    assert plain.tiles == () and list(plain.per_tile()) == [None]
+
+
+def test_a_layer_tile_the_base_lacks_is_refused_naming_file_and_tile(tmp_path: Path) -> None:
+    touch(tmp_path, "base.1001.exr", "raise.1001.exr", "raise.1003.exr", "mask.1001.png",
+          "mask.1003.png", "squint.exr")
+    with pytest.raises(RigError) as caught:
+        rig_of(UDIM_RIG, tmp_path / "rig.yaml")
+    assert [(p.line, p.column, p.message) for p in caught.value.problems] == [
+        (4, 20, f"{tmp_path / 'base.1003.exr'}: does not exist: the base normal map has no "
+                f"tile 1003, which layer 'raise' normal map {tmp_path / 'raise.1003.exr'} has")]
+
+
+def test_each_map_of_a_layer_has_every_tile_where_the_layer_is(tmp_path: Path) -> None:
+    touch(tmp_path, "base.1001.exr", "base.1002.exr", "raise.1001.exr", "raise.1002.exr",
+          "mask.1001.png", "squint.exr")
+    text = UDIM_RIG.replace("{normal: base.<UDIM>.exr}",
+                            "{normal: base.<UDIM>.exr, albedo: skin.<UDIM>.png}")
+    touch(tmp_path, "skin.1002.png")
+    problems = problems_of(text, tmp_path / "rig.yaml")
+    assert problems == [
+        (1, 41, f"{tmp_path / 'skin.1001.png'}: does not exist: base albedo has no tile 1001, "
+                f"which the base normal map has"),
+        (5, 11, f"{tmp_path / 'mask.1002.png'}: does not exist: layer 'raise' mask has no "
+                f"tile 1002, which the layer's normal map has")]
+
+
+@pytest.mark.parametrize("files, text, message", [
+    ((), UDIM_RIG, "base.<UDIM>.exr: no tile exists (looked for {tmp}/base.1001.exr to "
+                   "base.1100.exr)"),
+    (("base.1001.exr", "base.1101.exr", "raise.1001.exr", "mask.1001.png", "squint.exr"),
+     UDIM_RIG, "base.<UDIM>.exr: base.1101.exr is no UDIM tile; tiles are 1001 to 1100"),
+    (("base.exr", "raise.1001.exr", "mask.1001.png", "squint.exr"),
+     UDIM_RIG.replace("base.<UDIM>.exr", "base.exr"),
+     "layer 'raise' normal {tmp}/raise.<UDIM>.exr is per UDIM tile but the base normal map "
+     "{tmp}/base.exr is not; name its tiles with <UDIM> too"),
+    (("base.1001.exr",), "base: {normal: base.%(UDIM)d.exr}\nlayers: [{name: a, maps: "
+                         "{normal: base.1001.exr}, weight: 0}]",
+     "base.%(UDIM)d.exr: write the UDIM tile as <UDIM>"),
+    (("base.1001.exr",), "base: {normal: <UDIM>/base.<UDIM>.exr}\nlayers: [{name: a, maps: "
+                         "{normal: base.1001.exr}, weight: 0}]",
+     "<UDIM>/base.<UDIM>.exr: <UDIM> must be in the file name, once"),
+])
+def test_udim_paths_that_name_no_tile(tmp_path: Path, files: tuple[str, ...], text: str,
+                                      message: str) -> None:
+    touch(tmp_path, *files)
+    found = [m for _, _, m in problems_of(text, tmp_path / "rig.yaml")]
+    assert any(m.endswith(message.replace("{tmp}", str(tmp_path))) for m in found), found
