@@ -243,8 +243,9 @@ class LayerStack:
         rig is refused: a stack holds one tile, ``rig.tile(number)``'s."""
         if rig.tiles:
             raise InputError(f"{rig.path}: its maps are UDIM tiles "
-                             f"({', '.join(map(str, rig.tiles))}), and this reads one map per "
-                             f"channel; bake, pose and validate take UDIM rigs")
+                             f"({', '.join(map(str, rig.tiles))}); this reads one map per "
+                             f"channel, as yet: bake, pose and validate read UDIM rigs, tile "
+                             f"by tile")
         if channels is None:
             kinds = ["normal", *(kind for kind in COLOUR_KINDS if kind in rig.base)]
         else:

@@ -128,6 +128,11 @@ def plan_prepare(path: str | os.PathLike) -> Plan:
             problems += [str(p) for p in exc.problems]
         except InputError as exc:
             problems.append(str(exc))
+    if rig is not None and rig.tiles:  # a game material samples one map per channel
+        problems.append(f"{rig.path}: its maps are UDIM tiles ({', '.join(map(str, rig.tiles))});"
+                        f" prepare packs one map per channel for a game engine, so give it a "
+                        f"rig of one tile")
+        rig = None
     if rig is not None:
         s = config.settings
         file_problems = check_files(rig)

@@ -125,3 +125,14 @@ def test_a_group_whose_different_maps_overlap_is_refused(tmp_path):
     with pytest.raises(InputError, match="layers 'brow_L' and 'cheek_L' have different "
                                          "normal maps where their masks overlap"):
         plan_prepare(config)
+
+
+def test_a_udim_rig_is_refused_naming_its_tiles(tmp_path):
+    config = make_config(tmp_path)
+    (tmp_path / "base_normal.png").rename(tmp_path / "base_normal.1001.png")
+    rig = tmp_path / "tiny.yaml"
+    rig.write_text(rig.read_text().replace("base_normal.png", "base_normal.<UDIM>.png"))
+    with pytest.raises(InputError, match=r"tiny.yaml: its maps are UDIM tiles \(1001\); prepare "
+                                         r"packs one map per channel for a game engine"):
+        plan_prepare(config)
+    assert not (tmp_path / "out").exists()
