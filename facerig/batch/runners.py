@@ -54,6 +54,6 @@ def _run_on_client(client, threads: int | None, spec: StackSpec, encoding: Frame
     if threads is not None:
         spec = replace(spec, threads=threads)
     bake_id = uuid.uuid4().hex[:8]
-    yield from pool.run_dask(client, _frame, tasks, [f"facerig-bake-{bake_id}-frame-{t.frame}"
-                                                for t in tasks],
-                        shared=(spec, encoding), hint=_RESUME)
+    names = [f"facerig-bake-{bake_id}-frame-{t.frame}" + ("" if t.tile is None else f"-{t.tile}")
+             for t in tasks]  # a task's key is unique: a frame has a task per UDIM tile
+    yield from pool.run_dask(client, _frame, tasks, names, shared=(spec, encoding), hint=_RESUME)

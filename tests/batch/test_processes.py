@@ -69,6 +69,24 @@ def test_dask_local_cluster_gives_the_same_bytes(scene, tmp_path: Path) -> None:
     assert folder_bytes(tmp_path) == reference
 
 
+@pytest.mark.parametrize("dask", [None, "local"])
+def test_udim_tiles_across_processes_give_the_same_bytes(tmp_path: Path, dask: str | None) -> None:
+    """Every tile frame is a task of its own (a Dask key per frame and tile): two worker
+    processes, or a Dask cluster's, write each tile's frames as one process does."""
+    from support.udim import write_udim_rig
+
+    rig, keys = write_udim_rig(tmp_path)
+    sequences = {}
+    for name, options in (("one", {"workers": 1}), ("two", {"workers": 2, "dask": dask})):
+        out = tmp_path / name
+        out.mkdir()
+        summary = bake(rig, keys, out / "f_{channel}.<UDIM>.####.exr", frames="1-6",
+                       channels=("normal", "albedo"), progress=False, **options)
+        assert summary.baked == 12
+        sequences[name] = folder_bytes(out)
+    assert len(sequences["one"]) == 24 and sequences["two"] == sequences["one"]
+
+
 @pytest.mark.parametrize("kill_after", [0, 12])
 def test_sigkill_then_resume_gives_the_same_bytes(scene, tmp_path: Path, kill_after: int) -> None:
     """Kill the bake and its two worker processes (the process group, as a farm kills a
