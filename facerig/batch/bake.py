@@ -87,7 +87,7 @@ class BakeSummary:
             lines.append(f"  first frame after {self.finished[0]:.1f} s, then "
                          f"{self.steady_rate:.2f} frames/s")
         if self.reused:
-            lines.append(f"  reused {self.reused} frame(s) the manifest vouches for")
+            lines.append(f"  reused {self.reused} {unit} the manifest vouches for")
         lines += [f"  {channel:<9} {pattern}" for channel, pattern in self.sequences.items()]
         lines.append(f"  manifest  {self.manifest}")
         lines += [f"  note: {note}" for note in self.notes]

@@ -14,8 +14,9 @@ printf writes it: ``-5`` with ``####`` is ``-005``, and a frame wider than the p
 keeps all its digits.
 
 ``<UDIM>`` anywhere in a template names the UV tile a sequence holds, as Mari, Nuke,
-RenderMan and Houdini number them: ``1001 + floor(u) + 10 floor(v)``. A map path holding ``<UDIM>`` names one file per tile;
-:func:`find_tiles` lists the tiles on disk, 1001 to 1100 (ten tiles across, ten up).
+RenderMan and Houdini number them: ``1001 + floor(u) + 10 floor(v)``. A map path holding
+``<UDIM>`` names one file per tile; :func:`find_tiles` lists the tiles on disk, 1001 to
+1100 (ten tiles across, ten up).
 """
 
 from __future__ import annotations

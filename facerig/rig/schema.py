@@ -1,4 +1,5 @@
-"""What a rig is once read: its layers, their maps and masks, named drivers and poses.
+"""What a rig is once read: its layers, their maps and masks (per UDIM tile where their
+paths hold ``<UDIM>``), named drivers and poses.
 
 These are plain frozen records; :mod:`facerig.rig.parse` builds them from YAML and
 :mod:`facerig.rig.drivers` evaluates their expressions.
@@ -66,7 +67,8 @@ class Mask:
 
 @dataclass(frozen=True)
 class Layer:
-    """A wrinkle layer: its maps, region mask, weight expression and weight range."""
+    """A wrinkle layer: its maps, region mask, weight expression and weight range. In the
+    rig of one UDIM tile (:meth:`Rig.tile`), a layer the tile lacks has no maps."""
 
     name: str
     maps: dict[str, Asset]
@@ -95,7 +97,8 @@ class Layer:
 class Rig:
     """A parsed, valid rig. ``layers`` are in stack order, coarse to fine; ``shapes`` are
     the head shapes whose weight the rig gives itself, each an expression (the others
-    follow the take's input of their name)."""
+    follow the take's input of their name). A rig whose base normal map holds ``<UDIM>``
+    has :attr:`tiles`, and :meth:`tile` gives the one-tile rig of each."""
 
     path: Path
     name: str
@@ -146,7 +149,8 @@ class Rig:
 
     def assets(self) -> list[tuple[str, str, Asset]]:
         """Every file the rig names as ``(what, kind, asset)``: the base's maps, then each
-        layer's maps and mask in stack order; ``kind`` is a map kind or ``"mask"``."""
+        layer's maps and mask in stack order; ``kind`` is a map kind or ``"mask"``. Paths
+        keep their ``<UDIM>``: ``tile(N).assets()`` names tile N's files."""
         named = [(f"base {kind}", kind, asset) for kind, asset in self.base.items()]
         for layer in self.layers:
             named += [(f"layer {layer.name!r} {kind}", kind, asset)

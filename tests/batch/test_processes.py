@@ -70,7 +70,8 @@ def test_dask_local_cluster_gives_the_same_bytes(scene, tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("dask", [None, "local"])
-def test_udim_tiles_across_processes_give_the_same_bytes(tmp_path: Path, dask: str | None) -> None:
+def test_udim_tiles_across_processes_give_the_same_bytes(tmp_path: Path,
+                                                         dask: str | None) -> None:
     """Every tile frame is a task of its own (a Dask key per frame and tile): two worker
     processes, or a Dask cluster's, write each tile's frames as one process does."""
     from support.udim import write_udim_rig
