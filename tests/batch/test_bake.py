@@ -448,6 +448,11 @@ def test_a_udim_frame_equals_the_pose_of_each_tile(tmp_path: Path, capsys) -> No
     code, _, err = run(capsys, "pose", rig_path, "raised", "-o", tmp_path / "pose.png")
     assert code == 2 and "put <UDIM> where the tile goes (e.g. joy_normal.<UDIM>.png)" in err
     assert not (tmp_path / "pose.png").exists()
+    mask = (tmp_path / "squint_mask.1002.png").read_bytes()
+    code, _, err = run(capsys, "pose", rig_path, "raised", "-o",
+                       tmp_path / "squint_mask.<UDIM>.png")  # each tile's file is an input
+    assert code == 2 and "would write over" in err and "squint_mask.1001.png" in err
+    assert (tmp_path / "squint_mask.1002.png").read_bytes() == mask
     code, _, err = run(capsys, "pose", rig_path, "raised", "-o", tmp_path / "pose.<UDIM>.png")
     assert code == 0, err
     for tile in (1001, 1002):
