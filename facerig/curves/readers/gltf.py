@@ -379,8 +379,9 @@ def mesh_target_names(doc: GltfDocument, mesh_index: Any, where: str
                   _extras_names(primitive))
     names = next((c for c in candidates if _usable(c, count)),
                  [f"target{i}" for i in range(count)])
-    repeated = any(isinstance(c, list) and len(c) == count and len(set(c)) < count
-                   and all(isinstance(n, str) and n for n in c) for c in candidates)
+    repeated = any(isinstance(c, list) and len(c) == count
+                   and all(isinstance(n, str) and n for n in c) and len(set(c)) < count
+                   for c in candidates)
     return [str(n) for n in names], repeated
 
 
