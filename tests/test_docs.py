@@ -124,7 +124,7 @@ def test_every_object_the_manual_names_exists():
     assert not missing, "names that facerig no longer has:\n" + "\n".join(missing)
 
 
-#: A repository path written in code (``tests/test_layout.py``, ``maps/head.obj``); one with
+#: A repository path written in code (``tests/integration/test_layering.py``, ``maps/head.obj``); one with
 #: a pattern in it (``maps/layers/<layer>_normal.png``, ``####``) is a template, not a path.
 _PATH = re.compile(r"`((?:facerig|tests|tools|configs|maps|docs)/[^`\s]*)`")
 _TEST_FILE = re.compile(r"`(test_\w+\.py)`")
