@@ -322,7 +322,9 @@ def _run_once(command: list[str], folder: Path) -> tuple[float, float]:
 
 def bench_cli(size: int, folder: Path, repeats: int = 3) -> str:
     """``facerig blend`` against ``oiiotool`` doing the same compound of two zip EXRs (the
-    issue's files), each with its default output codec and with the other's."""
+    issue's files), each with its default output codec and with the other's, and against
+    the codecs' floor for facerig's output codec. The three take turns, so that a load
+    that comes and goes weighs on each alike."""
     from facerig.io.images import write_image
     from facerig.maps.normals import encode
 
@@ -334,38 +336,40 @@ def bench_cli(size: int, folder: Path, repeats: int = 3) -> str:
     facerig = [sys.executable, "-m", "facerig", "blend", "base.exr", "layer.exr"]
     peer = [oiiotool, "base.exr", "layer.exr", "--add", "--subc", "0,0,0.5",
             "--normalize:incenter=1:outcenter=0.5:scale=0.5"]
-    pairs = [  # (output codecs, facerig's command, oiiotool's)
-        ("each its default: piz / zip (the input's)", facerig + ["-o", "f.exr"],
+    cases = [  # (output codecs, facerig's codec, facerig's command, oiiotool's)
+        ("each its default: piz / zip (the input's)", "piz", facerig + ["-o", "f.exr"],
          peer + ["-o", "o.exr"]),
-        ("both zip", facerig + ["--compression", "zip", "-o", "f.exr"],
+        ("both zip", "zip", facerig + ["--compression", "zip", "-o", "f.exr"],
          peer + ["-o", "o.exr"]),
-        ("both piz", facerig + ["-o", "f.exr"], peer + ["--compression", "piz", "-o", "o.exr"]),
+        ("both piz", "piz", facerig + ["-o", "f.exr"],
+         peer + ["--compression", "piz", "-o", "o.exr"]),
     ]
     rows = []
-    floor = {codec: best_of(repeats, lambda: _bare_io(folder, codec)) for codec in ("piz", "zip")}
-    for label, ours, theirs in pairs:
-        runs = {}
-        for name, command in (("facerig", ours), ("oiiotool", theirs)):
-            _run_once(command, folder)  # the file cache warm for both
-            runs[name] = min(_run_once(command, folder) for _ in range(repeats))
-        rows.append([label, f"{runs['facerig'][0]:.2f}", f"{runs['oiiotool'][0]:.2f}",
-                     f"{runs['oiiotool'][0] / runs['facerig'][0]:.2f}x",
-                     f"{runs['facerig'][1]:.0f} / {runs['oiiotool'][1]:.0f}"])
+    for label, codec, ours, theirs in cases:
+        _bare_io(folder, codec)  # the file cache, and this process's OpenImageIO, warm
+        _run_once(ours, folder)
+        _run_once(theirs, folder)
+        runs = [(_bare_io(folder, codec), _run_once(ours, folder), _run_once(theirs, folder))
+                for _ in range(repeats)]
+        floor = min(run[0] for run in runs)
+        mine, peers = min(run[1] for run in runs), min(run[2] for run in runs)
+        rows.append([label, f"{mine[0]:.2f}", f"{peers[0]:.2f}", f"{peers[0] / mine[0]:.2f}x",
+                     f"{floor:.2f}", f"{mine[0] / floor:.2f}x", f"{mine[1]:.0f} / {peers[1]:.0f}"])
     return (f"### compound of two {size}x{size} half zip EXRs, whole process (s, best of "
             f"{repeats}; peak memory of that run)\n\n`{' '.join(['facerig'] + facerig[3:])} -o "
-            f"f.exr` against `oiiotool {' '.join(peer[1:])} -o o.exr`\n\n"
+            f"f.exr` against `oiiotool {' '.join(peer[1:])} -o o.exr`, and against the "
+            "codecs' floor: OpenImageIO in this process, with no start-up, reading both files "
+            "and writing one with facerig's codec, nothing computed\n\n"
             + table(["output codec", "facerig blend", "oiiotool", "oiiotool / facerig",
-                     "peak MB facerig / oiiotool"], rows)
-            + "\n\nThe codecs alone, in this process with no start-up: OpenImageIO reading "
-              f"both files and writing one, no arithmetic: {floor['piz']:.2f} s writing piz, "
-              f"{floor['zip']:.2f} s writing zip.")
+                     "floor", "facerig / floor", "peak MB facerig / oiiotool"], rows))
 
 
-def _bare_io(folder: Path, codec: str) -> None:
+def _bare_io(folder: Path, codec: str) -> float:
     """Read both inputs whole and write the base again as half ``codec``: what any tool
-    doing the compound pays to the codecs, with nothing computed."""
+    doing the compound pays to the codecs, with nothing computed. Its wall seconds."""
     import OpenImageIO as oiio
 
+    start = time.perf_counter()
     pixels = []
     for name in ("base.exr", "layer.exr"):
         image = oiio.ImageInput.open(str(folder / name))
@@ -377,6 +381,7 @@ def _bare_io(folder: Path, codec: str) -> None:
     out.open(str(folder / "bare.exr"), spec)
     out.write_image(pixels[0])
     out.close()
+    return time.perf_counter() - start
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -73,7 +73,9 @@ def _parse_weights(text: str | None, count: int) -> list[float]:
 
 
 def _blend(args: argparse.Namespace) -> None:
-    from facerig.engine.streamed import MaskFile, fold_files
+    from facerig.engine.streamed import MaskFile, fold_files, reuse_freed_memory
+
+    reuse_freed_memory()
 
     masks = []
     for spec in _split_list(args.masks, len(args.layers), "masks") or [""] * len(args.layers):

@@ -9,17 +9,26 @@ ones between. OpenImageIO decodes and encodes in C++ outside the GIL, and numpy'
 run outside it too, so the three overlap; memory stays at a few strips whatever the map
 size or the layer count.
 
-Each strip is folded by the reference maths, :func:`facerig.maps.blend.blend_stack`,
-which works texel by texel, so the file holds exactly the whole-map fold. The compiled
-kernel is not used: for the one frame a command makes, loading numba (about 0.6 s on two
-cores, and more while the reader competes for them) costs more than it saves
-(``tools/bench_engine.py`` prints the figures).
+Each block is folded by the reference maths, :func:`facerig.maps.blend.blend_stack`'s
+fold of :func:`~facerig.maps.blend.blend`, which works texel by texel, so the file holds
+exactly the whole-map fold; a layer whose weight is 0 over the whole block (its mask
+there, or its weight) is passed by, as blend would return the base's values. The block's
+normals are held channel by channel (three planes viewed as HxWx3), so that the
+per-channel steps of decode, the blend methods and encode run over contiguous memory; a
+texel's values, and so its bits, do not depend on the layout. Decode's numpy sequence runs
+into these planes with its two checks as two reductions (:func:`_decode_planes`), and the
+encoding is written into the output strip itself. The compiled kernel is not used: for the
+one frame a command makes, loading numba (about 0.6 s on two cores, and more while the
+reader competes for them) costs more than it saves (``tools/bench_engine.py`` prints the
+figures).
 """
 
 from __future__ import annotations
 
+import ctypes
 import math
 import os
+import sys
 from collections import deque
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -32,17 +41,19 @@ import numpy as np
 from facerig.errors import InputError
 from facerig.io.images import ImageReader, image_writer
 from facerig.io.mapfiles import check_same_size, mask_channel, read_normals
-from facerig.maps.blend import blend_stack, resolve
+from facerig.maps.blend import blend, resolve
 from facerig.maps.channels import channel_index
-from facerig.maps.normals import Convention, Encoding, check_channels, decode, encode
+from facerig.maps.normals import Convention, Encoding, check_channels, decode, to_hemisphere
 
-__all__ = ["ROWS", "FOLD_ROWS", "FOLDS", "MaskFile", "fold_files"]
+__all__ = ["ROWS", "FOLD_ROWS", "FOLDS", "MaskFile", "fold_files", "reuse_freed_memory"]
 
 #: Rows read and written at once: several of the EXR codecs' blocks (16 rows for zip, 32
-#: for PIZ), so that OpenEXR works on them in parallel.
-ROWS = 128
+#: for PIZ), so that OpenEXR works on them in parallel. 64 runs as fast as 128 on two
+#: cores and holds 50 MB less; 32 is slower.
+ROWS = 64
 #: Rows folded at once: a 4K input's block (768 KB of float32) stays in the cache between
-#: numpy's passes; a quarter less CPU than folding 64 rows at once.
+#: numpy's passes. A 4K pair's compound takes 0.27 s of CPU so, 0.30 s 32 rows at a time
+#: and 0.34 s 8 at a time.
 FOLD_ROWS = 16
 #: Threads folding strips at once (numpy's loops run outside the GIL).
 FOLDS = min(os.cpu_count() or 1, 8)
@@ -54,6 +65,36 @@ class MaskFile:
 
     path: Path
     channel: str | int | None = None
+
+
+#: glibc's ``mallopt`` parameters (``malloc.h``) and the values :func:`reuse_freed_memory`
+#: sets, in this order.
+_MALLOC_OPTIONS = {-3: 128 << 20,  # M_MMAP_THRESHOLD: larger blocks are mapped apart
+                   -1: 256 << 20,  # M_TRIM_THRESHOLD: free memory kept at the heap's top
+                   -8: 1}  # M_ARENA_MAX: one heap for every thread
+
+
+def reuse_freed_memory() -> bool:
+    """Have glibc's allocator reuse the blocks a streamed fold frees, instead of mapping
+    each one afresh. False, with nothing changed, where the C library is not glibc or is a
+    glibc before 2.35, which refuses the first option (``all`` stops there).
+
+    By default glibc maps every block of more than 128 KB to 32 MB apart, in a heap per
+    thread of at most 64 MB, and hands freed memory back to the system: OpenImageIO's EXR
+    reader takes a 64 MB scratch block for each strip it reads, and the strips, their
+    copies and the fold's temporaries come and go, each faulted in a page at a time again.
+    With one heap, blocks of up to 128 MB taken from it and 256 MB of free memory kept,
+    they are reused: a 4K blend takes 33,000 page faults instead of 85,000, and 0.1-0.2 s
+    less CPU. A process that streams (``facerig blend``) calls this once, before its
+    threads start; its memory stays at the few strips it holds.
+    """
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return False
+    return all(mallopt(option, value) == 1 for option, value in _MALLOC_OPTIONS.items())
 
 
 def fold_files(
@@ -102,38 +143,91 @@ def fold_files(
         def read(start: int) -> list[np.ndarray]:
             return [source.read_rows(start, min(start + rows, height)) for source in sources]
 
-        def decoded(pixels: np.ndarray, path: Path) -> np.ndarray:
-            """A block of ``path``'s pixels as unit normals. A block that does not decode
-            is reported for the whole file (how many texels, the first), as a whole read is."""
+        def decoded(pixels: np.ndarray, path: Path, planes: np.ndarray,
+                    scratch: np.ndarray) -> np.ndarray:
+            """A block of ``path``'s pixels as unit normals, in ``planes`` where it can. A
+            block that does not decode is reported for the whole file (how many texels,
+            the first), as a whole read is."""
+            if pixels.shape[2] >= 3 and _decode_planes(pixels, planes, scratch,
+                                                       convention, encoding):
+                normals = planes.transpose(1, 2, 0)
+                return to_hemisphere(normals, copy=False) if repair else normals
             options = dict(convention=convention, encoding=encoding, repair=repair)
-            try:
+            try:  # decode's own sequence finds what is wrong, or repairs it
                 return decode(pixels, **options, source=str(path), copy=False, compiled=False)
             except InputError:
                 read_normals(path, **options)
                 raise
 
-        def fold_block(block: list[np.ndarray]) -> np.ndarray:
-            normals = [decoded(pixels, source.path)
-                       for pixels, source in zip(block, sources[:count + 1])]
-            planes = iter(block[count + 1:])
-            weight_maps = [None if mask is None else mask_channel(next(planes), mask.channel,
-                                                                  mask.path)
-                           for mask in masks]
-            out = blend_stack(normals[0], normals[1:], method, weights=weights,
-                              masks=weight_maps)
-            return encode(out, convention=convention, encoding=encoding)
-
         def fold(strip: list[np.ndarray]) -> np.ndarray:
             out = np.empty(strip[0].shape[:2] + (3,), np.float32)
+            planes = np.empty((count + 1, 3, min(FOLD_ROWS, out.shape[0]), width), np.float32)
+            scratch = np.empty((2,) + planes.shape[2:], np.float32)
             for top in range(0, out.shape[0], FOLD_ROWS):
-                out[top:top + FOLD_ROWS] = fold_block([pixels[top:top + FOLD_ROWS]
-                                                       for pixels in strip])
+                block = [pixels[top:top + FOLD_ROWS] for pixels in strip]
+                size = block[0].shape[0]
+                normals = [decoded(pixels, source.path, planes[i, :, :size], scratch[:, :size])
+                           for i, (pixels, source) in enumerate(zip(block[:count + 1], sources))]
+                mask_blocks = iter(block[count + 1:])
+                weight_maps = [None if mask is None else
+                               mask_channel(next(mask_blocks), mask.channel, mask.path)
+                               for mask in masks]
+                folded = normals[0]
+                for normal, weight, weight_map in zip(normals[1:], weights, weight_maps):
+                    # blend_stack's fold; where a weight is 0 over the block, blend gives
+                    # the base's values, so that layer is passed by
+                    if weight != 0 and (weight_map is None or weight_map.any()):
+                        folded = blend(folded, normal, method, weight=weight, mask=weight_map)
+                _encode_into(folded, out[top:top + size], convention, encoding)
             return out
 
         with image_writer(output, (height, width, 3), bits=bits,
                           compression=compression) as writer:
             _pipeline(range(0, height, rows), read, fold, writer.write_rows)
     return Path(output)
+
+
+def _decode_planes(pixels: np.ndarray, planes: np.ndarray, scratch: np.ndarray,
+                   convention: Convention, encoding: Encoding) -> bool:
+    """Decode's numpy sequence (:func:`~facerig.maps.normals.decode`, ``compiled=False``)
+    on ``pixels`` (hxwxC float32, C >= 3) into ``planes`` (3xhxw), the same operations in
+    the same order, so the same bits; ``scratch`` (2xhxw) holds the squared lengths. Its
+    two checks (every squared length finite, every z above 0) are one maximum and one
+    minimum. False, with ``planes`` not normalised, where a texel fails them: decode itself
+    then refuses or repairs the block."""
+    for k in range(3):
+        if encoding == "encoded":
+            np.multiply(pixels[..., k], 2.0, out=planes[k])
+        else:
+            np.copyto(planes[k], pixels[..., k])
+    if encoding == "encoded":
+        planes -= 1.0
+    if convention == "dx":
+        planes[1] *= -1.0
+    squared, term = scratch
+    with np.errstate(over="ignore", invalid="ignore"):  # inf and NaN are checked below
+        np.multiply(planes[0], planes[0], out=squared)
+        for k in (1, 2):
+            np.multiply(planes[k], planes[k], out=term)
+            squared += term
+        if not (math.isfinite(squared.max()) and planes[2].min() > 0):
+            return False
+    np.sqrt(squared, out=squared)
+    planes /= squared
+    return True
+
+
+def _encode_into(normals: np.ndarray, out: np.ndarray, convention: Convention,
+                 encoding: Encoding) -> None:
+    """Write :func:`~facerig.maps.normals.encode` of ``normals`` (hxwx3, any layout) into
+    ``out`` (C-contiguous hxwx3 float32): green negated for DirectX (``-y * 0.5`` is
+    ``(-y) * 0.5`` bit for bit), then ``* 0.5 + 0.5`` when encoded."""
+    scale = 0.5 if encoding == "encoded" else 1.0
+    for k in range(3):
+        np.multiply(normals[..., k], -scale if k == 1 and convention == "dx" else scale,
+                    out=out[..., k])
+    if encoding == "encoded":
+        out += 0.5
 
 
 def _pipeline(starts: Sequence[int], read: Callable[[int], list[np.ndarray]],
