@@ -13,9 +13,10 @@ from facerig.engine.regions import TILE
 from facerig.maps.blend import METHODS, blend_stack
 
 from support.engine import tilted
+from support.schedules import grid, masks, schedule
 
 SHAPE = (TILE + 13, 2 * TILE + 7)  # a grid of 2 x 3 tiles, the last row and column partial
-GRID = (-(-SHAPE[0] // TILE), -(-SHAPE[1] // TILE))
+GRID = grid(SHAPE)
 #: Boxes (row, col, height, width): one across four tiles, one in a partial corner tile,
 #: one of a single texel, one across the whole map; no layer reaches tile (0, 2) alone.
 BOXES = [(30, 50, 40, 30), (TILE + 2, 2 * TILE + 1, 11, 6), (3, 5, 1, 1), (0, 0, *SHAPE)]
@@ -23,77 +24,26 @@ BOXES_SOME = BOXES[:3]
 
 
 def _arguments(rng, boxes, mask_kinds, weights):
-    """The kernel's schedule and mask arrays for layers on ``boxes``, and what blend_stack
-    takes for the same stack: whole-map layers and masks (0 outside each box)."""
-    h, w = SHAPE
-    planes, offsets = [], [0]
-    m8, m16, m32, tables = [np.zeros(1, np.uint8)], [np.zeros(1, np.uint16)], \
-        [np.zeros(1, np.float32)], [np.zeros(1, np.float32)]
-    fills = {1: 1, 2: 1, 3: 1}
-    table_fill = 1
-    dtypes, mask_offsets, table_offsets = [], [], []
-    full_layers, full_masks = [], []
-    for (r, c, bh, bw), kind in zip(boxes, mask_kinds):
+    """The kernel's schedule, layer planes and mask arrays for layers on ``boxes``, and
+    what blend_stack takes for the same stack: whole-map layers (flat outside each box)
+    and masks (0 outside each box)."""
+    planes, offsets, full_layers = [], [0], []
+    for r, c, bh, bw in boxes:
         normals = tilted(rng, (bh, bw), 1.5)
         planes.append(np.ascontiguousarray(normals.transpose(2, 0, 1)).reshape(-1))
         offsets.append(offsets[-1] + normals.size)
-        layer = np.zeros((h, w, 3), np.float32)
+        layer = np.zeros((*SHAPE, 3), np.float32)
         layer[..., 2] = 1
         layer[r:r + bh, c:c + bw] = normals
         full_layers.append(layer)
-        box_weights = np.ones((bh, bw), np.float32)
-        table_offsets.append(0)
-        mask_offsets.append(0)
-        if kind == "none":
-            dtypes.append(0)
-        elif kind in ("uint8", "uint16"):
-            levels = 255 if kind == "uint8" else 65535
-            codes = rng.integers(0, levels + 1, (bh, bw)).astype(kind)
-            codes.flat[0] = 0  # a texel the layer leaves alone
-            table = (np.arange(levels + 1) / levels).astype(np.float32)[::-1].copy()
-            table[0] = 0  # code 0 weighs 0, the others count down from 1
-            box_weights = table[codes]
-            code = 1 if kind == "uint8" else 2
-            dtypes.append(code)
-            mask_offsets[-1] = fills[code]
-            fills[code] += codes.size
-            (m8 if code == 1 else m16).append(codes.reshape(-1))
-            table_offsets[-1] = table_fill
-            table_fill += table.size
-            tables.append(table)
-        else:
-            box_weights = rng.uniform(-0.5, 1.5, (bh, bw)).astype(np.float32)
-            box_weights.flat[-1] = 0
-            dtypes.append(3)
-            mask_offsets[-1] = fills[3]
-            fills[3] += box_weights.size
-            m32.append(box_weights.reshape(-1))
-        mask = np.zeros((h, w), np.float32)
-        mask[r:r + bh, c:c + bw] = box_weights
-        full_masks.append(mask)
-    # the schedule: each tile's layers in stack order
-    grid_tiles = []
-    for t in range(GRID[0] * GRID[1]):
-        r0, c0 = (t // GRID[1]) * TILE, (t % GRID[1]) * TILE
-        grid_tiles.append([l for l, (r, c, bh, bw) in enumerate(boxes)
-                           if weights[l] != 0 and r < r0 + TILE and r + bh > r0
-                           and c < c0 + TILE and c + bw > c0])
-    tiles = np.array([t for t, ls in enumerate(grid_tiles) if ls], np.int64)
-    idle = np.array([t for t, ls in enumerate(grid_tiles) if not ls], np.int64)
-    starts = np.cumsum([0] + [len(grid_tiles[t]) for t in tiles], dtype=np.int64)
-    order = np.array([l for t in tiles for l in grid_tiles[t]], np.int64)
-    schedule = (GRID[1], tiles, idle, starts, order, np.array(boxes, np.int64).reshape(-1, 4),
-                np.array(weights, np.float32))
-    masks = (np.array(dtypes, np.int64), np.array(mask_offsets, np.int64),
-             np.concatenate(m8), np.concatenate(m16), np.concatenate(m32),
-             np.concatenate(tables), np.array(table_offsets, np.int64))
+    arrays, full_masks = masks(rng, SHAPE, boxes, mask_kinds)
     packed = (np.concatenate(planes), np.array(offsets, np.int64))
-    return schedule, packed, masks, full_layers, full_masks
+    return schedule(SHAPE, boxes, weights), packed, arrays, full_layers, full_masks
 
 
-def _run(base, method, schedule, packed, masks):
+def _run(base, method, sched, packed, arrays):
     out = np.full_like(base, np.nan)  # a texel the kernel does not write stays NaN
-    fused_normals(out, base, METHODS[method].kernel, *schedule, *packed, *masks)
+    fused_normals(out, base, METHODS[method].kernel, *sched, *packed, *arrays)
     return out
 
 
@@ -103,8 +53,8 @@ def test_every_kernel_code_folds_as_its_method(method):
     base = tilted(rng, SHAPE, 1.2)
     kinds = ["uint8", "none", "float32", "uint16"]
     weights = [0.8, 1.0, -0.6, 0.5]
-    schedule, packed, masks, layers, full_masks = _arguments(rng, BOXES, kinds, weights)
-    got = _run(base, method, schedule, packed, masks)
+    sched, packed, arrays, layers, full_masks = _arguments(rng, BOXES, kinds, weights)
+    got = _run(base, method, sched, packed, arrays)
     expected = blend_stack(base, layers, method, weights=weights, masks=full_masks)
     assert not np.isnan(got).any()
     np.testing.assert_allclose(got, expected, atol=1e-5, rtol=0)
@@ -115,9 +65,9 @@ def test_tiles_and_texels_no_layer_changes_are_the_base_bit_for_bit(kinds):
     rng = np.random.default_rng(7)
     base = tilted(rng, SHAPE, 1.2)
     weights = [1.0, 0.7, 1.3]
-    schedule, packed, masks, layers, full_masks = _arguments(rng, BOXES_SOME, kinds, weights)
-    assert schedule[2].size > 0  # some tiles are idle
-    got = _run(base, "rnm", schedule, packed, masks)
+    sched, packed, arrays, layers, full_masks = _arguments(rng, BOXES_SOME, kinds, weights)
+    assert sched[2].size > 0  # some tiles are idle
+    got = _run(base, "rnm", sched, packed, arrays)
     untouched = np.ones(SHAPE, bool)
     for mask, weight in zip(full_masks, weights):
         untouched &= mask * np.float32(weight) == 0
@@ -133,10 +83,10 @@ def test_tiles_and_texels_no_layer_changes_are_the_base_bit_for_bit(kinds):
 def test_an_inactive_layer_in_the_weights_is_not_applied_and_no_tile_is_skipped():
     rng = np.random.default_rng(3)
     base = tilted(rng, SHAPE, 1.2)
-    schedule, packed, masks, layers, full_masks = _arguments(
+    sched, packed, arrays, layers, full_masks = _arguments(
         rng, BOXES, ["none"] * 4, [0.0, 0.0, 0.0, 0.0])
-    assert schedule[1].size == 0 and schedule[2].size == GRID[0] * GRID[1]
-    np.testing.assert_array_equal(_run(base, "compound", schedule, packed, masks), base)
+    assert sched[1].size == 0 and sched[2].size == GRID[0] * GRID[1]
+    np.testing.assert_array_equal(_run(base, "compound", sched, packed, arrays), base)
 
 
 def test_a_steep_pair_is_laid_on_the_horizon():
@@ -144,9 +94,9 @@ def test_a_steep_pair_is_laid_on_the_horizon():
     tilt = np.array([np.sin(1.4), 0.0, np.cos(1.4)], np.float32)
     base = np.broadcast_to(tilt, (*SHAPE, 3)).copy()
     rng = np.random.default_rng(0)
-    schedule, packed, masks, _, _ = _arguments(rng, [BOXES[0]], ["none"], [1.0])
+    sched, packed, arrays, _, _ = _arguments(rng, [BOXES[0]], ["none"], [1.0])
     packed = (np.repeat(tilt, packed[0].size // 3).astype(np.float32), packed[1])
-    got = _run(base, "compound", schedule, packed, masks)
+    got = _run(base, "compound", sched, packed, arrays)
     r, c, bh, bw = BOXES[0]
     inside = got[r:r + bh, c:c + bw]
     np.testing.assert_allclose(inside[..., 2], 1e-3, atol=1e-7)
