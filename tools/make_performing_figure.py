@@ -21,6 +21,7 @@ from facerig.io.images import write_image
 from facerig.review.contactsheet import labelled
 from facerig.review.frames import Shot, Take, TakeSource
 from facerig.review.jobs import HeadSpec
+from facerig.review.sinks import Kept
 from facerig.review.turntable import play
 from facerig.rig import load_rig
 from facerig.rig.weights import curve_frames, load_curves, rig_weights
@@ -28,22 +29,6 @@ from facerig.rig.weights import curve_frames, load_curves, rig_weights
 FPS = 24.0
 #: The channels whose peak frames the picture shows, each with the frame's caption.
 PEAKS = (("JawOpen", "jaw open"), ("MouthSmileLeft", "smile"), ("EyeBlinkLeft", "blink"))
-
-
-class Kept:
-    """A sink that keeps each frame's image."""
-
-    def __init__(self) -> None:
-        self.images: list[np.ndarray] = []
-
-    def __enter__(self) -> Kept:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        return None
-
-    def add(self, frame) -> None:
-        self.images.append(frame.image)
 
 
 def peak_frames(curves) -> list[int]:

@@ -1,4 +1,5 @@
-"""Where turntable frames go: a PNG sequence, the movies, a contact sheet, a progress bar.
+"""Where turntable frames go: a PNG sequence, the movies, a contact sheet, a progress bar,
+or a list in memory.
 
 Each sink is a context manager that takes :class:`~facerig.review.frames.Frame` objects
 one at a time (``add``) and finishes its files on leaving; a verb composes the ones it
@@ -13,6 +14,8 @@ from contextlib import AbstractContextManager
 from pathlib import Path
 from typing import Protocol
 
+import numpy as np
+
 from facerig.io.files import ensure_folder
 from facerig.io.images import write_image
 from facerig.io.sequences import SequencePath
@@ -20,7 +23,7 @@ from facerig.review.contactsheet import Card, contact_sheet
 from facerig.review.frames import Frame
 from facerig.review.video import movies
 
-__all__ = ["Sink", "PngSequence", "Movies", "ContactSheet", "Progress"]
+__all__ = ["Sink", "PngSequence", "Movies", "ContactSheet", "Progress", "Kept"]
 
 _SHEET_CARDS = 12
 
@@ -124,3 +127,20 @@ class Progress:
         self._bar.set_postfix_str(f"take frame {frame.number}, yaw {frame.yaw:.0f}",
                                   refresh=False)
         self._bar.update(1)
+
+
+class Kept:
+    """Each frame's image kept in memory, in order (``images``): for figures and checks
+    that look at the frames rather than write them."""
+
+    def __init__(self) -> None:
+        self.images: list[np.ndarray] = []
+
+    def __enter__(self) -> Kept:
+        return self
+
+    def __exit__(self, *exc_info: object) -> None:
+        return None
+
+    def add(self, frame: Frame) -> None:
+        self.images.append(frame.image)

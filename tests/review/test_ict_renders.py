@@ -17,6 +17,7 @@ from facerig.io.bundled import BUNDLED_RIG
 from facerig.review.frames import FixedSource, Shot, Take
 from facerig.review.framing import frame_mesh
 from facerig.review.motion import Motion, take_weights
+from facerig.review.sinks import Kept
 from facerig.review.turntable import play
 from facerig.rig import load_rig
 from facerig.rig.weights import load_curves, rig_weights
@@ -31,22 +32,6 @@ channels:
   EyeBlinkRight: {keys: [{frame: 0, value: 0}, {frame: 2, value: 1}]}
   browInnerUp: {keys: [{frame: 0, value: 0}]}
 """
-
-
-class Kept:
-    """A sink that keeps each frame's image."""
-
-    def __init__(self) -> None:
-        self.images: list[np.ndarray] = []
-
-    def __enter__(self) -> Kept:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        return None
-
-    def add(self, frame) -> None:
-        self.images.append(frame.image)
 
 
 @pytest.fixture(scope="module")

@@ -1,7 +1,7 @@
 """Where turntable frames go (facerig.review.sinks), fed hand-made frames: a numbered 8-bit
 PNG per frame, read back; the movies of the frames; a contact sheet of every k-th frame,
 at most twelve cards, written only when the block succeeds; a progress bar counting the
-frames on stderr."""
+frames on stderr; the frames' images kept in memory, in order."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from facerig.io.images import read_image
 from facerig.io.sequences import parse_sequence
 from facerig.review.contactsheet import Card, contact_sheet
 from facerig.review.frames import Frame
-from facerig.review.sinks import ContactSheet, Movies, PngSequence, Progress
+from facerig.review.sinks import ContactSheet, Kept, Movies, PngSequence, Progress
 
 
 def _frame(index, panels=1):
@@ -81,3 +81,12 @@ def test_progress_counts_the_frames_on_stderr(capsys):
             bar.add(_frame(index))
     err = capsys.readouterr().err
     assert "spin" in err and "3/3" in err and "take frame 102, yaw 30" in err
+
+
+def test_kept_holds_each_frames_image_in_order() -> None:
+    frames = [_frame(index) for index in (2, 0, 1)]
+    with Kept() as kept:
+        for frame in frames:
+            kept.add(frame)
+    assert len(kept.images) == 3
+    assert all(image is frame.image for image, frame in zip(kept.images, frames))
