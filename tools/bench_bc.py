@@ -21,18 +21,17 @@ from __future__ import annotations
 
 import argparse
 import tempfile
-import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import texture2ddecoder
 import yaml
+from bench_blend import best_of
 
 from facerig.gamekit import bc4, dds, plan_prepare, run_prepare
 from facerig.io.images import read_image
 
-__all__ = ["prepared_normals", "etcpak_bc5", "stored_errors", "errors", "gaps", "best_of", "main"]
+__all__ = ["prepared_normals", "etcpak_bc5", "stored_errors", "errors", "gaps", "main"]
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -107,16 +106,6 @@ def _adversarial(count: int, rng: np.random.Generator) -> np.ndarray:
     clusters = np.where(rng.random((rest, 16)) < 0.5, rng.integers(0, 256, (rest, 1)),
                         rng.integers(0, 256, (rest, 1))) + rng.integers(-6, 7, (rest, 16))
     return np.clip(np.concatenate([extremes, ramp, clusters]), 0, 255).astype(np.uint8)
-
-
-def best_of(repeats: int, run: Callable[[], object]) -> float:
-    """The shortest wall time of ``repeats`` calls, in seconds."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main(argv: list[str] | None = None) -> None:
