@@ -16,7 +16,7 @@ import numpy as np
 from facerig.errors import InputError
 from facerig.maps.registry import Registry, form
 
-__all__ = ["ColourMode", "MODES", "DEFAULT_MODE", "apply_mode", "resolve_mode", "mode_stack"]
+__all__ = ["ColourMode", "MODES", "DEFAULT_MODE", "apply_mode", "mode_stack"]
 
 ModeFunction = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 
@@ -71,11 +71,6 @@ MODES: Registry[ColourMode] = Registry("layer mode", "modes", [
     ColourMode("add", add, kernel=3, shader="c + w * {l}"),
 ])
 DEFAULT_MODE = "multiply"
-
-
-def resolve_mode(name: str) -> str:
-    """The mode's name as the registry holds it; the error lists every valid one."""
-    return MODES.resolve(name)
 
 
 def apply_mode(mode: str, base: np.ndarray, layer: np.ndarray, w: np.ndarray) -> np.ndarray:
