@@ -143,11 +143,9 @@ def main(argv: list[str] | None = None) -> None:
         samples[f"map's worst under {label}"] = texels[np.argsort(-worst,
                                                                   kind="stable")[:args.blocks]]
     for label, sample in samples.items():
-        rgba = np.zeros((4, 4 * len(sample), 4), np.uint8)
-        rgba[..., 0] = sample.reshape(-1, 4, 4).transpose(1, 0, 2).reshape(4, -1)
-        rgba[..., 3] = 255
-        theirs_sample = _channel_blocks(dds.require_etcpak().compress_bc5(
-            rgba.tobytes(), rgba.shape[1], 4))[:len(sample)]
+        row = np.zeros((4, 4 * len(sample), 2), np.uint8)  # the blocks side by side, in X
+        row[..., 0] = sample.reshape(-1, 4, 4).transpose(1, 0, 2).reshape(4, -1)
+        theirs_sample = _channel_blocks(etcpak_bc5(row))[:len(sample)]
         for encoder, blocks in (("etcpak", theirs_sample),
                                 ("facerig bc4", bc4.encode_blocks(sample))):
             g = gaps(sample, blocks)
