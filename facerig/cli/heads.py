@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from facerig.curves.readers.livelink import GAP_RULES
-from facerig.curves.timing import parse_fps, parse_frame_range
+from facerig.cli.rig import CurveOptions, add_curve_options
+from facerig.curves.timing import parse_frame_range
 
 __all__ = ["register"]
 
@@ -17,7 +17,7 @@ def _deform(args: argparse.Namespace) -> None:
     from facerig.heads.sequence import check_deformable, check_sequence, write_sequence
     from facerig.io.sequences import parse_sequence
     from facerig.rig import load_rig
-    from facerig.rig.weights import curve_frames, load_curves
+    from facerig.rig.weights import curve_frames
 
     def say(line: str) -> None:
         if not args.quiet:
@@ -25,17 +25,15 @@ def _deform(args: argparse.Namespace) -> None:
 
     sequence = parse_sequence(args.output)
     check_sequence(sequence, mkdir=args.mkdir)
-    fps = parse_fps(args.fps)
-    take_fps = None if args.take_fps is None else parse_fps(args.take_fps)
+    options = CurveOptions.of(args)
     frames = None if args.frames is None else parse_frame_range(args.frames)
     head = load_head(args.head, neutral=args.neutral, report=say)
     check_deformable(head)
     rig = None if args.rig is None else load_rig(args.rig)
-    curves = load_curves(args.curves, fps, take_fps=take_fps, gaps=args.gaps,
-                         animation=args.animation, report=say)
+    curves = options.read(args.curves, report=say)
     if frames is None:
-        frames = curve_frames(curves, fps, source=str(args.curves))
-    table = shape_weights(head.shapes.names, curves, fps, frames, rig=rig,
+        frames = curve_frames(curves, options.fps, source=str(args.curves))
+    table = shape_weights(head.shapes.names, curves, options.fps, frames, rig=rig,
                           source=str(args.curves))
     for line in table.match.notes(str(args.head)):
         say(line)
@@ -62,13 +60,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--neutral", metavar="NAME",
                    help="the neutral's file in a folder head (default generic_neutral_mesh.obj "
                         "or neutral.obj)")
-    p.add_argument("--fps", default="24", metavar="F",
-                   help="frame rate, and of curve files in frames that state none (default 24)")
-    p.add_argument("--take-fps", metavar="F", help="a Live Link Face take's timecode rate")
-    p.add_argument("--gaps", choices=GAP_RULES,
-                   help="how curves cross a take's tracking dropouts (default: hold)")
-    p.add_argument("--animation", metavar="NAME|INDEX",
-                   help="the glTF animation to read, by name or index (default: the first)")
+    add_curve_options(p)
     p.add_argument("--mkdir", action="store_true", help="create a missing output folder")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
     p.set_defaults(func=_deform)

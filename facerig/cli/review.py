@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from collections.abc import Callable
 
 __all__ = ["register"]
 
@@ -22,16 +23,20 @@ def _degrees(text: str) -> float:
     return value
 
 
-def _frame_count(text: str) -> int:
-    """A whole number of frames, at least 1."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number of frames, not {text!r}") \
-            from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected at least 1 frame, not {text!r}")
-    return value
+def _at_least_one(unit: str) -> Callable[[str], int]:
+    """An argument type: a whole number of ``unit``s (plural ``unit + "s"``), at least 1."""
+
+    def count(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number of {unit}s, not "
+                                             f"{text!r}") from None
+        if value < 1:
+            raise argparse.ArgumentTypeError(f"expected at least 1 {unit}, not {text!r}")
+        return value
+
+    return count
 
 
 def _say(args: argparse.Namespace):
@@ -106,18 +111,6 @@ def _light_options(p: argparse.ArgumentParser) -> None:
                             "lights or environment turn with it")
 
 
-def _workers(text: str) -> int:
-    """A whole number of worker processes, at least 1."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number of workers, not {text!r}") \
-            from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected at least 1 worker, not {text!r}")
-    return value
-
-
 def _shared(p: argparse.ArgumentParser, count_help: str) -> None:
     p.add_argument("mesh", metavar="HEAD", nargs="?",
                    help="a head: OBJ, glTF/GLB or PLY with UVs, or a folder of OBJ shapes; its "
@@ -127,7 +120,7 @@ def _shared(p: argparse.ArgumentParser, count_help: str) -> None:
     p.add_argument("--face-materials", metavar="M1,M2",
                    help="the materials that wear the rig's maps (default: the one named like "
                         "face, else the first); the rest are drawn plain")
-    p.add_argument("--workers", type=_workers, default=1, metavar="N",
+    p.add_argument("--workers", type=_at_least_one("worker"), default=1, metavar="N",
                    help="render frames on N processes, each with its own GL context "
                         "(default 1); the frames are the same bytes")
     p.add_argument("--dask", metavar="local|tcp://HOST:PORT",
@@ -135,7 +128,7 @@ def _shared(p: argparse.ArgumentParser, count_help: str) -> None:
                         "processes, or on the scheduler at that address")
     p.add_argument("--frames", metavar="RANGE",
                    help="take frames, e.g. 1001-1240 or 1-100x2 (default: the curves' span)")
-    p.add_argument("--count", type=_frame_count, metavar="N", help=count_help)
+    p.add_argument("--count", type=_at_least_one("frame"), metavar="N", help=count_help)
     p.add_argument("--fps", default="24", metavar="F", help="frame rate (default 24)")
     p.add_argument("--size", type=int, default=512, metavar="PX",
                    help="render size of each view, square (default 512)")

@@ -3,14 +3,56 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 from facerig.cli.maps import add_bits_option, add_repair_option
+from facerig.curves.curve import Curve
 from facerig.curves.readers.livelink import GAP_RULES
 from facerig.curves.timing import parse_fps, parse_frame_range
 from facerig.rig import load_rig
 
-__all__ = ["register"]
+__all__ = ["register", "add_curve_options", "CurveOptions"]
+
+
+def add_curve_options(p: argparse.ArgumentParser) -> None:
+    """The options every verb that reads a curve file takes: its rate and how it is read."""
+    p.add_argument("--fps", default="24", metavar="F",
+                   help="frame rate of the frames, and of curve files in frames that state "
+                        "none: 24, 23.976, 30, 60, film, ntsc... (default 24)")
+    p.add_argument("--take-fps", metavar="F",
+                   help="a Live Link Face take's timecode rate, e.g. 59.94 (default: found "
+                        "from its timecode, 60 or 30, 59.94 or 29.97 for drop-frame ';')")
+    p.add_argument("--gaps", choices=GAP_RULES,
+                   help="how curves cross a take's tracking dropouts: hold the last values "
+                        "until tracking returns (default) or linear between the samples")
+    p.add_argument("--animation", metavar="NAME|INDEX",
+                   help="the glTF animation to read, by name or index (default: the first)")
+
+
+@dataclass(frozen=True)
+class CurveOptions:
+    """What :func:`add_curve_options` asked for, checked when the verb starts (before its
+    other inputs are read), applied when the curves are read."""
+
+    fps: float
+    take_fps: float | None
+    gaps: str | None
+    animation: str | None
+
+    @classmethod
+    def of(cls, args: argparse.Namespace) -> CurveOptions:
+        fps = parse_fps(args.fps)
+        take_fps = None if args.take_fps is None else parse_fps(args.take_fps)
+        return cls(fps, take_fps, args.gaps, args.animation)
+
+    def read(self, path: str, report: Callable[[str], None]) -> dict[str, Curve]:
+        """The curves of ``path``; what the reader found or assumed goes to ``report``."""
+        from facerig.rig.weights import load_curves
+
+        return load_curves(path, self.fps, take_fps=self.take_fps, gaps=self.gaps,
+                           animation=self.animation, report=report)
 
 
 def _names(items: list[str] | tuple[str, ...] | dict) -> str:
@@ -41,17 +83,15 @@ def _validate(args: argparse.Namespace) -> None:
 def _weights(args: argparse.Namespace) -> None:
     from facerig.review.plots import check_plot_path, plot_weights
     from facerig.rig.tables import write_weights_csv
-    from facerig.rig.weights import load_curves, rig_weights
+    from facerig.rig.weights import rig_weights
 
-    fps = parse_fps(args.fps)
-    take_fps = None if args.take_fps is None else parse_fps(args.take_fps)
+    options = CurveOptions.of(args)
     frames = None if args.frames is None else parse_frame_range(args.frames)
     if args.plot:
         check_plot_path(args.plot)
     rig = load_rig(args.rig)
-    curves = load_curves(args.curves, fps, take_fps=take_fps, gaps=args.gaps,
-                         animation=args.animation, report=print)  # what was found, assumed
-    table = rig_weights(rig, curves, fps, frames=frames, source=str(args.curves))
+    curves = options.read(args.curves, report=print)  # what was found, assumed
+    table = rig_weights(rig, curves, options.fps, frames=frames, source=str(args.curves))
     if args.plot:
         plot_weights(args.plot, table, title=f"{Path(args.curves).name} through {rig.name}")
     write_weights_csv(args.output, table)
@@ -91,17 +131,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("curves", metavar="CURVES")
     p.add_argument("--frames", metavar="RANGE",
                    help="frames to write, e.g. 1001-1240 or 1-100x2 (default: the curves' span)")
-    p.add_argument("--fps", default="24", metavar="F",
-                   help="frame rate of the weights, and of curve files in frames that state "
-                        "none: 24, 23.976, 30, 60, film, ntsc... (default 24)")
-    p.add_argument("--take-fps", metavar="F",
-                   help="a Live Link Face take's timecode rate, e.g. 59.94 (default: found "
-                        "from its timecode, 60 or 30, 59.94 or 29.97 for drop-frame ';')")
-    p.add_argument("--gaps", choices=GAP_RULES,
-                   help="how curves cross a take's tracking dropouts: hold the last values "
-                        "until tracking returns (default) or linear between the samples")
-    p.add_argument("--animation", metavar="NAME|INDEX",
-                   help="the glTF animation to read, by name or index (default: the first)")
+    add_curve_options(p)
     p.add_argument("-o", "--output", required=True, metavar="weights.csv")
     p.add_argument("--plot", metavar="weights.png", help="also draw inputs and weights over time")
     p.set_defaults(func=_weights)
