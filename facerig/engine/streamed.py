@@ -12,7 +12,7 @@ size or the layer count.
 Each block is folded by the reference maths, :func:`facerig.maps.blend.blend_stack`'s
 fold of :func:`~facerig.maps.blend.blend`, which works texel by texel, so the file holds
 exactly the whole-map fold; a layer whose weight is 0 over the whole block (its mask
-there, or its weight) is passed by, as blend would return the base's values. The block's
+there, or its weight) is passed by, blend returning the base beneath. The block's
 normals are held channel by channel (three planes viewed as HxWx3), so that the
 per-channel steps of decode, the blend methods and encode run over contiguous memory; a
 texel's values, and so its bits, do not depend on the layout. Decode's numpy sequence runs
@@ -41,7 +41,7 @@ import numpy as np
 from facerig.errors import InputError
 from facerig.io.images import ImageReader, image_writer
 from facerig.io.mapfiles import check_same_size, mask_channel, read_normals
-from facerig.maps.blend import blend, resolve
+from facerig.maps.blend import blend_stack, resolve
 from facerig.maps.channels import channel_index
 from facerig.maps.normals import Convention, Encoding, check_channels, decode, to_hemisphere
 
@@ -172,12 +172,8 @@ def fold_files(
                 weight_maps = [None if mask is None else
                                mask_channel(next(mask_blocks), mask.channel, mask.path)
                                for mask in masks]
-                folded = normals[0]
-                for normal, weight, weight_map in zip(normals[1:], weights, weight_maps):
-                    # blend_stack's fold; where a weight is 0 over the block, blend gives
-                    # the base's values, so that layer is passed by
-                    if weight != 0 and (weight_map is None or weight_map.any()):
-                        folded = blend(folded, normal, method, weight=weight, mask=weight_map)
+                folded = blend_stack(normals[0], normals[1:], method, weights=weights,
+                                     masks=weight_maps)
                 _encode_into(folded, out[top:top + size], convention, encoding)
             return out
 

@@ -250,6 +250,8 @@ def blend(
             f"mask is {mask.shape[1]}x{mask.shape[0]} but the maps are {b.shape[1]}x{b.shape[0]}"
         )
     w = mask * np.float32(weight)
+    if not w.any():  # 0 everywhere: the base, as the np.where below would give it
+        return b
     return np.where((w != 0)[..., None], to_hemisphere(function(b, weighted(a, w)), copy=False), b)
 
 
