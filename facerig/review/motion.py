@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from facerig.heads import Head, SurfaceMesh, deform, surface
+from facerig.heads import Head, SurfaceMesh, deform, load_mesh, surface
 from facerig.review.paint import Paint, paint
 
 if TYPE_CHECKING:
@@ -59,6 +59,14 @@ class Motion:
             self.weights = None
         self.note = note
         self._last: tuple[bytes, SurfaceMesh] | None = None
+
+    @classmethod
+    def of(cls, mesh: Motion | SurfaceMesh | None) -> Motion:
+        """``mesh`` itself where it is a motion, else a still one of the surface ``mesh``
+        (the bundled head's when None)."""
+        if isinstance(mesh, Motion):
+            return mesh
+        return cls(load_mesh() if mesh is None else mesh)
 
     def rows(self, indices: np.ndarray) -> Motion:
         """The same head over the frames ``indices`` of this motion's."""

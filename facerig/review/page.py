@@ -26,7 +26,7 @@ from facerig.maps.colour import linear_to_srgb
 from facerig.review.frames import Shot, Take, TakeSource, pick_frames
 from facerig.review.lights import STUDIO, LightRig
 from facerig.review.motion import Motion
-from facerig.heads import SurfaceMesh, load_mesh
+from facerig.heads import SurfaceMesh
 from facerig.review.turntable import Turntable, compare_strip, render_turntable
 
 __all__ = ["COMPARED_METHODS", "Review", "peak_frame", "table_rows", "write_review"]
@@ -181,7 +181,7 @@ def write_review(
     if bake not in frames:
         raise InputError(f"frame {bake} is not in the take's frames {frames[0]}..{frames[-1]}")
     folder = ensure_folder(folder)
-    motion = mesh if isinstance(mesh, Motion) else Motion(load_mesh() if mesh is None else mesh)
+    motion = Motion.of(mesh)
     title = f"{Path(take.name).name or 'take'} through {rig.name}"
     if turntable is None:
         rows = pick_frames(np.arange(len(frames)), count)

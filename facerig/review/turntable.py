@@ -25,7 +25,7 @@ import numpy as np
 
 from facerig import workers as pool
 from facerig.errors import InputError
-from facerig.heads import SurfaceMesh, load_mesh
+from facerig.heads import SurfaceMesh
 from facerig.io.sequences import SequencePath, parse_sequence
 from facerig.review.frames import Frame, FrameSource, Panels, Shot, draw_frame, render_panels
 from facerig.review.framing import Framing, frame_mesh
@@ -170,7 +170,7 @@ def play(source: FrameSource, sinks: Sequence[Sink], *,
 
     The first frame is drawn before any sink is entered: without GL, no output is begun.
     """
-    motion = mesh if isinstance(mesh, Motion) else Motion(load_mesh() if mesh is None else mesh)
+    motion = Motion.of(mesh)
     if motion.moving and len(motion.weights) != len(source):
         raise InputError(f"{len(motion.weights)} rows of shape weights for a turntable of "
                          f"{len(source)} frames")
@@ -234,7 +234,7 @@ def compare_strip(stack: LayerStack, weights: Mapping[str, float], methods: Sequ
     """One frame's weights through each blend method, side by side and labelled (HxWx3),
     at ``yaw`` as ``shot`` frames and views it (its turn aside), under ``lights``, on
     ``surface`` (that frame's, where the head moves) or the neutral's."""
-    motion = mesh if isinstance(mesh, Motion) else Motion(load_mesh() if mesh is None else mesh)
+    motion = Motion.of(mesh)
     panels = Panels(stack, methods)
     framing = frame_mesh(motion.neutral.positions, shot.frame)
     with Renderer(motion.neutral, shot.size, lights=lights, paint=motion.paint) as renderer:
