@@ -43,7 +43,7 @@ from facerig.io.images import ImageReader, image_writer
 from facerig.io.mapfiles import check_same_size, mask_channel, read_normals
 from facerig.maps.blend import blend_stack, resolve
 from facerig.maps.channels import channel_index
-from facerig.maps.normals import Convention, Encoding, check_channels, decode, to_hemisphere
+from facerig.maps.normals import Convention, Encoding, check_channels, decode, dot, to_hemisphere
 
 __all__ = ["ROWS", "FOLD_ROWS", "FOLDS", "MaskFile", "fold_files", "reuse_freed_memory"]
 
@@ -187,7 +187,8 @@ def _decode_planes(pixels: np.ndarray, planes: np.ndarray, scratch: np.ndarray,
                    convention: Convention, encoding: Encoding) -> bool:
     """Decode's numpy sequence (:func:`~facerig.maps.normals.decode`, ``compiled=False``)
     on ``pixels`` (hxwxC float32, C >= 3) into ``planes`` (3xhxw), the same operations in
-    the same order, so the same bits; ``scratch`` (2xhxw) holds the squared lengths. Its
+    the same order, so the same bits; ``scratch`` (2xhxw) holds the squared lengths
+    (:func:`~facerig.maps.normals.dot`'s result and its term). Its
     two checks (every squared length finite, every z above 0) are one maximum and one
     minimum. False, with ``planes`` not normalised, where a texel fails them: decode itself
     then refuses or repairs the block."""
@@ -200,12 +201,9 @@ def _decode_planes(pixels: np.ndarray, planes: np.ndarray, scratch: np.ndarray,
         planes -= 1.0
     if convention == "dx":
         planes[1] *= -1.0
-    squared, term = scratch
-    with np.errstate(over="ignore", invalid="ignore"):  # inf and NaN are checked below
-        np.multiply(planes[0], planes[0], out=squared)
-        for k in (1, 2):
-            np.multiply(planes[k], planes[k], out=term)
-            squared += term
+    normals = planes.transpose(1, 2, 0)
+    squared = dot(normals, normals, out=scratch[0], term=scratch[1])
+    with np.errstate(invalid="ignore"):  # inf and NaN are checked here
         if not (math.isfinite(squared.max()) and planes[2].min() > 0):
             return False
     np.sqrt(squared, out=squared)

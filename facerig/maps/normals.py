@@ -47,14 +47,16 @@ ENCODINGS = ("encoded", "signed")
 Z_FLOOR = 1e-3
 
 
-def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def dot(a: np.ndarray, b: np.ndarray, *, out: np.ndarray | None = None,
+        term: np.ndarray | None = None) -> np.ndarray:
     """The dot product along the last axis, summed in order, ``(a0 b0 + a1 b1) + a2 b2``,
     as the compiled kernels sum it and, for float32, bit for bit as ``einsum`` does; on
     3-vectors three times as fast as ``einsum``, which runs a general loop over the short
-    axis."""
+    axis. ``out`` (the result) and ``term`` (scratch), arrays of the result's shape, spare
+    a caller that holds them the two it would allocate."""
     with np.errstate(over="ignore", invalid="ignore"):  # inf and NaN are the callers' to judge
-        out = np.multiply(a[..., 0], b[..., 0])
-        term = np.empty_like(out)
+        out = np.multiply(a[..., 0], b[..., 0], out=out)
+        term = np.empty_like(out) if term is None else term
         for k in range(1, a.shape[-1]):
             np.multiply(a[..., k], b[..., k], out=term)
             out += term
