@@ -335,9 +335,14 @@ class GltfDocument:
                                 values.shape[1], f"{where} values")
 
 
-def _usable(names: object, count: int) -> bool:
+def _named(names: object, count: int) -> bool:
+    """Whether ``names`` gives a name to each of ``count`` targets: that many non-empty strings."""
     return (isinstance(names, list) and len(names) == count
-            and all(isinstance(n, str) and n for n in names) and len(set(names)) == count)
+            and all(isinstance(n, str) and n for n in names))
+
+
+def _usable(names: object, count: int) -> bool:
+    return _named(names, count) and len(set(names)) == count
 
 
 def _accessor_names(doc: GltfDocument, targets: list[Any]) -> list[Any]:
@@ -379,9 +384,7 @@ def mesh_target_names(doc: GltfDocument, mesh_index: Any, where: str
                   _extras_names(primitive))
     names = next((c for c in candidates if _usable(c, count)),
                  [f"target{i}" for i in range(count)])
-    repeated = any(isinstance(c, list) and len(c) == count
-                   and all(isinstance(n, str) and n for n in c) and len(set(c)) < count
-                   for c in candidates)
+    repeated = any(_named(c, count) and len(set(c)) < count for c in candidates)
     return [str(n) for n in names], repeated
 
 
