@@ -27,7 +27,8 @@ from facerig import workers as pool
 from facerig.errors import InputError
 from facerig.heads import SurfaceMesh
 from facerig.io.sequences import SequencePath, parse_sequence
-from facerig.review.frames import Frame, FrameSource, Panels, Shot, draw_frame, render_panels
+from facerig.review.frames import (Frame, FrameSource, Panels, Shot, draw_frame, render_panels,
+                                   shoot)
 from facerig.review.framing import Framing, frame_mesh
 from facerig.review.lights import STUDIO, LightRig
 from facerig.review.motion import Motion
@@ -137,10 +138,8 @@ def frames_of(drawing: Drawing, *, workers: int = 1, dask: str | None = None
     count = len(drawing.source)
     if dask is None and (workers == 1 or count == 1):
         with drawing.renderer() as renderer:
-            framing = drawing.framing()
-            for index in range(count):
-                yield draw_frame(drawing.source, renderer, framing, drawing.shot, index,
-                                 drawing.motion)
+            yield from shoot(drawing.source, renderer, drawing.framing(), drawing.shot,
+                             drawing.motion)
         return
     from dataclasses import replace
 
