@@ -111,8 +111,7 @@ def _check_files(rig: Rig, channels: Sequence[str]) -> list[Path]:
         raise InputError(f"{rig.path}: the base has no {', '.join(lacking)} map to bake; "
                          f"it has {', '.join(rig.base)}")
     problems, files = [], {}
-    assets = [item for tile_rig in rig.per_tile().values() for item in tile_rig.assets()]
-    for _, kind, asset in assets:
+    for _, kind, asset in rig.tile_assets():
         if kind not in (*channels, "normal", "mask") or asset.path in files:
             continue
         files[asset.path] = None

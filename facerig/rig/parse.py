@@ -403,8 +403,7 @@ def load_rig(path: str | os.PathLike, *, check: Check | None = None) -> Rig:
     except UnicodeDecodeError as exc:
         raise InputError(f"{path}: exists but is not UTF-8 text ({exc.reason})") from None
     rig = parse_rig(text, path, check=check)
-    for tile_rig in rig.per_tile().values():  # no output of the command may replace them
-        for what, _, asset in tile_rig.assets():
-            note_input(asset.path, f"the {what} map of {path}")
+    for what, _, asset in rig.tile_assets():  # no output of the command may replace them
+        note_input(asset.path, f"the {what} map of {path}")
     return rig
 

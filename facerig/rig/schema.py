@@ -159,12 +159,16 @@ class Rig:
                 named.append((f"layer {layer.name!r} mask", "mask", layer.mask.file))
         return named
 
+    def tile_assets(self) -> list[tuple[str, str, Asset]]:
+        """:meth:`assets` of each UDIM tile's rig in turn (:meth:`per_tile`), each naming
+        its tile's files; the rig's own for a rig of one tile."""
+        return [item for rig in self.per_tile().values() for item in rig.assets()]
+
     @property
     def files(self) -> list[Path]:
         """Every file the rig names (maps and masks), once each: the base's, then each layer's
         in stack order, tile by tile for a UDIM rig."""
-        return list(dict.fromkeys(asset.path for rig in self.per_tile().values()
-                                  for _, _, asset in rig.assets()))
+        return list(dict.fromkeys(asset.path for _, _, asset in self.tile_assets()))
 
     def input_range(self, name: str) -> Interval:
         """The declared range of a custom input; 0..1 for ARKit and FACS inputs, -1..1 for
