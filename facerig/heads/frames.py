@@ -51,9 +51,9 @@ def shape_weights(shapes: Sequence[str], curves: Mapping[str, Curve], fps: float
     frames = np.asarray(frames, dtype=np.int64)
     seconds = frames / fps
     custom = tuple(rig.custom_inputs) if rig is not None else ()
-    overridden = tuple(name for name in (rig.shapes if rig is not None else ())
-                       if name in shapes)
-    unknown = [name for name in (rig.shapes if rig is not None else ()) if name not in shapes]
+    by_rig = tuple(rig.shapes) if rig is not None else ()
+    overridden = tuple(name for name in by_rig if name in shapes)
+    unknown = [name for name in by_rig if name not in shapes]
     if unknown:
         raise InputError(f"the rig's shapes section names {unknown[0]!r}, which the head does "
                          f"not have (it has {', '.join(shapes[:8])}"
