@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["TILE", "Region", "region_of", "tile_grid"]
+__all__ = ["TILE", "Region", "empty_region", "region_of", "tile_grid"]
 
 #: Side of the square tiles a map is cut into: a layer skips the tiles its mask leaves empty.
 TILE = 64
@@ -76,6 +76,11 @@ def _compact(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
     return mask, None
 
 
+def empty_region(shape: tuple[int, int]) -> Region:
+    """The region of a mask 0 everywhere on a map of ``shape``: no box, no tile."""
+    return Region(slice(0, 0), slice(0, 0), None, None, np.zeros(tile_grid(shape), dtype=bool))
+
+
 def region_of(mask: np.ndarray | None, shape: tuple[int, int]) -> Region:
     """The region of a float32 HxW ``mask`` (values 0..1) on a map of ``shape``."""
     grid = tile_grid(shape)
@@ -85,7 +90,7 @@ def region_of(mask: np.ndarray | None, shape: tuple[int, int]) -> Region:
     inside = mask > 0
     rows = np.flatnonzero(inside.any(axis=1))
     if rows.size == 0:
-        return Region(slice(0, 0), slice(0, 0), None, None, np.zeros(grid, dtype=bool))
+        return empty_region(shape)
     cols = np.flatnonzero(inside[rows[0]:rows[-1] + 1].any(axis=0))
     box = slice(int(rows[0]), int(rows[-1]) + 1), slice(int(cols[0]), int(cols[-1]) + 1)
     padded = np.zeros((grid[0] * TILE, grid[1] * TILE), dtype=bool)

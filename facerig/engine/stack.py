@@ -29,7 +29,7 @@ from facerig.maps.colour import srgb_to_linear
 from facerig.maps.modes import DEFAULT_MODE, MODES
 from facerig.engine.layers import StackLayer
 from facerig.engine.packed import pack_layers
-from facerig.engine.regions import region_of
+from facerig.engine.regions import empty_region, region_of
 from facerig.rig import MAP_KINDS, Asset, Layer, Problem, Rig, RigError
 
 __all__ = ["LayerStack"]
@@ -288,8 +288,7 @@ class LayerStack:
         for layer in rig.layers:
             if not layer.maps:  # absent from this UDIM tile: changes nothing
                 if reader.shape is not None:
-                    nowhere = np.zeros(reader.shape, dtype=np.float32)
-                    layers.append(StackLayer(layer.name, region_of(nowhere, reader.shape), {}))
+                    layers.append(StackLayer(layer.name, empty_region(reader.shape), {}))
                 continue
             mask = None if layer.mask is None else reader.mask(layer)
             region = None if reader.shape is None else region_of(mask, reader.shape)
