@@ -69,11 +69,11 @@ class HeadSpec:
         """The head's motion over ``take``'s frames (still without a take or when
         ``static``); why it cannot move goes to ``say``, once. The bundled head moves as
         its GLB (which holds its shapes) and holds still as its OBJ, as it always drew."""
-        weights, notes = None, []
+        head, weights, notes = None, None, []
         if take is not None and take.curves is not None and not self.static:
             head = load_head(BUNDLED_HEAD_SHAPES if self.path is None else self.path)
             weights, notes = take_weights(head, take)
-        if weights is None:
+        if weights is None and (head is None or self.path is None):  # a given head: read once
             head = load_head(BUNDLED_HEAD if self.path is None else self.path)
         for note in notes if say is not None else ():
             say(f"note: {note}")
