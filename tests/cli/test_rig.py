@@ -12,12 +12,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from facerig.cli import main
 from facerig.io.images import read_image, write_image
 from facerig.curves.names import ARKIT_BLENDSHAPES, livelink_name
 from facerig.io.mapfiles import read_normals, write_normals
 from facerig.rig import load_rig
 from facerig.engine.rigfiles import pose_normals
+
+from support.bake import run
 
 RIG = """
 method: compound
@@ -44,12 +45,6 @@ def rig(tmp_path: Path, random_normals) -> Path:
     path = tmp_path / "rig.yaml"
     path.write_text(textwrap.dedent(RIG).lstrip("\n"))
     return path
-
-
-def run(capsys: pytest.CaptureFixture, *argv: str) -> tuple[int, str, str]:
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def outputs(folder: Path) -> set[str]:
