@@ -113,34 +113,34 @@ def _refit(texels: np.ndarray, e0: np.ndarray, e1: np.ndarray, j: np.ndarray
             np.where(fixed, np.clip(f1, 0, 255), e1).astype(np.int64))
 
 
+def _lower(found: tuple[np.ndarray, ...], kept: tuple[np.ndarray, ...]
+           ) -> tuple[np.ndarray, ...]:
+    """Per block, ``found`` (score, e0, e1) where it scores below ``kept``, else ``kept``."""
+    better = found[0] < kept[0]
+    return tuple(np.where(better, f, k) for f, k in zip(found, kept))
+
+
 def _refined(x: np.ndarray, e0: np.ndarray, e1: np.ndarray
              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The best (score, e0, e1) of each block's start and its REFITS refits."""
-    best = np.full(len(x), np.iinfo(np.int64).max)
-    best0, best1 = e0, e1
+    best = (np.full(len(x), np.iinfo(np.int64).max), e0, e1)
     for step in range(REFITS + 1):
         if step:
             e0, e1 = _refit(x, e0, e1, j)
         _, error, j = texel_errors(x, e0, e1)
-        score = _score(error)
-        better = score < best
-        best, best0, best1 = (np.where(better, score, best), np.where(better, e0, best0),
-                              np.where(better, e1, best1))
-    return best, best0, best1
+        best = _lower((_score(error), e0, e1), best)
+    return best
 
 
 def _window(x: np.ndarray, best: np.ndarray, centre0: np.ndarray, centre1: np.ndarray
             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The best of the centres (scoring ``best``) and the pairs within RADIUS of them."""
-    best0, best1 = centre0, centre1
+    kept = (best, centre0, centre1)
     for d0 in range(-RADIUS, RADIUS + 1):
         for d1 in range(-RADIUS, RADIUS + 1):
             e0, e1 = np.clip(centre0 + d0, 0, 255), np.clip(centre1 + d1, 0, 255)
-            score = _score(texel_errors(x, e0, e1)[1])
-            better = score < best
-            best, best0, best1 = (np.where(better, score, best), np.where(better, e0, best0),
-                                  np.where(better, e1, best1))
-    return best, best0, best1
+            kept = _lower((_score(texel_errors(x, e0, e1)[1]), e0, e1), kept)
+    return kept
 
 
 @functools.cache
@@ -175,17 +175,14 @@ def _encode_numpy(texels: np.ndarray) -> np.ndarray:
     step = (high - low) / 6  # one level past either end: the lowest or highest unused
     eight = _refined(x, high, low)
     for e0, e1 in ((high, np.floor(low - step + 0.5)), (np.floor(high + step + 0.5), low)):
-        found = _refined(x, np.minimum(e0, 255).astype(np.int64),
-                         np.maximum(e1, 0).astype(np.int64))
-        better = found[0] < eight[0]
-        eight = tuple(np.where(better, f, e) for f, e in zip(found, eight))
+        eight = _lower(_refined(x, np.minimum(e0, 255).astype(np.int64),
+                                np.maximum(e1, 0).astype(np.int64)), eight)
     reach = (eight[0] // _MAX_WEIGHT)[:, None]
     served = (UNITS * x > reach) & (UNITS * (255 - x) > reach)
     some = served.any(1)
     six = _refined(x, np.where(some, np.where(served, x, 255).min(1), 0),
                    np.where(some, np.where(served, x, 0).max(1), 0))
-    better = six[0] < eight[0]
-    best, best0, best1 = _window(x, *(np.where(better, s, e) for s, e in zip(six, eight)))
+    best, best0, best1 = _window(x, *_lower(six, eight))
     for n in np.nonzero(best // _MAX_WEIGHT > MARGIN)[0]:
         e0, e1 = _search(x[n], int(best[n] // _MAX_WEIGHT), int(best0[n]), int(best1[n]))
         if (e0, e1) != (best0[n], best1[n]):  # a pair the search took: its own window
