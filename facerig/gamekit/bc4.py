@@ -155,11 +155,18 @@ def pair_order() -> tuple[np.ndarray, np.ndarray]:
     return e0, e1
 
 
+def _tops(texels: np.ndarray) -> np.ndarray:
+    """The largest texel error (1/UNITS level) of one block under each pair of
+    :func:`pair_order`, in that order."""
+    e0, e1 = pair_order()
+    return texel_errors(np.broadcast_to(texels, (len(e0), 16)), e0, e1)[1].max(axis=1)
+
+
 def _search(x: np.ndarray, worst: int, e0: int, e1: int) -> tuple[int, int]:
     """Walk :func:`pair_order`, taking each pair whose largest error is more than MARGIN
     below the best so far (``worst``, of ``(e0, e1)``)."""
     order0, order1 = pair_order()
-    tops = texel_errors(np.broadcast_to(x, (len(order0), 16)), order0, order1)[1].max(axis=1)
+    tops = _tops(x)
     at = -1
     while True:
         ahead = np.nonzero(tops[at + 1:] < worst - MARGIN)[0]
@@ -255,6 +262,4 @@ def palette(e0: np.ndarray, e1: np.ndarray) -> np.ndarray:
 def exhaustive(texels: np.ndarray) -> int:
     """The least largest texel error (1/UNITS level) any endpoint pair gives one block of
     16 texels, over all 65,536 pairs with nearest indices."""
-    e0, e1 = pair_order()
-    _, error, _ = texel_errors(np.broadcast_to(texels, (len(e0), 16)), e0, e1)
-    return int(error.max(axis=1).min())
+    return int(_tops(texels).min())
