@@ -53,6 +53,8 @@ RADIUS = 1
 MARGIN = UNITS
 #: The score's weight on the largest error, above any sum of squares of a block.
 _MAX_WEIGHT = 16 * (UNITS * 255) ** 2 + 1
+#: Where each texel's 3-bit index starts in a block's 64-bit word.
+_SHIFTS = np.arange(16, dtype=np.uint64) * np.uint64(3) + np.uint64(16)
 
 
 def blocks_of(codes: np.ndarray) -> np.ndarray:
@@ -201,8 +203,7 @@ def _encode_numpy(texels: np.ndarray) -> np.ndarray:
 
 
 def _pack(e0: np.ndarray, e1: np.ndarray, index: np.ndarray) -> np.ndarray:
-    shifts = np.arange(16, dtype=np.uint64) * np.uint64(3) + np.uint64(16)
-    bits = (index.astype(np.uint64) << shifts).sum(axis=-1, dtype=np.uint64)
+    bits = (index.astype(np.uint64) << _SHIFTS).sum(axis=-1, dtype=np.uint64)
     return e0.astype(np.uint64) | (e1.astype(np.uint64) << np.uint64(8)) | bits
 
 
@@ -240,8 +241,7 @@ def encode(codes: np.ndarray, *, compiled: bool = True) -> bytes:
 def unpack(blocks: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """BC4 blocks (uint64) as their endpoints ``e0``, ``e1`` and (blocks, 16) indices."""
     blocks = np.asarray(blocks, dtype=np.uint64)
-    shifts = np.arange(16, dtype=np.uint64) * np.uint64(3) + np.uint64(16)
-    index = (blocks[:, None] >> shifts) & np.uint64(7)
+    index = (blocks[:, None] >> _SHIFTS) & np.uint64(7)
     return ((blocks & np.uint64(255)).astype(np.int64),
             ((blocks >> np.uint64(8)) & np.uint64(255)).astype(np.int64),
             index.astype(np.int64))
