@@ -14,11 +14,11 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+from yaml.nodes import MappingNode, Node
 
 from facerig.errors import InputError
-from facerig.gamekit.presets import (Settings, preset_names, read_settings, setting_items,
-                                     unknown_preset)
+from facerig.gamekit.presets import (Settings, _names, _scalar, preset_names, read_settings,
+                                     setting_items, unknown_preset)
 from facerig.io.files import read_bytes
 from facerig.io.yamltree import STR, Problem, ProblemsError, TreeReader, compose, describe
 
@@ -53,13 +53,13 @@ class _Reader(TreeReader):
 
     def poses(self, node: Node) -> tuple[str, ...] | str:
         """``all``, or a list of pose names."""
-        if isinstance(node, ScalarNode) and node.tag == STR and node.value == "all":
+        if _scalar(node, STR) == "all":
             return "all"
-        if isinstance(node, SequenceNode) and all(
-                isinstance(item, ScalarNode) and item.tag == STR for item in node.value):
-            return tuple(item.value for item in node.value)
-        self.error(node, f"poses must be a list of pose names or 'all', not {describe(node)}")
-        return ()
+        names = _names(node)
+        if names is None:
+            self.error(node, f"poses must be a list of pose names or 'all', not {describe(node)}")
+            return ()
+        return names
 
 
 def load_config(path: str | os.PathLike) -> tuple[PrepareConfig | None, list[Problem]]:
