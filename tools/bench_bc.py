@@ -65,6 +65,12 @@ def _channel_blocks(data: bytes) -> np.ndarray:
     return np.frombuffer(data, "<u8").reshape(-1, 2).T.reshape(-1).astype(np.uint64)
 
 
+def _texels(codes: np.ndarray) -> np.ndarray:
+    """HxWx2 codes as (blocks, 16) texels, red blocks then green (as _channel_blocks orders
+    BC5 data)."""
+    return np.concatenate([bc4.blocks_of(codes[..., c]) for c in range(2)])
+
+
 def stored_errors(texels: np.ndarray, blocks: np.ndarray) -> np.ndarray:
     """Each texel's error (levels) under the exact palette and the indices ``blocks`` hold."""
     e0, e1, index = bc4.unpack(blocks)
@@ -78,7 +84,7 @@ def errors(codes: np.ndarray, data: bytes) -> dict[str, float]:
     decoded = np.frombuffer(texture2ddecoder.decode_bc5(data, width, height), np.uint8)
     decoded = decoded.reshape(height, width, 4)[..., [2, 1]].astype(np.int64)  # BGRA
     off = np.abs(decoded - codes)
-    texels = np.concatenate([bc4.blocks_of(codes[..., c]) for c in range(2)])
+    texels = _texels(codes)
     blocks = _channel_blocks(data)
     exact = stored_errors(texels, blocks)
     e0, e1, _ = bc4.unpack(blocks)
@@ -130,7 +136,7 @@ def main(argv: list[str] | None = None) -> None:
               f"{e['mean']:.3f} | {e['worst exact']:.2f} | {e['mean exact']:.3f} | "
               f"{e['worst nearest']:.2f} |")
 
-    texels = np.concatenate([bc4.blocks_of(codes[..., c]) for c in range(2)])
+    texels = _texels(codes)
     rng = np.random.default_rng(8)
     print(f"\n## Largest error above the best of all 65,536 pairs (levels, exact palette), "
           f"{args.blocks} blocks each\n")
