@@ -30,6 +30,7 @@ ALLOWED: dict[str, set[str]] = {
     "gamekit": BELOW_ENGINE | {"gl", "heads"},
     "paper": BELOW_ENGINE | {"gl", "workers", "heads", "batch", "review", "gamekit"},
     "demo": BELOW_ENGINE | {"gl", "workers", "heads", "batch", "review", "gamekit", "paper"},
+    "autorig": {"errors", "maps", "io", "curves", "rig", "heads"},
 }
 HEAVY = ("trimesh", "pyrender", "matplotlib", "OpenImageIO", "numba", "dask", "distributed",
          "scipy", "imageio_ffmpeg", "meshoptimizer")
