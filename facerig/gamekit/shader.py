@@ -181,7 +181,8 @@ def shader_source(language: str, plan: ShaderPlan) -> str:
         return _banner(plan, language) + "\n".join(uniforms) + "\n\n" + functions + "\n" + body
     if language == "hlsl":
         uniforms = [f"Texture2D {t};" for t in textures] + ["SamplerState facerig_sampler;"]
-        uniforms += [f"float {w};" for w in weights]
+        # said uniform: a bare global is one too, which compilers warn is easily misread
+        uniforms += [f"uniform float {w};" for w in weights]
         body = _body(plan, lambda t: f"{t}.Sample(facerig_sampler, uv)")
         return _banner(plan, language) + _hlsl("\n".join(uniforms) + "\n\n" + functions
                                                + "\n" + body)
