@@ -32,13 +32,15 @@ from facerig.maps.modes import MODES
 from facerig.maps.normals import CONVENTIONS
 from facerig.rig.drivers import Const, Interval, bounds, evaluation_order
 from facerig.rig.expressions import ExpressionReader
-from facerig.rig.schema import MAP_KINDS, STANDARD_RANGE, Asset, Layer, Mask, Rig, RigError
+from facerig.rig.schema import (MAP_KINDS, STANDARD_RANGE, WEIGHT_SOURCES, Asset, Layer, Mask,
+                                Rig, RigError, Tension)
 
 __all__ = ["RIG_LIMIT", "parse_rig", "load_rig"]
 
 _TOP_KEYS = ("name", "method", "convention", "base", "custom_inputs", "drivers", "layers", "poses",
-             "shapes")
-_LAYER_KEYS = ("name", "maps", "mask", "weight", "range", "order", "modes")
+             "shapes", "head", "weights_from")
+_LAYER_KEYS = ("name", "maps", "mask", "weight", "range", "order", "modes", "tension")
+_TENSION_KEYS = ("gain",)
 _MASK_KEYS = ("file", "channel")
 _TOLERANCE = 1e-9
 #: The largest rig file read: the bundled ones are a few KiB, a 1,000-layer rig under 1 MiB.
@@ -177,7 +179,45 @@ class _Parser(ExpressionReader):
             self.error(node, f"{what} has no 'weight'")
             weight = Const(0.0, mark_of(node))
         modes = self.modes(items["modes"][1], what) if "modes" in items else {}
-        return Layer(name, maps, mask, weight, span, order, modes)
+        tension = self.tension(items["tension"][1], what) if "tension" in items else None
+        return Layer(name, maps, mask, weight, span, order, modes, tension)
+
+    def tension(self, node: Node, what: str) -> Tension | None:
+        """``tension: {gain: G}``: the layer's weight in tension mode, G times the mean
+        compression under its mask, clamped to 0..1."""
+        items = self.mapping(node, f"{what} tension", _TENSION_KEYS, required=("gain",))
+        if not items or "gain" not in items:
+            return None
+        gain_node = items["gain"][1]
+        gain = self.number(gain_node, f"{what} tension gain")
+        if gain is None:
+            return None
+        if gain <= 0:
+            self.error(gain_node, f"{what} tension gain must be above 0 (the weight is gain "
+                                  f"times the mean compression), not {gain:g}")
+            return None
+        return Tension(gain, mark_of(gain_node))
+
+    def weight_source(self, node: dict[str, Node], layers: list[Layer]) -> str:
+        """``weights_from``: drivers (the default) or tension, which needs ``head`` and a
+        layer with ``tension``."""
+        if "weights_from" not in node:
+            return "drivers"
+        where = node["weights_from"]
+        source = self.string(where, "weights_from")
+        if source is None:
+            return "drivers"
+        if source not in WEIGHT_SOURCES:
+            self.error(where, f"weights_from {source!r} is not one of "
+                              f"{', '.join(WEIGHT_SOURCES)}{did_you_mean(source, WEIGHT_SOURCES)}")
+            return "drivers"
+        if source == "tension":
+            if "head" not in node:
+                self.error(where, "weights_from: tension measures the strain of a head; give "
+                                  "head: PATH (the head's folder or mesh file)")
+            if layers and not any(layer.tension for layer in layers):
+                self.error(where, "weights_from: tension, but no layer has tension: {gain: G}")
+        return source
 
     def modes(self, node: Node, what: str) -> dict[str, str]:
         """``modes: {albedo: multiply, roughness: lerp}``: how each colour channel applies."""
@@ -282,8 +322,11 @@ class _Parser(ExpressionReader):
         if "shapes" in node:  # head shape -> the expression that drives it
             for key, (_, value) in (self.mapping(node["shapes"], "shapes", ()) or {}).items():
                 shapes[key] = self.expr(value, f"shape {key!r}")
+        head = self.asset(node["head"], "head") if "head" in node else None
+        weights_from = self.weight_source(node, layers)
         rig = Rig(self.path, name, method, convention, base, dict(self.custom), drivers,
-                  tuple(sorted(layers, key=lambda layer: layer.order)), poses, (), shapes)
+                  tuple(sorted(layers, key=lambda layer: layer.order)), poses, (), shapes,
+                  head, weights_from)
         if "normal" in base:
             self.check_tiles(rig)
         return replace(rig, order=tuple(self.check_graph(rig)))

@@ -21,12 +21,16 @@ from facerig.maps.channels import CHANNEL_NAMES
 from facerig.maps.modes import DEFAULT_MODE
 from facerig.rig.drivers import Expr, Interval, evaluate, evaluate_graph, references
 
-__all__ = ["MAP_KINDS", "STANDARD_RANGE", "RigError", "Asset", "Mask", "Layer", "Rig"]
+__all__ = ["MAP_KINDS", "STANDARD_RANGE", "WEIGHT_SOURCES", "RigError", "Asset", "Mask",
+           "Tension", "Layer", "Rig"]
 
 #: The maps a layer or the base may name; ``normal`` is required.
 MAP_KINDS = ("normal", "albedo", "roughness", "cavity")
 #: The range of every ARKit and FACS input, and of a layer weight unless declared.
 STANDARD_RANGE: Interval = (0.0, 1.0)
+#: Where a rig's layer weights come from (``weights_from``): its drivers (the default), or
+#: the strain of each frame's deformed head for every layer with ``tension``.
+WEIGHT_SOURCES = ("drivers", "tension")
 
 
 class RigError(ProblemsError):
@@ -66,9 +70,20 @@ class Mask:
 
 
 @dataclass(frozen=True)
+class Tension:
+    """A layer's weight measured from the deformed head (tension mode): ``gain`` times the
+    area- and mask-weighted mean compression of the frame's triangles, clamped to 0..1
+    (docs/folds-and-tension.md)."""
+
+    gain: float
+    mark: Mark = field(compare=False)
+
+
+@dataclass(frozen=True)
 class Layer:
     """A wrinkle layer: its maps, region mask, weight expression and weight range. In the
-    rig of one UDIM tile (:meth:`Rig.tile`), a layer the tile lacks has no maps."""
+    rig of one UDIM tile (:meth:`Rig.tile`), a layer the tile lacks has no maps.
+    ``tension``, where given, weighs the layer from the head's strain in tension mode."""
 
     name: str
     maps: dict[str, Asset]
@@ -77,6 +92,7 @@ class Layer:
     range: Interval = STANDARD_RANGE
     order: int = 0
     modes: dict[str, str] = field(default_factory=dict)
+    tension: Tension | None = None
 
     def mode(self, kind: str) -> str:
         """How this layer's ``kind`` map (albedo, roughness, cavity) applies: its mode."""
@@ -98,7 +114,9 @@ class Rig:
     """A parsed, valid rig. ``layers`` are in stack order, coarse to fine; ``shapes`` are
     the head shapes whose weight the rig gives itself, each an expression (the others
     follow the take's input of their name). A rig whose base normal map holds ``<UDIM>``
-    has :attr:`tiles`, and :meth:`tile` gives the one-tile rig of each."""
+    has :attr:`tiles`, and :meth:`tile` gives the one-tile rig of each. ``head`` is the
+    head the rig is made for, and ``weights_from`` one of :data:`WEIGHT_SOURCES`: in
+    ``tension`` mode a layer with :class:`Tension` is weighed from that head's strain."""
 
     path: Path
     name: str
@@ -111,6 +129,13 @@ class Rig:
     poses: dict[str, dict[str, float]]
     order: tuple[str, ...] = field(repr=False)
     shapes: dict[str, Expr] = field(default_factory=dict)
+    head: Asset | None = None
+    weights_from: str = "drivers"
+
+    @property
+    def tension_layers(self) -> tuple[Layer, ...]:
+        """The layers with ``tension``, in stack order."""
+        return tuple(layer for layer in self.layers if layer.tension is not None)
 
     @property
     def tiles(self) -> tuple[int, ...]:

@@ -548,3 +548,77 @@ def test_udim_paths_that_name_no_tile(tmp_path: Path, files: tuple[str, ...], te
     touch(tmp_path, *files)
     found = [m for _, _, m in problems_of(text, tmp_path / "rig.yaml")]
     assert any(m.endswith(message.replace("{tmp}", str(tmp_path))) for m in found), found
+
+
+# --- tension mode: head, weights_from and a layer's tension --------------------------------
+
+TENSION = """
+    head: ../heads/ict
+    weights_from: tension
+    base: {normal: base.png}
+    layers:
+      - name: smile_L
+        maps: {normal: smile.png}
+        weight: {input: mouthSmileLeft, gain: 0.8, clamp: true}
+        tension: {gain: 2.5}
+      - name: blink
+        maps: {normal: blink.png}
+        weight: eyeBlinkLeft
+"""
+
+
+def test_tension_keys_are_read(tmp_path: Path) -> None:
+    rig = rig_of(TENSION, tmp_path / "rigs" / "face.yaml")
+    assert rig.head.path == tmp_path / "heads" / "ict"
+    assert rig.weights_from == "tension"
+    assert [layer.name for layer in rig.tension_layers] == ["smile_L"]
+    assert rig.tension_layers[0].tension.gain == 2.5
+    assert rig.layers[1].tension is None
+    # the drivers are kept: poses and game engines read them
+    np.testing.assert_allclose(rig.evaluate({"mouthSmileLeft": [0.5]})["smile_L"], [0.4])
+
+
+def test_drivers_are_the_default_weight_source() -> None:
+    rig = rig_of(MINIMAL)
+    assert rig.weights_from == "drivers" and rig.head is None and rig.tension_layers == ()
+
+
+def test_tension_problems_are_placed() -> None:
+    problems = problems_of("""
+        weights_from: tenson
+        base: {normal: base.png}
+        layers:
+          - name: a
+            maps: {normal: a.png}
+            weight: jawOpen
+            tension: {gain: -1}
+          - name: b
+            maps: {normal: b.png}
+            weight: jawOpen
+            tension: {gian: 2}
+          - name: c
+            maps: {normal: c.png}
+            weight: jawOpen
+            tension: {gain: lots}
+    """)
+    assert [(line, column) for line, column, _ in problems] == [(1, 15), (7, 21), (11, 14),
+                                                                  (11, 15), (15, 21)]
+    messages = [message for _, _, message in problems]
+    assert "weights_from 'tenson' is not one of drivers, tension" in messages[0]
+    assert "did you mean 'tension'" in messages[0]
+    assert "layer 'a' tension gain must be above 0" in messages[1]
+    assert "layer 'b' tension has no 'gain'" in messages[2]
+    assert "unknown key 'gian'" in messages[3] and "did you mean 'gain'" in messages[3]
+    assert "layer 'c' tension gain" in messages[4]
+
+
+def test_tension_mode_needs_a_head_and_a_tension_layer() -> None:
+    problems = problems_of("""
+        base: {normal: base.png}
+        weights_from: tension
+        layers:
+          - {name: a, maps: {normal: a.png}, weight: jawOpen}
+    """)
+    assert [(line, column) for line, column, _ in problems] == [(2, 15), (2, 15)]
+    assert "give head: PATH" in problems[0][2]
+    assert "no layer has tension: {gain: G}" in problems[1][2]
