@@ -1,0 +1,108 @@
+"""Each region's driver, fitted from the strain: the inputs that compress it, with gains
+that bring the layer to 1 where its strongest input reaches its full strain.
+
+For each input (the shapes it drives: one, or both halves of a split shape) the fit
+measures ``C``, the region's mask-weighted, area-weighted mean compression with that
+input at 1. The strongest input gets gain 1 and each other ``C / C_top``, so the weight
+tracks the region's compression as a fraction of the strongest input's. Where several
+inputs fold the region, the combination is measured too, each other input at 1 beside
+the strongest: ``sum`` where compression adds up (clamped to 1), ``max`` where it
+saturates, whichever predicts the measured pairs better. The response to the strongest
+input at half strength gives ``gamma`` (``C(0.5) / C_top = 0.5 ** gamma``), kept where it
+differs from 1 by more than 0.05. ``1 / C_top`` is the layer's tension gain.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from facerig.autorig.regions import FaceStrain, Region
+from facerig.curves.names import ARKIT_BLENDSHAPES
+from facerig.heads.names import match_shapes
+
+__all__ = ["Term", "Driver", "shape_inputs", "fit_driver"]
+
+_GAMMA_TOLERANCE = 0.05
+
+
+@dataclass(frozen=True)
+class Term:
+    """One input of a driver, the shapes of the head it moves, and its gain."""
+
+    input: str
+    shapes: tuple[str, ...]
+    gain: float
+    compression: float
+
+
+@dataclass(frozen=True)
+class Driver:
+    """A layer's fitted driver: its terms (the strongest first, gain 1), how they
+    combine (``sum`` or ``max``) and the response's ``gamma``."""
+
+    terms: tuple[Term, ...]
+    combine: str
+    gamma: float
+
+    @property
+    def compression(self) -> float:
+        """The region's mean compression at the strongest input at full strength."""
+        return self.terms[0].compression
+
+    @property
+    def tension_gain(self) -> float:
+        """The gain that maps the region's measured compression to the layer's weight."""
+        return 1.0 / self.compression
+
+    def expression(self) -> object:
+        """The driver as a rig writes it (a name, or a mapping of one source and its ops)."""
+        items = [t.input if t.gain == 1 else {"input": t.input, "gain": t.gain}
+                 for t in self.terms]
+        expr: dict[str, object] = ({self.combine: items} if len(items) > 1
+                                   else {"input": self.terms[0].input})
+        if len(items) > 1 and self.combine == "sum":
+            expr["clamp"] = [0, 1]
+        if self.gamma != 1:
+            expr["gamma"] = self.gamma
+        return expr["input"] if list(expr) == ["input"] else expr
+
+
+def shape_inputs(shapes: tuple[str, ...]) -> dict[str, str]:
+    """The input each shape follows: its ARKit input (a split half takes the whole's), else
+    an input of its own name (which a rig declares as a custom input)."""
+    match = match_shapes(shapes, ARKIT_BLENDSHAPES)
+    return {shape: driver or shape for shape, driver in zip(match.shapes, match.drivers)}
+
+
+def _measure(strain: FaceStrain, region: Region, weights: dict[str, float]) -> float:
+    return strain.mean(strain.combined(weights).compression, region.mask)
+
+
+def fit_driver(strain: FaceStrain, region: Region, inputs: dict[str, str]) -> Driver:
+    """The driver of ``region``, from the inputs (``inputs``: shape -> input) of the shapes
+    that compress it."""
+    grouped: dict[str, list[str]] = {}
+    for shape in region.shapes:
+        grouped.setdefault(inputs[shape], []).append(shape)
+    halves = {name: tuple(s for s in strain.head.shapes.names if inputs[s] == name)
+              for name in grouped}
+    measured = {name: _measure(strain, region, dict.fromkeys(shapes, 1.0))
+                for name, shapes in halves.items()}
+    order = sorted(measured, key=lambda name: -measured[name])
+    top = measured[order[0]]
+    terms = tuple(Term(name, halves[name], round(measured[name] / top, 3), measured[name])
+                  for name in order if measured[name] > 0)
+    combine = "sum"
+    if len(terms) > 1:
+        errors = {"sum": 0.0, "max": 0.0}
+        for term in terms[1:]:
+            pair = _measure(strain, region, dict.fromkeys(terms[0].shapes + term.shapes, 1.0))
+            errors["sum"] += abs(pair - (top + term.compression))
+            errors["max"] += abs(pair - max(top, term.compression))
+        combine = min(errors, key=errors.get)
+    half = _measure(strain, region, dict.fromkeys(terms[0].shapes, 0.5)) / top
+    gamma = float(np.log(max(half, 1e-6)) / np.log(0.5))
+    gamma = 1.0 if abs(gamma - 1.0) <= _GAMMA_TOLERANCE else round(gamma, 2)
+    return Driver(terms, combine, gamma)

@@ -1,0 +1,305 @@
+"""Where a head's shapes compress the skin: each shape's compression per triangle at full
+strength, its patches (connected areas near its peak), and the regions they make (patches
+of several shapes that cover the same skin, one layer each), split left and right where
+the shapes are.
+
+A shape's *peak* is a robust maximum of its compression: the area-weighted
+``peak_quantile`` over the face, so a few crushed slivers (an eyelid closing) do not set
+the scale. Its soft mask rises from 0 at ``edge`` times the peak to 1 at ``core`` times
+it; a *patch* is one connected piece of the mask's support that holds some of its core.
+Patches whose masks overlap (soft intersection over union, ``sum(min) / sum(max)``, at
+least ``merge``) are one region; so are a left region and its mirror twin where their
+masks meet at the midline (the glabella's lines are one fold, not two).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from facerig.errors import InputError
+from facerig.heads.head import Head, deform
+from facerig.heads.strain import StrainPlan, Strain, head_plan
+from facerig.maps.ramps import smoothstep
+
+__all__ = ["RegionParams", "Region", "FaceStrain", "face_triangles", "side_of", "twin_of",
+           "face_strain", "soft_iou", "find_regions"]
+
+_SIDES = {"L": ("Left", "_L"), "R": ("Right", "_R")}
+_DIRECTIONS = ("mouth", "jaw")
+
+
+@dataclass(frozen=True)
+class RegionParams:
+    """How regions are found (see the module's docstring)."""
+
+    peak_quantile: float = 0.995
+    min_compression: float = 0.02  #: a shape whose peak is under this (2 %) folds nothing
+    core: float = 0.5
+    edge: float = 0.15
+    merge: float = 0.4
+    min_area: float = 0.1  #: a patch under this fraction of its shape's largest is dropped
+    share: float = 0.5  #: a shape drives a region it compresses this fraction as much as the strongest
+    meet: float = 0.1  #: twins whose masks share this fraction of the smaller are one region
+
+
+@dataclass(frozen=True)
+class Region:
+    """A region: its layer's name, its side (``"L"``, ``"R"`` or None: the midline or both
+    sides), the shapes that compress it (strongest first) and its soft mask per triangle."""
+
+    name: str
+    side: str | None
+    shapes: tuple[str, ...]
+    mask: np.ndarray = field(repr=False)
+
+
+@dataclass(frozen=True)
+class FaceStrain:
+    """Every shape's strain at full strength over a head's face triangles (``face``, the
+    others read 0): the plan, each triangle's rest area, and the strains by shape name."""
+
+    head: Head
+    plan: StrainPlan
+    face: np.ndarray
+    strains: dict[str, Strain]
+
+    @property
+    def area(self) -> np.ndarray:
+        return np.where(self.face, self.plan.area, 0.0)
+
+    def compression(self, shape: str) -> np.ndarray:
+        return np.where(self.face, self.strains[shape].compression, 0.0)
+
+    def mean(self, values: np.ndarray, mask: np.ndarray) -> float:
+        """The mask-weighted, area-weighted mean of per-triangle ``values``."""
+        weight = self.area * mask
+        total = weight.sum()
+        return float((values * weight).sum() / total) if total > 0 else 0.0
+
+    def combined(self, weights: dict[str, float]) -> Strain:
+        """The strain of the head with its shapes at ``weights`` (others 0)."""
+        values = np.zeros(len(self.head.shapes), np.float32)
+        for name, weight in weights.items():
+            values[self.head.shape_index(name)] = weight
+        return self.plan(deform(self.head, values))
+
+
+def face_triangles(head: Head, face_materials: tuple[str, ...] = ()) -> np.ndarray:
+    """The triangles a rig's maps cover (docs/conventions.md, "UDIM"): those of
+    ``face_materials`` (default: the material named like face, else the first) whose UVs
+    lie in tile 1001."""
+    materials = list(head.materials)
+    missing = [name for name in face_materials if name not in materials]
+    if missing:
+        raise InputError(f"--face-materials {', '.join(missing)}: the head has no such "
+                         f"material (it has {', '.join(materials) or 'none'})")
+    chosen = ([materials.index(name) for name in face_materials] or
+              [i for i, name in enumerate(materials) if "face" in name.lower()][:1] or [0])
+    corners = head.uv[head.faces]
+    in_tile = np.all((corners >= 0) & (corners < 1), axis=(1, 2))
+    return np.isin(head.face_material, chosen) & in_tile
+
+
+def side_of(shape: str) -> str | None:
+    """``"L"`` for a left shape (``mouthSmileLeft``, ``mouthSmile_L``), ``"R"`` for a
+    right one, None for the others, ARKit's ``mouthLeft`` and ``jawRight`` too: they move
+    the whole mouth or jaw one way, not one side of the face."""
+    for side, ends in _SIDES.items():
+        end = next((e for e in ends if shape.endswith(e)), None)
+        if end is not None and shape[: -len(end)].lower() not in _DIRECTIONS:
+            return side
+    return None
+
+
+def twin_of(shape: str) -> str | None:
+    """A sided shape's name on the other side (``mouthSmile_L``: ``mouthSmile_R``)."""
+    side = side_of(shape)
+    if side is None:
+        return None
+    other = "R" if side == "L" else "L"
+    for end, twin in zip(_SIDES[side], _SIDES[other]):
+        if shape.endswith(end):
+            return shape[: -len(end)] + twin
+    return None
+
+
+def _base_name(shape: str) -> str:
+    side = side_of(shape)
+    end = next(e for e in _SIDES[side] if shape.endswith(e)) if side else ""
+    return shape[: len(shape) - len(end)]
+
+
+def face_strain(head: Head, face_materials: tuple[str, ...] = ()) -> FaceStrain:
+    """Each of ``head``'s shapes' strain at full strength over its face triangles."""
+    if not len(head.shapes):
+        raise InputError(f"{head.source}: the head has no blendshapes to fit a rig from")
+    face = face_triangles(head, face_materials)
+    if not face.any():
+        raise InputError(f"{head.source}: no triangle of the face material lies in UV tile "
+                         f"1001; expected the face's UVs within 0..1")
+    strain = FaceStrain(head, head_plan(head), face, {})
+    strain.strains.update((name, strain.combined({name: 1.0})) for name in head.shapes.names)
+    return strain
+
+
+def soft_iou(a: np.ndarray, b: np.ndarray, weight: np.ndarray | float = 1.0) -> float:
+    """Soft intersection over union of two masks: ``sum(min) / sum(max)``, weighted."""
+    union = float(np.sum(np.maximum(a, b) * weight))
+    return float(np.sum(np.minimum(a, b) * weight)) / union if union > 0 else 0.0
+
+
+def _quantile(values: np.ndarray, weight: np.ndarray, q: float) -> float:
+    order = np.argsort(values)
+    cumulative = np.cumsum(weight[order])
+    return float(values[order][min(np.searchsorted(cumulative, q * cumulative[-1]),
+                                   len(values) - 1)])
+
+
+def _components(faces: np.ndarray, chosen: np.ndarray, vertex_count: int) -> np.ndarray:
+    """A label per triangle: chosen triangles sharing a vertex have one; -1 unchosen."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    picked = faces[chosen]
+    rows = picked[:, [0, 1, 2]].reshape(-1)
+    cols = picked[:, [1, 2, 0]].reshape(-1)
+    graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(vertex_count,) * 2)
+    _, labels = connected_components(graph, directed=False)
+    out = np.full(len(faces), -1, np.int64)
+    out[chosen] = labels[picked[:, 0]]
+    return out
+
+
+@dataclass
+class _Patch:
+    shape: str
+    side: str | None
+    mask: np.ndarray
+    peak: float
+
+
+def _side_of_mask(strain: FaceStrain, mask: np.ndarray, share: float = 0.9) -> str | None:
+    """``"L"`` for a mask lying on the character's left of the UV layout's centre line
+    (u > 0.5), ``"R"`` for one on the right, None for one across it."""
+    u = strain.head.uv[strain.head.faces][:, :, 0].mean(axis=1)
+    weight = mask * strain.area
+    left = float(weight[u > 0.5].sum() / weight.sum())
+    return "L" if left >= share else "R" if left <= 1.0 - share else None
+
+
+def _patches(strain: FaceStrain, params: RegionParams) -> list[_Patch]:
+    """Every shape's patches, strongest shape first."""
+    area, faces = strain.area, strain.plan.faces
+    found = []
+    for shape in strain.head.shapes.names:
+        compression = strain.compression(shape)
+        peak = _quantile(compression, area, params.peak_quantile)
+        if peak < params.min_compression:
+            continue
+        soft = smoothstep(compression / peak, params.edge, params.core)
+        labels = _components(faces, soft > 0, strain.plan.vertex_count)
+        core = compression >= params.core * peak
+        sizes = {label: area[(labels == label) & core].sum()
+                 for label in np.unique(labels[core])}
+        largest = max(sizes.values(), default=0.0)
+        for label, size in sizes.items():
+            if size >= params.min_area * largest:
+                mask = np.where(labels == label, soft, 0.0)
+                found.append(_Patch(shape, side_of(shape) or _side_of_mask(strain, mask),
+                                    mask, peak))
+    return sorted(found, key=lambda p: -p.peak)
+
+
+def _group(patches: list[_Patch], area: np.ndarray, merge: float) -> list[list[_Patch]]:
+    """Patches joined, the most overlapping pair of groups first, while two groups whose
+    sides agree (a midline group joins either side's) overlap by ``merge``; a group's mask
+    is the maximum of its patches', so no chain of small overlaps joins unlike skin."""
+    groups = [[p] for p in patches]
+    masks = [p.mask for p in patches]
+    sides = [p.side for p in patches]
+    scores: dict[tuple[int, int], float] = {}
+
+    def score(i: int, j: int) -> float:
+        if sides[i] and sides[j] and sides[i] != sides[j]:
+            return 0.0
+        return soft_iou(masks[i], masks[j], area)
+
+    live = set(range(len(groups)))
+    supports = [m > 0 for m in masks]
+    for i in live:
+        for j in live:
+            if i < j and np.any(supports[i] & supports[j]):
+                scores[i, j] = score(i, j)
+    while scores:
+        (i, j), best = max(scores.items(), key=lambda item: item[1])
+        if best < merge:
+            break
+        groups[i] += groups[j]
+        masks[i] = np.maximum(masks[i], masks[j])
+        supports[i] = supports[i] | supports[j]
+        sides[i] = sides[i] or sides[j]
+        live.discard(j)
+        scores = {k: v for k, v in scores.items() if j not in k and i not in k}
+        for k in live - {i}:
+            if np.any(supports[i] & supports[k]):
+                scores[min(i, k), max(i, k)] = score(i, k)
+    return [groups[i] for i in sorted(live)]
+
+
+def _region(strain: FaceStrain, group: list[_Patch], params: RegionParams) -> Region:
+    mask = np.max([p.mask for p in group], axis=0)
+    sides = {p.side for p in group} - {None}
+    side = sides.pop() if len(sides) == 1 else None
+    means = {shape: strain.mean(strain.compression(shape), mask)
+             for shape in strain.head.shapes.names
+             if side is None or side_of(shape) in (side, None)}
+    strongest = max(means.values())
+    members = {p.shape for p in group}
+    shapes = tuple(sorted((s for s, m in means.items()
+                           if s in members or m >= params.share * strongest),
+                          key=lambda s: -means[s]))
+    return Region(_base_name(shapes[0]), side, shapes, mask)
+
+
+def _join_twins(strain: FaceStrain, regions: list[Region], meet: float) -> list[Region]:
+    """A left region and the right region of its twin shape, meeting at the midline, as one."""
+    joined, used = [], set()
+    for i, region in enumerate(regions):
+        if i in used:
+            continue
+        if region.side == "L":
+            for j, other in enumerate(regions):
+                if j in used or other.side != "R" or twin_of(region.shapes[0]) != other.shapes[0]:
+                    continue
+                shared = np.sum(np.minimum(region.mask, other.mask) * strain.area)
+                smaller = min(np.sum(region.mask * strain.area), np.sum(other.mask * strain.area))
+                if shared >= meet * smaller:
+                    used.add(j)
+                    shapes = tuple(dict.fromkeys(s for pair in zip(region.shapes, other.shapes)
+                                                 for s in pair))
+                    region = Region(region.name, None, shapes,
+                                    np.maximum(region.mask, other.mask))
+                break
+        used.add(i)
+        joined.append(region)
+    return joined
+
+
+def _named(regions: list[Region]) -> list[Region]:
+    """Layer names from the strongest shape, ``<shape>_fold[_L|_R]``, made unique."""
+    named, seen = [], {}
+    for region in regions:
+        stem = f"{region.name}_fold" + (f"_{region.side}" if region.side else "")
+        seen[stem] = seen.get(stem, 0) + 1
+        name = stem if seen[stem] == 1 else f"{stem}{seen[stem]}"
+        named.append(Region(name, region.side, region.shapes, region.mask))
+    return named
+
+
+def find_regions(strain: FaceStrain, params: RegionParams = RegionParams()) -> list[Region]:
+    """The regions where ``strain``'s shapes fold the skin, strongest first."""
+    groups = _group(_patches(strain, params), strain.area, params.merge)
+    regions = _join_twins(strain, [_region(strain, g, params) for g in groups], params.meet)
+    return _named(regions)

@@ -1,0 +1,61 @@
+"""Verbs that fit a rig to a head: ``autorig``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from facerig.maps.blend import method_names, resolve
+
+__all__ = ["register"]
+
+
+def _autorig(args: argparse.Namespace) -> None:
+    from facerig.autorig.build import autorig
+
+    layers = autorig(args.head, args.output, wrinkles=args.wrinkles, size=args.size,
+                     base=args.base, method=resolve(args.method), choices=args.choices,
+                     face_materials=args.face_materials)
+    if not args.quiet:
+        for layer in layers:
+            print(f"{layer.region.name}: {', '.join(t.input for t in layer.driver.terms)} "
+                  f"-> {layer.normal.name}", file=sys.stderr)
+        print(f"{args.output}: {len(layers)} layers", file=sys.stderr)
+
+
+def _size(text: str) -> int:
+    value = int(text)
+    if not 16 <= value <= 16384:
+        raise argparse.ArgumentTypeError(f"{text}: expected 16 to 16384 texels")
+    return value
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "autorig", help="fit a wrinkle rig to a head's own blendshapes",
+        description="Find where HEAD's shapes compress the skin, make each region a layer "
+                    "(its mask from the strain, split left and right where the shapes are), "
+                    "drive it by the inputs that compress it with gains fitted so it reaches "
+                    "1 where its strongest input reaches full strain, give it the wrinkle map "
+                    "with most detail there (or folds synthesised from the strain where no "
+                    "--wrinkles are given), and write an ordinary rig file with its masks "
+                    "and maps beside it.",
+    )
+    p.add_argument("head", metavar="HEAD",
+                   help="a folder of OBJ files (a neutral and one per shape) or a glTF/GLB "
+                        "with morph targets")
+    p.add_argument("--wrinkles", nargs="+", default=[], metavar="MAP",
+                   help="wrinkle normal maps to choose among (e.g. wm1 wm2 wm3)")
+    p.add_argument("-o", "--output", required=True, metavar="rig.yaml")
+    p.add_argument("--size", type=_size, metavar="N",
+                   help="map and mask size where no map gives one (default 1024)")
+    p.add_argument("--base", metavar="NORMAL", help="the base normal map (default: flat)")
+    p.add_argument("--method", default="compound",
+                   help=f"the rig's blend method: {', '.join(method_names())} "
+                        f"(default compound)")
+    p.add_argument("--choices", metavar="FILE",
+                   help="YAML mapping layer names to wrinkle maps, overriding the choice")
+    p.add_argument("--face-materials", nargs="+", default=[], metavar="NAME",
+                   help="the materials the maps cover (default: the one named like face)")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    p.set_defaults(func=_autorig)
