@@ -31,11 +31,16 @@ class Strain:
 
     ``compression`` is ``max(0, -ln s2)`` and ``stretch`` ``max(0, ln s1)``, where
     ``s1 >= s2`` are the principal stretch ratios (20 % longer: ``ln 1.2``).
-    ``direction`` is the unit UV-space direction (Fx2, sign chosen so ``u > 0``, or
-    ``v > 0`` where ``u`` is 0) of greatest
-    compression: folds run across it. ``valid`` is False for degenerate triangles (zero
-    area in the neutral or deformed, or no UV area), whose values are 0; ``flipped`` marks
-    triangles the deformation turned over.
+    ``direction`` (Fx2, unit, sign chosen so ``u > 0``, or ``v > 0`` where ``u`` is 0)
+    is the UV direction of greatest compression, the one folds run across: in the
+    texture it is perpendicular to the image of the fold lines (the surface direction
+    perpendicular to the greatest compression), so a fold's height gradient in UV lies
+    along it. Where the UV map is conformal it is the compression direction's own
+    image; under a sheared UV map the two differ and this is the one a texture needs.
+    ``valid`` is False for degenerate triangles (zero area in the neutral or deformed, or
+    no UV area), whose values are 0; ``flipped`` marks triangles the deformation turned
+    over: facing against the triangles around them where the neutral faced with them
+    (valid ones: their strain is measured, and a caller reports them).
     """
 
     compression: np.ndarray
@@ -74,6 +79,20 @@ def _flat(edges: np.ndarray) -> np.ndarray:
     return ~(area2 > DEGENERATE * longest)
 
 
+def _facing(normal: np.ndarray, edges: np.ndarray, faces: np.ndarray, vertex_count: int
+            ) -> np.ndarray:
+    """Per triangle, its unit normal's dot with the area-weighted normals of the triangles
+    around its corners: negative where it faces against its neighbourhood, turned over.
+    Unlike a comparison with the neutral's normals, it holds under any rotation."""
+    weighted = np.cross(edges[:, 0], edges[:, 1])
+    around = np.zeros(len(faces))
+    for axis in range(3):
+        at_vertex = sum(np.bincount(faces[:, k], weighted[:, axis], vertex_count)
+                        for k in range(3))
+        around += normal[:, axis] * at_vertex[faces].sum(axis=1)
+    return around
+
+
 class StrainPlan:
     """What every deformation of one neutral shares: each triangle's rest frame ``D0^-1``
     and its map from that frame into UV space. Calling it with deformed positions gives
@@ -104,10 +123,14 @@ class StrainPlan:
         uv_scale = np.max(np.abs(uv_edges), axis=(1, 2)) ** 2
         self.rest_valid = ~_flat(edges) & (uv_area2 > DEGENERATE * uv_scale)
         d0[~self.rest_valid] = np.eye(2)
+        uv_edges[~self.rest_valid] = np.eye(2)
         self.rest_inverse = np.linalg.inv(d0)  # Fx2x2: frame coordinates -> edge weights
-        #: frame coordinates -> UV: a tangent direction's image in the texture
-        self.to_uv = uv_edges @ self.rest_inverse
+        # A UV gradient of a function along frame direction a is M^-T a, with M the
+        # frame -> UV map: the UV direction folds run across (see Strain.direction).
+        self.across = np.swapaxes(np.linalg.inv(uv_edges @ self.rest_inverse), 1, 2)
         self.area = 0.5 * np.linalg.norm(np.cross(edges[:, 0], edges[:, 1]), axis=1)
+        self.rest_facing = _facing(self.normal, edges, faces, len(positions)) > 0
+
 
     def __call__(self, deformed: np.ndarray) -> Strain:
         deformed = np.asarray(deformed)
@@ -133,13 +156,14 @@ class StrainPlan:
         along = np.where(pick, first, second)
         isotropic = radius <= 1e-12 * np.maximum(l1, 1e-300)
         along[isotropic] = (1.0, 0.0)  # every direction is principal: the frame's first
-        direction = np.einsum("fij,fj->fi", self.to_uv, along)
+        direction = np.einsum("fij,fj->fi", self.across, along)
         direction /= np.maximum(np.linalg.norm(direction, axis=1, keepdims=True), 1e-300)
         u, v = direction[:, 0], direction[:, 1]
         direction[np.where(np.abs(u) > 1e-12, u < 0, v < 0)] *= -1
         direction[~valid] = 0.0
         _, _, normal = _frames(edges)
-        flipped = valid & (np.einsum("ij,ij->i", normal, self.normal) < 0)
+        facing = _facing(normal, edges, self.faces, self.vertex_count)
+        flipped = valid & self.rest_facing & (facing < 0)
         compression = np.where(valid, np.maximum(0.0, -0.5 * np.log(l2)), 0.0)
         stretch = np.where(valid, np.maximum(0.0, 0.5 * np.log(l1)), 0.0)
         return Strain(compression, stretch, direction, valid, flipped)
