@@ -8,24 +8,10 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from support.grids import grid
 
 from facerig.errors import InputError
 from facerig.heads.strain import StrainPlan, triangle_strain
-
-
-def grid(n: int = 3, flip: bool = False) -> tuple[np.ndarray, np.ndarray]:
-    """An n x n grid of unit quads in the plane z = 0, two counter-clockwise triangles each,
-    split along one diagonal (or the other, ``flip``)."""
-    x, y = np.meshgrid(np.arange(n + 1, dtype=float), np.arange(n + 1, dtype=float))
-    positions = np.column_stack([x.ravel(), y.ravel(), np.zeros(x.size)])
-    i = np.arange(n)
-    a = (i[None, :] + (n + 1) * i[:, None]).ravel()
-    b, c, d = a + 1, a + n + 2, a + n + 1
-    if flip:
-        faces = np.concatenate([np.column_stack([a, b, d]), np.column_stack([b, c, d])])
-    else:
-        faces = np.concatenate([np.column_stack([a, b, c]), np.column_stack([a, c, d])])
-    return positions, faces
 
 
 def planar(matrix: np.ndarray, uv_map: np.ndarray | None = None, flip: bool = False,
