@@ -1,0 +1,163 @@
+"""The script ``facerig blender`` writes, run by real Blender (bpy, headless): Cycles
+bakes of its material equal ``facerig bake`` of the same frame within one 8-bit step for
+every blend method and colour mode, its drivers give ``facerig weights`` for random
+shape-key values, and its .blend plays the bundled take on the bundled head."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from facerig.blender import plan_blender, write_blender
+from facerig.blender.export import inexpressible_methods
+from facerig.cli import main
+from facerig.io.images import read_image
+from facerig.maps.blend import METHODS
+from facerig.maps.colour import linear_to_srgb
+from facerig.maps.modes import MODES
+from facerig.rig.parse import load_rig
+from facerig.rig.weights import load_curves, rig_weights
+
+from support.blender import PYTHON, blender_python, eight_bit_steps, run_blender, run_job, shrunk_rig
+from support.paths import ROOT
+
+TAKE = ROOT / "configs" / "performances" / "demo.csv"
+BUNDLED = ["arkit52", "facs", "metahuman"]
+#: Every method with a node graph, each with a colour mode, so that one Blender run
+#: bakes them all.
+METHOD_MODES = [(method, list(MODES)[i % len(MODES)])
+                for i, method in enumerate(m for m in METHODS if m not in inexpressible_methods())]
+
+
+def _busiest_frame(rig_path: Path) -> tuple[int, dict[str, float]]:
+    """The frame of the bundled take where the layers weigh most, and its input values."""
+    rig = load_rig(rig_path)
+    table = rig_weights(rig, load_curves(TAKE, 24.0), 24.0)
+    i = int(np.argmax(np.sum(list(table.weights.values()), axis=0)))
+    return int(table.frames[i]), {name: float(v[i]) for name, v in table.inputs.items()}
+
+
+@pytest.fixture(scope="module")
+def baked(tmp_path_factory: pytest.TempPathFactory) -> dict:
+    """Each method's rig baked by facerig and by Blender at the take's busiest frame."""
+    blender_python()
+    folder = tmp_path_factory.mktemp("bakes")
+    frame, inputs = None, None
+    bakes, references = [], {}
+    for method, mode in METHOD_MODES:
+        rig_path = shrunk_rig(folder, f"t_{method}", method=method, mode=mode)
+        if frame is None:
+            frame, inputs = _busiest_frame(rig_path)
+        out = folder / method
+        write_blender(plan_blender(load_rig(rig_path)), out, mkdir=True)
+        assert main(["bake", str(rig_path), str(TAKE), "-o", str(out / "{channel}.####.png"),
+                     "--frames", str(frame), "--channels", "normal,albedo", "--workers", "1",
+                     "--quiet", "--mkdir"]) == 0
+        references[method] = {kind: read_image(out / f"{kind}.{frame:04d}.png")[..., :3]
+                              for kind in ("normal", "albedo")}
+        bakes.append({"script": str(out / f"facerig_t_{method}.py"), "inputs": inputs,
+                      "size": 128, "out": str(out / "blender")})
+    run_job(folder, {"bakes": bakes})
+    return {method: {kind: (np.load(folder / method / f"blender_{kind}.npy"),
+                            references[method][kind]) for kind in ("normal", "albedo")}
+            for method, _ in METHOD_MODES}
+
+
+@pytest.mark.parametrize("method", [m for m, _ in METHOD_MODES])
+def test_cycles_bakes_the_normal_facerig_bakes(baked: dict, method: str) -> None:
+    blender, facerig = baked[method]["normal"]
+    assert np.abs(facerig - 0.5).max() > 0.05  # the frame is wrinkled, not flat
+    assert eight_bit_steps(blender, facerig) <= 1.0
+
+
+@pytest.mark.parametrize("method, mode", METHOD_MODES)
+def test_cycles_bakes_the_albedo_facerig_bakes(baked: dict, method: str, mode: str) -> None:
+    blender, facerig = baked[method]["albedo"]
+    assert eight_bit_steps(linear_to_srgb(np.clip(blender, 0, None)), facerig) <= 1.0
+
+
+def test_no_method_lacks_a_node_graph() -> None:
+    """Every method's shader form is in the subset the node graph is built from."""
+    assert inexpressible_methods() == {}
+
+
+@pytest.fixture(scope="module")
+def driven(tmp_path_factory: pytest.TempPathFactory) -> dict:
+    """Each bundled rig's group weights for 20 random input vectors, as Blender's drivers
+    set them, with facerig's weights for the same inputs."""
+    blender_python()
+    folder = tmp_path_factory.mktemp("drivers")
+    rng = np.random.default_rng(18)
+    jobs, expected = [], {}
+    for name in BUNDLED:
+        rig = load_rig(ROOT / "configs" / f"{name}.yaml")
+        vectors = [{i: float(rng.uniform(*rig.input_range(i))) for i in rig.inputs}
+                   for _ in range(20)]
+        write_blender(plan_blender(rig), folder / name, mkdir=True)
+        jobs.append({"script": str(folder / name / f"facerig_{name}.py"), "vectors": vectors,
+                     "out": str(folder / f"{name}.json")})
+        expected[name] = [{k: float(v[0]) for k, v in rig.evaluate(vector).items()}
+                          for vector in vectors]
+    run_job(folder, {"drivers": jobs})
+    return {name: (json.loads((folder / f"{name}.json").read_text()), expected[name])
+            for name in BUNDLED}
+
+
+@pytest.mark.parametrize("name", BUNDLED)
+def test_drivers_give_the_rig_weights(driven: dict, name: str) -> None:
+    answer, expected = driven[name]
+    worst = max(abs(got[layer] - want[layer])
+                for got, want in zip(answer["weights"], expected) for layer in want)
+    assert worst <= 1e-5
+    assert any(w > 0.05 for want in expected for w in want.values())
+
+
+@pytest.mark.parametrize("name", BUNDLED)
+def test_every_driver_is_a_simple_expression(driven: dict, name: str) -> None:
+    answer, _ = driven[name]
+    assert answer["count"] > len(load_rig(ROOT / "configs" / f"{name}.yaml").layers)
+    assert answer["simple"] == [] and answer["invalid"] == []
+
+
+OPEN_AND_RENDER = """
+import sys, bpy
+blend, frame, out = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+bpy.ops.wm.open_mainfile(filepath=blend)
+scene = bpy.context.scene
+scene.frame_set(frame)
+head = next(o for o in scene.objects if o.type == "MESH" and o.data.shape_keys)
+keys = {k.name: k.value for k in head.data.shape_keys.key_blocks}
+weights = {k[len("facerig "):]: float(head[k]) for k in head.keys() if k.startswith("facerig ")}
+scene.render.engine, scene.cycles.device, scene.cycles.samples = "CYCLES", "CPU", 4
+scene.render.resolution_x = scene.render.resolution_y = 48
+scene.render.filepath = out
+bpy.ops.render.render(write_still=True)
+import json
+print("RESULT" + json.dumps({"keys": keys, "weights": weights, "fps": scene.render.fps / scene.render.fps_base,
+                             "range": [scene.frame_start, scene.frame_end]}))
+"""
+
+
+def test_the_blend_plays_the_take_on_the_head_and_renders(tmp_path: Path) -> None:
+    python = blender_python()
+    rig_path = ROOT / "configs" / "arkit52.yaml"
+    assert main(["blender", str(rig_path), "-o", str(tmp_path / "out"), "--mkdir", "--head",
+                 str(ROOT / "maps" / "head.glb"), "--take", str(TAKE), "--blend", "--blender",
+                 str(python)]) == 0
+    frame, inputs = _busiest_frame(rig_path)
+    script = tmp_path / "open.py"
+    script.write_text(OPEN_AND_RENDER)
+    run = run_blender(script, tmp_path / "out" / "arkit52.blend", frame, tmp_path / "frame.png")
+    result = json.loads(run.stdout.split("RESULT", 1)[1].splitlines()[0])
+    table = rig_weights(load_rig(rig_path), load_curves(TAKE, 24.0), 24.0)
+    i = list(table.frames).index(frame)
+    assert result["fps"] == pytest.approx(24.0)
+    assert result["range"] == [int(table.frames[0]), int(table.frames[-1])]
+    assert result["keys"]["jawOpen"] == pytest.approx(inputs["jawOpen"], abs=1e-6)
+    for layer, weights in table.weights.items():
+        assert result["weights"][layer] == pytest.approx(weights[i], abs=1e-5)
+    image = read_image(tmp_path / "frame.png")
+    assert image.shape[:2] == (48, 48) and image[..., :3].std() > 0.02  # the head, lit
