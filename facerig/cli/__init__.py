@@ -10,14 +10,14 @@ import sys
 from collections.abc import Sequence
 
 from facerig import __version__
-from facerig.cli import batch, demo, gamekit, heads, maps, paper, review, rig
+from facerig.cli import autorig, batch, blender, demo, gamekit, heads, maps, paper, review, rig
 from facerig.errors import FacerigError
 from facerig.io.files import inputs_kept, staged
 
 __all__ = ["main", "build_parser"]
 
 # Each module adds its verbs with register(subparsers); adding a group is one line here.
-COMMAND_GROUPS = (maps, paper, rig, heads, batch, review, demo, gamekit)
+COMMAND_GROUPS = (maps, paper, rig, heads, batch, review, demo, gamekit, blender, autorig)
 
 
 class _Parser(argparse.ArgumentParser):
