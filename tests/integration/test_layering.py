@@ -31,6 +31,7 @@ ALLOWED: dict[str, set[str]] = {
     "paper": BELOW_ENGINE | {"gl", "workers", "heads", "batch", "review", "gamekit"},
     "demo": BELOW_ENGINE | {"gl", "workers", "heads", "batch", "review", "gamekit", "paper"},
     "autorig": {"errors", "maps", "io", "curves", "rig", "heads"},
+    "blender": BELOW_ENGINE | {"heads"},
 }
 HEAVY = ("trimesh", "pyrender", "matplotlib", "OpenImageIO", "numba", "dask", "distributed",
          "scipy", "imageio_ffmpeg", "meshoptimizer")
