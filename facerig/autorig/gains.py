@@ -5,11 +5,11 @@ For each input (the shapes it drives: one, or both halves of a split shape) the 
 measures ``C``, the region's mask-weighted, area-weighted mean compression with that
 input at 1. The strongest input gets gain 1 and each other ``C / C_top``, so the weight
 tracks the region's compression as a fraction of the strongest input's. Where several
-inputs fold the region, the combination is measured too, each other input at 1 beside
-the strongest: ``sum`` where compression adds up (clamped to 1), ``max`` where it
-saturates, whichever predicts the measured pairs better. The response to the strongest
-input at half strength gives ``gamma`` (``C(0.5) / C_top = 0.5 ** gamma``), kept where it
-differs from 1 by more than 0.05. ``1 / C_top`` is the layer's tension gain.
+inputs fold the region, the combination is measured too, every input at 1: ``sum`` where
+compression adds up (clamped to 1), ``max`` where it saturates, whichever predicts the
+measured compression better. The response to the strongest input at half strength gives
+``gamma`` (``C(0.5) / C_top = 0.5 ** gamma``), kept where it differs from 1 by more than
+0.05. ``1 / C_top`` is the layer's tension gain.
 """
 
 from __future__ import annotations
@@ -96,12 +96,9 @@ def fit_driver(strain: FaceStrain, region: Region, inputs: dict[str, str]) -> Dr
                   for name in order if measured[name] > 0)
     combine = "sum"
     if len(terms) > 1:
-        errors = {"sum": 0.0, "max": 0.0}
-        for term in terms[1:]:
-            pair = _measure(strain, region, dict.fromkeys(terms[0].shapes + term.shapes, 1.0))
-            errors["sum"] += abs(pair - (top + term.compression))
-            errors["max"] += abs(pair - max(top, term.compression))
-        combine = min(errors, key=errors.get)
+        every = _measure(strain, region, {s: 1.0 for t in terms for s in t.shapes})
+        total = sum(t.compression for t in terms)
+        combine = "sum" if abs(every - total) <= abs(every - top) else "max"
     half = _measure(strain, region, dict.fromkeys(terms[0].shapes, 0.5)) / top
     gamma = float(np.log(max(half, 1e-6)) / np.log(0.5))
     gamma = 1.0 if abs(gamma - 1.0) <= _GAMMA_TOLERANCE else round(gamma, 2)

@@ -42,7 +42,7 @@ def draw_mask(strain: FaceStrain, raster: UVRaster, mask: np.ndarray) -> np.ndar
 
 def mask_iou(a: np.ndarray, b: np.ndarray, threshold: float = 0.5) -> float:
     """Intersection over union of two masks, each cut at ``threshold`` of its maximum."""
-    hard_a = a >= threshold * a.max()
-    hard_b = b >= threshold * b.max()
+    hard_a = (a >= threshold * a.max()) & (a > 0)
+    hard_b = (b >= threshold * b.max()) & (b > 0)
     union = np.count_nonzero(hard_a | hard_b)
     return np.count_nonzero(hard_a & hard_b) / union if union else 0.0

@@ -15,6 +15,7 @@ masks meet at the midline (the glabella's lines are one fold, not two).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from itertools import zip_longest
 
 import numpy as np
 
@@ -79,7 +80,11 @@ class FaceStrain:
         return float((values * weight).sum() / total) if total > 0 else 0.0
 
     def combined(self, weights: dict[str, float]) -> Strain:
-        """The strain of the head with its shapes at ``weights`` (others 0)."""
+        """The strain of the head with its shapes at ``weights`` (others 0); one shape at
+        full strength is its strain as :func:`face_strain` measured it."""
+        (name, weight), *more = weights.items()
+        if not more and weight == 1.0 and name in self.strains:
+            return self.strains[name]
         values = np.zeros(len(self.head.shapes), np.float32)
         for name, weight in weights.items():
             values[self.head.shape_index(name)] = weight
@@ -88,8 +93,8 @@ class FaceStrain:
 
 def face_triangles(head: Head, face_materials: tuple[str, ...] = ()) -> np.ndarray:
     """The triangles a rig's maps cover (docs/conventions.md, "UDIM"): those of
-    ``face_materials`` (default: the material named like face, else the first) whose UVs
-    lie in tile 1001."""
+    ``face_materials`` (default: the material named like face, else the first) whose UV
+    centroid lies in tile 1001."""
     materials = list(head.materials)
     missing = [name for name in face_materials if name not in materials]
     if missing:
@@ -97,9 +102,8 @@ def face_triangles(head: Head, face_materials: tuple[str, ...] = ()) -> np.ndarr
                          f"material (it has {', '.join(materials) or 'none'})")
     chosen = ([materials.index(name) for name in face_materials] or
               [i for i, name in enumerate(materials) if "face" in name.lower()][:1] or [0])
-    corners = head.uv[head.faces]
-    in_tile = np.all((corners >= 0) & (corners < 1), axis=(1, 2))
-    return np.isin(head.face_material, chosen) & in_tile
+    centre = head.uv[head.faces].astype(np.float64).mean(axis=1)
+    return np.isin(head.face_material, chosen) & np.all(np.floor(centre) == 0, axis=1)
 
 
 def side_of(shape: str) -> str | None:
@@ -265,26 +269,21 @@ def _region(strain: FaceStrain, group: list[_Patch], params: RegionParams) -> Re
 
 def _join_twins(strain: FaceStrain, regions: list[Region], meet: float) -> list[Region]:
     """A left region and the right region of its twin shape, meeting at the midline, as one."""
-    joined, used = [], set()
-    for i, region in enumerate(regions):
-        if i in used:
+    tops = {(r.side, r.shapes[0]): i for i, r in enumerate(regions)}
+    joined, dropped = list(regions), set()
+    for i, left in enumerate(regions):
+        j = tops.get(("R", twin_of(left.shapes[0]))) if left.side == "L" else None
+        if j is None:
             continue
-        if region.side == "L":
-            for j, other in enumerate(regions):
-                if j in used or other.side != "R" or twin_of(region.shapes[0]) != other.shapes[0]:
-                    continue
-                shared = np.sum(np.minimum(region.mask, other.mask) * strain.area)
-                smaller = min(np.sum(region.mask * strain.area), np.sum(other.mask * strain.area))
-                if shared >= meet * smaller:
-                    used.add(j)
-                    shapes = tuple(dict.fromkeys(s for pair in zip(region.shapes, other.shapes)
-                                                 for s in pair))
-                    region = Region(region.name, None, shapes,
-                                    np.maximum(region.mask, other.mask))
-                break
-        used.add(i)
-        joined.append(region)
-    return joined
+        right = regions[j]
+        shared = np.sum(np.minimum(left.mask, right.mask) * strain.area)
+        smaller = min(np.sum(left.mask * strain.area), np.sum(right.mask * strain.area))
+        if shared >= meet * smaller:
+            shapes = tuple(dict.fromkeys(s for pair in zip_longest(left.shapes, right.shapes)
+                                         for s in pair if s is not None))
+            joined[i] = Region(left.name, None, shapes, np.maximum(left.mask, right.mask))
+            dropped.add(j)
+    return [r for k, r in enumerate(joined) if k not in dropped]
 
 
 def _named(regions: list[Region]) -> list[Region]:

@@ -1,0 +1,79 @@
+"""Regions found where shapes squeeze strips of a flat head by known amounts."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from support.planes import plane_head, squeeze
+
+from facerig.autorig.regions import (face_strain, face_triangles, find_regions, side_of,
+                                     soft_iou, twin_of)
+from facerig.errors import InputError
+
+
+def _strip(head, start: float, stop: float) -> np.ndarray:
+    """Triangles whose centre lies between ``start`` and ``stop`` in u."""
+    u = head.uv[head.faces][:, :, 0].mean(axis=1)
+    return ((u > start) & (u < stop)).astype(float)
+
+
+def test_the_region_is_the_squeezed_strip_and_its_sides_split():
+    head = plane_head({"squeeze_L": squeeze(0.6, 0.7, 0.8),
+                       "squeeze_R": squeeze(0.3, 0.4, 0.8)})
+    strain = face_strain(head)
+    regions = {r.name: r for r in find_regions(strain)}
+    assert set(regions) == {"squeeze_fold_L", "squeeze_fold_R"}
+    left, right = regions["squeeze_fold_L"], regions["squeeze_fold_R"]
+    assert (left.side, left.shapes) == ("L", ("squeeze_L",))
+    assert (right.side, right.shapes) == ("R", ("squeeze_R",))
+    np.testing.assert_array_equal(left.mask, _strip(head, 0.6, 0.7))
+    np.testing.assert_array_equal(right.mask, _strip(head, 0.3, 0.4))
+    assert strain.mean(strain.compression("squeeze_L"), left.mask) == pytest.approx(-np.log(0.8), rel=1e-5)
+
+
+def test_shapes_folding_one_strip_are_one_region_strongest_first():
+    """Midline shapes take their side from where they act (u above or below 0.5)."""
+    head = plane_head({"lift": squeeze(0.2, 0.3, 0.9), "frown": squeeze(0.2, 0.3, 0.7),
+                       "far": squeeze(0.7, 0.8, 0.8)})
+    regions = find_regions(face_strain(head))
+    assert [(r.name, r.side, r.shapes) for r in regions] == [
+        ("frown_fold_R", "R", ("frown", "lift")), ("far_fold_L", "L", ("far",))]
+
+
+def test_twins_that_meet_across_the_midline_are_one_region():
+    head = plane_head({"furrow_L": squeeze(0.45, 0.6, 0.8), "furrow_R": squeeze(0.4, 0.55, 0.8)})
+    (region,) = find_regions(face_strain(head))
+    assert (region.name, region.side) == ("furrow_fold", None)
+    assert set(region.shapes) == {"furrow_L", "furrow_R"}
+    np.testing.assert_array_equal(region.mask, _strip(head, 0.4, 0.6))
+
+
+def test_a_shape_too_slight_to_fold_makes_no_region():
+    head = plane_head({"slight": squeeze(0.2, 0.3, 0.99)})  # 1 % shorter
+    assert find_regions(face_strain(head)) == []
+
+
+def test_soft_iou():
+    a, b = np.array([1.0, 0.5, 0.0]), np.array([0.5, 0.5, 1.0])
+    assert soft_iou(a, b) == pytest.approx(1.0 / 2.5)
+    assert soft_iou(a, a) == 1.0
+    assert soft_iou(np.zeros(3), np.zeros(3)) == 0.0
+
+
+@pytest.mark.parametrize("name, side, twin", [
+    ("mouthSmileLeft", "L", "mouthSmileRight"), ("mouthSmile_R", "R", "mouthSmile_L"),
+    ("browInnerUp", None, None), ("mouthLeft", None, None), ("jawRight", None, None)])
+def test_sides_and_twins(name, side, twin):
+    assert (side_of(name), twin_of(name)) == (side, twin)
+
+
+def test_face_triangles_are_the_face_material_in_tile_1001():
+    head = plane_head({"s": squeeze(0.2, 0.3, 0.8)})
+    assert face_triangles(head).all()
+    with pytest.raises(InputError, match="--face-materials skin: the head has no such material"):
+        face_triangles(head, ("skin",))
+
+
+def test_a_head_without_shapes_is_refused():
+    with pytest.raises(InputError, match="no blendshapes"):
+        face_strain(plane_head({}))
