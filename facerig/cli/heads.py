@@ -1,12 +1,16 @@
-"""Verbs on heads: ``deform``."""
+"""Verbs on heads: ``deform``, ``strain``."""
 
 from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
+
+import numpy as np
 
 from facerig.cli.rig import CurveOptions, add_curve_options
 from facerig.curves.timing import parse_frame_range
+from facerig.heads.strainmaps import PNG_SCALE
 
 __all__ = ["register"]
 
@@ -40,6 +44,32 @@ def _deform(args: argparse.Namespace) -> None:
     write_sequence(head, table, sequence, progress=not args.quiet)
 
 
+def _strain(args: argparse.Namespace) -> None:
+    from facerig.heads import load_head
+    from facerig.heads.sequence import check_deformable
+    from facerig.heads.strainmaps import HeadStrainMaps, thumbnail, write_strain_maps
+    from facerig.io.images import write_image
+    from facerig.review.strainsheet import strain_sheet
+
+    def say(line: str) -> None:
+        if not args.quiet or line.startswith("warning:"):
+            print(line, file=sys.stderr, flush=True)
+
+    head = load_head(args.head, neutral=args.neutral, report=say)
+    check_deformable(head)
+    maps = HeadStrainMaps(head, args.size, args.tile, materials=args.material, pad=args.pad)
+    written = write_strain_maps(maps, args.output, fmt=args.format, shapes=args.shapes,
+                                side=args.sheet_tile, report=say)
+    coverage = thumbnail(maps.raster.coverage.astype(np.float32), args.sheet_tile)
+    peaks = {name: entry["max_compression"] for name, entry in written.record["shapes"].items()}
+    sheet = strain_sheet(written.thumbnails, coverage, peaks=peaks, tile=args.sheet_tile)
+    files = [*written.files, write_image(args.output / f"compression_sheet.{args.tile}.png",
+                                         sheet, bits=8, colorspace="sRGB")]
+    if not args.quiet:
+        print(f"{len(peaks)} shapes, {maps.raster.coverage.mean():.1%} of tile {args.tile} "
+              f"covered by {', '.join(maps.materials)}: {len(files)} files in {args.output}")
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "deform", help="a head's blendshapes driven by curves, one mesh file a frame",
@@ -64,3 +94,32 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--mkdir", action="store_true", help="create a missing output folder")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
     p.set_defaults(func=_deform)
+
+    p = subparsers.add_parser(
+        "strain", help="each blendshape's compression, stretch and fold direction as UV maps",
+        description="Measure how each of HEAD's blendshapes compresses and stretches the skin "
+                    "(the principal stretches of the surface deformation, per triangle) and "
+                    "draw it into the head's UV space: per shape NAME_compression, "
+                    "NAME_stretch and NAME_direction maps of one UDIM tile, strain.TILE.json "
+                    "(the scale and what each shape holds) and compression_sheet.TILE.png. "
+                    "See docs/strain.md.",
+    )
+    p.add_argument("head", metavar="HEAD", help="a folder of OBJ files or a glTF/GLB file")
+    p.add_argument("-o", "--output", required=True, type=Path, metavar="DIR")
+    p.add_argument("--size", type=int, default=1024, help="map size in texels (default 1024)")
+    p.add_argument("--format", choices=("png", "exr"), default="png",
+                   help=f"16-bit PNG (log strain / {PNG_SCALE:g}) or float EXR (default png)")
+    p.add_argument("--shapes", nargs="+", metavar="NAME", help="only these shapes")
+    p.add_argument("--tile", type=int, default=1001, help="the UDIM tile to draw (default 1001)")
+    p.add_argument("--material", action="append", metavar="NAME",
+                   help="draw this material's triangles (repeatable; default: the one that "
+                        "covers most of the tile and those beside it, not over it)")
+    p.add_argument("--pad", type=float, default=4,
+                   help="seam padding in texels around each UV island (default 4)")
+    p.add_argument("--neutral", metavar="NAME",
+                   help="the neutral's file in a folder head (default generic_neutral_mesh.obj "
+                        "or neutral.obj)")
+    p.add_argument("--sheet-tile", type=int, default=128, metavar="N",
+                   help="contact sheet card size in pixels (default 128)")
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors and warnings")
+    p.set_defaults(func=_strain)

@@ -29,7 +29,7 @@ from facerig.heads.strain import Strain, StrainPlan
 from facerig.heads.uvraster import UVRaster, texel_triangles, tile_origin
 
 __all__ = ["PNG_SCALE", "EXAMPLES", "ShapeMaps", "HeadStrainMaps", "direction_code",
-           "uv_tiles", "write_strain_maps"]
+           "uv_tiles", "thumbnail", "WrittenMaps", "write_strain_maps"]
 
 #: PNG codes are ``min(1, value / PNG_SCALE)`` of 65535: full scale is a log strain of 1
 #: (a principal stretch of e, or shortened to 1/e = 37 %), a 16-bit step 1.5e-5.
@@ -166,21 +166,30 @@ def direction_code(direction: np.ndarray) -> np.ndarray:
     return np.stack([u * u - v * v, 2 * u * v, np.zeros_like(u)], axis=-1)
 
 
+@dataclass(frozen=True)
+class WrittenMaps:
+    """What :func:`write_strain_maps` wrote: the ``files``, the sidecar's ``record``, and
+    each shape's compression reduced to at most ``side`` texels a side
+    (:func:`thumbnail`), for a contact sheet."""
+
+    files: list[Path]
+    record: dict
+    thumbnails: dict[str, np.ndarray]
+
+
 def _file(folder: Path, name: str, kind: str, tile: int, fmt: str) -> Path:
     return folder / f"{name}_{kind}.{tile}.{fmt}"
 
 
 def write_strain_maps(maps: HeadStrainMaps, folder: str | os.PathLike, *, fmt: str = "png",
-                      shapes: Sequence[str] | None = None, thumbnail: int = 256,
-                      report: Callable[[str], None] | None = None
-                      ) -> tuple[list[Path], dict[str, np.ndarray]]:
+                      shapes: Sequence[str] | None = None, side: int = 256,
+                      report: Callable[[str], None] | None = None) -> WrittenMaps:
     """Write each shape's ``NAME_compression``, ``NAME_stretch`` and ``NAME_direction``
     maps (``.TILE.png`` 16-bit or ``.TILE.exr`` float) and ``strain.TILE.json`` into
     ``folder``. PNG compression and stretch are ``value / PNG_SCALE`` (clipped at 1, the
     clipped texels counted in the sidecar); directions are :func:`direction_code`,
     encoded ``0.5 + 0.5 c`` in PNG. ``report`` gets each warning (overlapping UVs,
-    flipped and degenerate triangles). Returns the files written and each shape's
-    compression reduced to at most ``thumbnail`` texels a side (for a contact sheet)."""
+    flipped and degenerate triangles); ``side`` sizes the thumbnails returned."""
     from facerig.io.files import ensure_folder, write_text
     from facerig.io.images import write_image
 
@@ -234,10 +243,10 @@ def write_strain_maps(maps: HeadStrainMaps, folder: str | os.PathLike, *, fmt: s
             written.append(write_image(_file(folder, name, kind, tile, fmt), pixels,
                                        bits="32" if fmt == "exr" else "16"))
         record["shapes"][name] = entry
-        thumbnails[name] = _reduce(shape.compression, thumbnail)
+        thumbnails[name] = thumbnail(shape.compression, side)
     sidecar = folder / f"strain.{tile}.json"
     written.append(write_text(sidecar, json.dumps(record, indent=1) + "\n"))
-    return written, thumbnails
+    return WrittenMaps(written, record, thumbnails)
 
 
 def _summary(shape: ShapeMaps, coverage: np.ndarray) -> dict:
@@ -249,7 +258,7 @@ def _summary(shape: ShapeMaps, coverage: np.ndarray) -> dict:
             "flipped_examples": shape.flipped[:EXAMPLES].tolist()}
 
 
-def _reduce(image: np.ndarray, side: int) -> np.ndarray:
+def thumbnail(image: np.ndarray, side: int) -> np.ndarray:
     """``image`` averaged over square blocks to at most ``side`` texels a side."""
     step = max(1, -(-max(image.shape) // side))
     height, width = image.shape[0] // step * step, image.shape[1] // step * step

@@ -3,6 +3,7 @@ materials kept; bad heads exit 2 and write nothing."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +13,8 @@ from support.heads import FACECAP, NEUTRAL, folder_of, shape_text
 from facerig.cli import main
 from facerig.heads import deform, load_head
 from facerig.heads.meshfiles import write_mesh
+from facerig.heads.strainmaps import PNG_SCALE
+from facerig.io.images import read_image
 
 TAKE = """\
 fps: 24
@@ -139,3 +142,62 @@ def test_a_missing_folder_is_refused_unless_asked_for_and_removed_on_failure(tmp
     assert not (tmp_path / "new").exists()
     assert main(["deform", str(head), str(take), "-o", str(out), "--mkdir", "--quiet"]) == 0
     assert len(list((tmp_path / "new").iterdir())) == 3
+
+
+# facerig strain: each shape's strain maps, the sidecar and the contact sheet.
+
+
+def test_strain_writes_every_shape_maps_and_a_contact_sheet(tmp_path, head, capsys):
+    out = tmp_path / "strain"
+    assert main(["strain", str(head), "-o", str(out), "--size", "32"]) == 0
+    captured = capsys.readouterr()
+    assert captured.out.startswith("2 shapes, ") and f"8 files in {out}" in captured.out
+    names = {f"{s}_{k}.1001.png" for s in ("jawOpen", "mouthSmileLeft")
+             for k in ("compression", "stretch", "direction")}
+    assert {p.name for p in out.iterdir()} == names | {"strain.1001.json",
+                                                       "compression_sheet.1001.png"}
+    sidecar = json.loads((out / "strain.1001.json").read_text())
+    assert sidecar["materials"] == ["skin", "lips"] and sidecar["size"] == [32, 32]
+    # jawOpen moves vertices 1 and 2 of the quad; its strain is the file's, on its texels
+    compression = read_image(out / "jawOpen_compression.1001.png")[..., 0] * PNG_SCALE
+    assert compression.max() == pytest.approx(sidecar["shapes"]["jawOpen"]["max_compression"],
+                                              abs=PNG_SCALE / 65535)
+    sheet = read_image(out / "compression_sheet.1001.png")
+    assert sheet.shape[2] == 3 and sheet.shape[1] > 2 * 128
+
+
+def test_strain_exr_and_a_chosen_shape(tmp_path, head):
+    out = tmp_path / "strain"
+    assert main(["strain", str(head), "-o", str(out), "--size", "16", "--format", "exr",
+                 "--shapes", "mouthSmileLeft", "--quiet"]) == 0
+    assert sorted(p.name for p in out.iterdir()) == [
+        "compression_sheet.1001.png", "mouthSmileLeft_compression.1001.exr",
+        "mouthSmileLeft_direction.1001.exr", "mouthSmileLeft_stretch.1001.exr", "strain.1001.json"]
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--shapes", "nosuch"], "no shape named 'nosuch'"),
+    (["--tile", "1002"], "no triangle's UVs lie in tile 1002 (they lie in 1001)"),
+    (["--material", "skni"], "no material named 'skni' (it has skin, lips); did you mean 'skin'?"),
+    (["--size", "0"], "size 0: expected a positive texel count"),
+])
+def test_strain_refuses_a_bad_request_and_writes_nothing(tmp_path, head, extra, message, capsys):
+    out = tmp_path / "strain"
+    assert main(["strain", str(head), "-o", str(out), "--size", "16", *extra]) == 2
+    assert message in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_strain_needs_blendshapes(tmp_path, capsys):
+    still = folder_of(tmp_path, {"generic_neutral_mesh.obj": NEUTRAL})
+    assert main(["strain", str(still), "-o", str(tmp_path / "out")]) == 2
+    assert "the head has no blendshapes" in capsys.readouterr().err
+
+
+def test_strain_warns_of_turned_over_triangles_even_when_quiet(tmp_path, capsys):
+    folded = folder_of(tmp_path, {"generic_neutral_mesh.obj": NEUTRAL,
+                                  "fold.obj": shape_text({2: (-0.2, -0.2, 0)})})
+    assert main(["strain", str(folded), "-o", str(tmp_path / "out"), "--size", "16",
+                 "--quiet"]) == 0
+    err = capsys.readouterr().err
+    assert err.startswith("warning: fold: turns over ") and err.count("\n") == 1

@@ -43,8 +43,8 @@ def test_direction_code_is_the_same_for_a_direction_and_its_opposite():
 @pytest.mark.parametrize("fmt, step", [("png", PNG_SCALE / 65535), ("exr", 1e-7)])
 def test_the_files_hold_the_values_at_their_scale(tmp_path, fmt, step):
     maps = HeadStrainMaps(grid_head(STRETCH_U), 16)
-    written, thumbnails = write_strain_maps(maps, tmp_path / "out", fmt=fmt, thumbnail=4)
-    names = sorted(p.name for p in written)
+    written = write_strain_maps(maps, tmp_path / "out", fmt=fmt, side=4)
+    names = sorted(p.name for p in written.files)
     assert names == sorted([f"{s}_{k}.1001.{fmt}" for s in STRETCH_U
                             for k in ("compression", "stretch", "direction")] + ["strain.1001.json"])
     scale = PNG_SCALE if fmt == "png" else 1.0
@@ -56,8 +56,9 @@ def test_the_files_hold_the_values_at_their_scale(tmp_path, fmt, step):
     sidecar = json.loads((tmp_path / "out" / "strain.1001.json").read_text())
     assert sidecar["png_scale"] == PNG_SCALE and sidecar["size"] == [16, 16]
     assert sidecar["shapes"]["squeezeV"]["max_compression"] == pytest.approx(-np.log(0.75), abs=1e-6)
-    assert thumbnails["squeezeV"].shape == (4, 4)
-    np.testing.assert_allclose(thumbnails["squeezeV"], -np.log(0.75), atol=1e-6)
+    assert written.record == sidecar
+    assert written.thumbnails["squeezeV"].shape == (4, 4)
+    np.testing.assert_allclose(written.thumbnails["squeezeV"], -np.log(0.75), atol=1e-6)
 
 
 def test_png_values_past_full_scale_are_clipped_and_counted(tmp_path):
@@ -73,7 +74,7 @@ def test_overlapping_uvs_are_named_and_the_maps_still_written(tmp_path):
     uv[:, 0] = np.minimum(uv[:, 0], 1 - uv[:, 0])  # the right half mirrored onto the left
     head = grid_head(STRETCH_U, uv=uv)
     lines: list[str] = []
-    written, _ = write_strain_maps(HeadStrainMaps(head, 32), tmp_path, report=lines.append)
+    written = write_strain_maps(HeadStrainMaps(head, 32), tmp_path, report=lines.append).files
     overlap = [line for line in lines if "overlap" in line]
     assert len(overlap) == 1 and overlap[0].startswith("warning: grid.obj: ")
     assert "triangles overlap in UV tile 1001" in overlap[0]
@@ -113,8 +114,8 @@ def test_turned_over_and_degenerate_triangles_are_reported_and_give_no_nan(tmp_p
         return q
 
     lines: list[str] = []
-    written, _ = write_strain_maps(HeadStrainMaps(grid_head({"fold": fold, "collapse": collapse}), 16),
-                                   tmp_path, fmt="exr", report=lines.append)
+    written = write_strain_maps(HeadStrainMaps(grid_head({"fold": fold, "collapse": collapse}), 16),
+                                tmp_path, fmt="exr", report=lines.append).files
     assert any(line.startswith("warning: fold: turns over ") for line in lines)
     assert "collapse: 2 degenerate triangles skipped (counted as no strain)" in lines
     for path in written[:-1]:
