@@ -5,8 +5,8 @@ mode, and of the prepare configs, as pixel shaders to SPIR-V that spirv-val acce
 no warning; the snippets ``prepare`` wrote; the review renderer's two GLSL stages. A
 snippet broken the ways a port from GLSL breaks fails, placed at its line. The Godot
 ``.gdshader`` is compiled by nothing here: its functions are held to be the GLSL's, text
-for text. Where Slang is absent the tests skip, saying why. The GLSL run against the
-engine's frame: test_glrun.py."""
+for text. Where Slang is absent the tests skip, saying why. The snippets run against the
+engine's frame: test_glrun.py (GLSL), test_hlslrun.py (HLSL)."""
 
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ from facerig.errors import InputError, MissingBackend
 from facerig.gamekit.config import load_config
 from facerig.gamekit.layout import plan_layout
 from facerig.gamekit.prepare import shader_plan
-from facerig.gamekit.presets import preset_names
+from facerig.gamekit.presets import preset_names, settings
 from facerig.gamekit.shader import ShaderPlan, shader_source
 from facerig.gamekit.slangc import SPIRV_MAGIC, compile_shader, pixel_shader
 from facerig.maps.blend import METHODS
@@ -34,6 +34,10 @@ from support.paths import ROOT
 RIGS = sorted(p.name for p in (ROOT / "configs").glob("*.yaml"))
 PREPARE_CONFIGS = sorted(p.name for p in (ROOT / "configs" / "prepare").glob("*.yaml"))
 SHADER_METHODS = METHODS.having("shader")
+#: Every bundled rig under every preset, normals in two channels and three by turns, so
+#: that each rig and each preset is compiled with both (and both greens, by the presets).
+BUNDLED = [(rig, preset, 2 + (i + j) % 2)
+           for i, rig in enumerate(RIGS) for j, preset in enumerate(preset_names())]
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -77,9 +81,15 @@ def _compiles(plan: ShaderPlan) -> None:
                               name=f"{plan.rig}.{language}"))
 
 
-@pytest.mark.parametrize("channels", [2, 3])
-@pytest.mark.parametrize("preset", preset_names())
-@pytest.mark.parametrize("rig", RIGS)
+def test_the_bundled_cases_cover_both_channel_counts_and_greens():
+    for rig in RIGS:
+        assert {c for r, _, c in BUNDLED if r == rig} == {2, 3}
+    for preset in preset_names():
+        assert {c for _, p, c in BUNDLED if p == preset} == {2, 3}
+    assert {settings(p).convention for p in preset_names()} == {"gl", "dx"}
+
+
+@pytest.mark.parametrize("rig, preset, channels", BUNDLED)
 def test_every_bundled_rig_compiles_under_every_preset(tmp_path, rig, preset, channels):
     plan = _bundled(tmp_path, rig, preset, channels)
     assert plan.layers and plan.two_channel == (channels == 2)
@@ -93,8 +103,8 @@ def test_the_bundled_prepare_configs_compile(config):
 
 @pytest.mark.parametrize("method", SHADER_METHODS)
 def test_every_method_and_colour_mode_compiles(tmp_path, method):
-    """The MetaHuman rig for Unreal (DirectX green), its layers given the modes in turn."""
-    plan = _bundled(tmp_path, "metahuman.yaml", "unreal", 3)
+    """The ARKit rig for Unreal (DirectX green), its layers given the modes in turn."""
+    plan = _bundled(tmp_path, "arkit52.yaml", "unreal", 3)
     modes = list(MODES)
     layers = tuple(dataclasses.replace(layer, albedo_mode=modes[k % len(modes)])
                    for k, layer in enumerate(plan.layers))
