@@ -104,7 +104,7 @@ class StrainPlan:
 
     def __init__(self, positions: np.ndarray, faces: np.ndarray, uv_faces: np.ndarray):
         positions = np.asarray(positions)
-        faces = np.asarray(faces, np.int64)
+        faces = np.ascontiguousarray(faces, np.int64)
         uv_faces = np.asarray(uv_faces, np.float64)
         if faces.ndim != 2 or faces.shape[1] != 3:
             raise InputError(f"expected Fx3 triangles, got shape {faces.shape}")
@@ -127,17 +127,36 @@ class StrainPlan:
         self.rest_inverse = np.linalg.inv(d0)  # Fx2x2: frame coordinates -> edge weights
         # A UV gradient of a function along frame direction a is M^-T a, with M the
         # frame -> UV map: the UV direction folds run across (see Strain.direction).
-        self.across = np.swapaxes(np.linalg.inv(uv_edges @ self.rest_inverse), 1, 2)
+        self.across = np.ascontiguousarray(
+            np.swapaxes(np.linalg.inv(uv_edges @ self.rest_inverse), 1, 2))
         self.area = 0.5 * np.linalg.norm(np.cross(edges[:, 0], edges[:, 1]), axis=1)
         self.rest_facing = _facing(self.normal, edges, faces, len(positions)) > 0
 
 
-    def __call__(self, deformed: np.ndarray) -> Strain:
-        deformed = np.asarray(deformed)
+    def _checked(self, deformed: np.ndarray) -> np.ndarray:
+        deformed = np.asarray(deformed, np.float64)
         if deformed.shape != (self.vertex_count, 3):
             raise InputError(f"{deformed.shape} deformed vertices for a mesh of "
                              f"({self.vertex_count}, 3)")
-        edges = _edges(deformed, self.faces)
+        return deformed
+
+    def __call__(self, deformed: np.ndarray) -> Strain:
+        """The strain of ``deformed`` (Vx3), by the numba kernel
+        (:mod:`facerig.heads.strain_kernel`)."""
+        from facerig.heads.strain_kernel import frame_strain
+
+        deformed = np.ascontiguousarray(self._checked(deformed))
+        count = len(self.faces)
+        out = Strain(np.empty(count), np.empty(count), np.empty((count, 2)),
+                     np.empty(count, bool), np.empty(count, bool))
+        frame_strain(deformed, self.faces, self.rest_inverse, self.across, self.rest_valid,
+                     self.rest_facing, DEGENERATE, out.compression, out.stretch, out.direction,
+                     out.valid, out.flipped)
+        return out
+
+    def reference(self, deformed: np.ndarray) -> Strain:
+        """The same strain in numpy array passes: the kernel's reference."""
+        edges = _edges(self._checked(deformed), self.faces)
         gradient = np.swapaxes(edges, 1, 2) @ self.rest_inverse  # Fx3x2: F = D1 D0^-1
         c = np.swapaxes(gradient, 1, 2) @ gradient  # Fx2x2: C = F^T F
         a, b, d = c[:, 0, 0], c[:, 0, 1], c[:, 1, 1]

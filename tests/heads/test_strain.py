@@ -276,3 +276,40 @@ def test_raised_brows_compress_the_forehead_vertically(ict_face, shape):
     weight = (maps.plan.area * strain.compression)[forehead]
     cosine = np.abs(np.einsum("ij,ij->i", strain.direction, up))[forehead]
     assert np.degrees(np.arccos(np.average(cosine, weights=weight))) < 15
+
+
+def same_strain(kernel, reference, direction_atol: float = 1e-9) -> None:
+    np.testing.assert_array_equal(kernel.valid, reference.valid)
+    np.testing.assert_array_equal(kernel.flipped, reference.flipped)
+    np.testing.assert_allclose(kernel.compression, reference.compression, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(kernel.stretch, reference.stretch, rtol=1e-9, atol=1e-12)
+    # where the two stretches nearly tie the direction is ill-conditioned: weight by their gap
+    gap = np.abs(kernel.stretch + kernel.compression)
+    error = np.abs(kernel.direction - reference.direction).max(axis=1)
+    assert (error * np.minimum(gap, 1) <= direction_atol).all()
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), crush=st.booleans())
+def test_the_kernel_matches_the_numpy_reference(seed, crush):
+    rng = np.random.default_rng(seed)
+    positions, faces = grid(5)
+    positions[:, 2] = rng.uniform(-0.5, 0.5, len(positions))
+    uv = positions[:, :2] / 5 + rng.uniform(-0.03, 0.03, (len(positions), 2))
+    moved = positions + rng.normal(0, 0.3, positions.shape)
+    if crush:  # some triangles degenerate, some turned over
+        moved[rng.integers(0, len(positions), 4)] = moved[0]
+    plan = StrainPlan(positions, faces, uv[faces])
+    same_strain(plan(moved), plan.reference(moved))
+
+
+def test_the_kernel_matches_the_reference_on_a_frame_of_ict(ict_head):
+    from facerig.heads import deform
+    from facerig.heads.strain import head_plan
+
+    plan = head_plan(ict_head)
+    weights = np.random.default_rng(17).uniform(0, 1, len(ict_head.shapes))
+    frame = deform(ict_head, weights)
+    kernel = plan(frame)
+    assert kernel.flipped.any() and kernel.valid.all()
+    same_strain(kernel, plan.reference(frame), direction_atol=1e-6)
