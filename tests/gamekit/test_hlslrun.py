@@ -1,10 +1,14 @@
 """The generated HLSL, built by Slang for the CPU and run by hlslrun on the exported
 textures, against the engine's offline frame: every method with a shader form, the albedo
 in every colour mode, DirectX green with two-channel normals. Where slangpy's CPU device
-or a C++ compiler is absent the tests skip, saying why. The same for the GLSL:
+or a C++ compiler is absent the tests skip, saying why; without slangpy, running is a
+MissingBackend. The same for the GLSL:
 test_glrun.py; the HLSL compiled to SPIR-V: test_slangc.py."""
 
 from __future__ import annotations
+
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -95,3 +99,16 @@ def test_a_texture_the_snippet_declares_must_be_given(exported):
     lacking = {k: v for k, v in textures.items() if k != "facerig_masks_masks1"}
     with pytest.raises(InputError, match="samples facerig_masks_masks1, which textures lacks"):
         run_hlsl(snippet, ENTRIES, lacking, UNIFORMS)
+
+
+def test_without_slangpy_running_is_a_missing_backend():
+    code = ("import sys; sys.modules['slangpy'] = None\n"
+            "import numpy as np\n"
+            "from facerig.gamekit.hlslrun import run_hlsl\n"
+            "run_hlsl('float3 one(float2 uv) { return 1.0; }', ['one'], "
+            "{'t': np.zeros((2, 2))}, {})\n")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120)
+    assert run.returncode == 1
+    assert "facerig.errors.MissingBackend: running HLSL on the CPU needs slangpy" in run.stderr
+    assert run.stderr.rstrip().endswith("install it with `pip install slangpy`")
