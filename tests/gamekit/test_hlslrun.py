@@ -2,8 +2,8 @@
 textures, against the engine's offline frame: every method with a shader form, the albedo
 in every colour mode, DirectX green with two-channel normals. Where slangpy's CPU device
 or a C++ compiler is absent the tests skip, saying why; without slangpy, running is a
-MissingBackend. The same for the GLSL:
-test_glrun.py; the HLSL compiled to SPIR-V: test_slangc.py."""
+MissingBackend. The same for the GLSL: test_glrun.py; the HLSL compiled to SPIR-V:
+test_slangc.py."""
 
 from __future__ import annotations
 
