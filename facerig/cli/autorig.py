@@ -15,7 +15,8 @@ def _autorig(args: argparse.Namespace) -> None:
 
     layers = autorig(args.head, args.output, wrinkles=args.wrinkles, size=args.size,
                      base=args.base, method=resolve(args.method), choices=args.choices,
-                     face_materials=args.face_materials)
+                     face_materials=[name.strip() for name in args.face_materials.split(",")
+                                     if name.strip()])
     if not args.quiet:
         for layer in layers:
             print(f"{layer.region.name}: {', '.join(t.input for t in layer.driver.terms)} "
@@ -55,7 +56,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         f"(default compound)")
     p.add_argument("--choices", metavar="FILE",
                    help="YAML mapping layer names to wrinkle maps, overriding the choice")
-    p.add_argument("--face-materials", nargs="+", default=[], metavar="NAME",
-                   help="the materials the maps cover (default: the one named like face)")
+    p.add_argument("--face-materials", default="", metavar="M1,M2",
+                   help="the materials the maps cover (default: the one named like face, "
+                        "else the first)")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
     p.set_defaults(func=_autorig)
