@@ -53,6 +53,7 @@ nav:
       - The frame engine: engine.md
       - Baking sequences: bake.md
       - Turntables and review: review.md
+      - Strain maps: strain.md
       - Game assets: gamekit.md
       - The demo face: demo-face.md
   - Reference:

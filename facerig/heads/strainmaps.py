@@ -31,8 +31,9 @@ from facerig.heads.uvraster import UVRaster, texel_triangles, tile_origin
 __all__ = ["PNG_SCALE", "EXAMPLES", "ShapeMaps", "HeadStrainMaps", "direction_code",
            "uv_tiles", "thumbnail", "WrittenMaps", "write_strain_maps"]
 
-#: PNG codes are ``min(1, value / PNG_SCALE)`` of 65535: full scale is a log strain of 1
-#: (a principal stretch of e, or shortened to 1/e = 37 %), a 16-bit step 1.5e-5.
+#: PNG codes are ``min(1, value / PNG_SCALE)`` of 65535: full scale is a log strain of 2
+#: (stretched 7.4 times, or shortened to 13.5 %; past it only creased mouth corners and
+#: lid margins go), a 16-bit step 3e-5.
 PNG_SCALE = 2.0
 #: How many triangle numbers a message names as examples.
 EXAMPLES = 5
