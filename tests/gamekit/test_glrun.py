@@ -4,8 +4,6 @@ snippets as text: test_shader.py."""
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,31 +13,13 @@ from facerig.gamekit import plan_prepare, run_prepare
 from facerig.gamekit.glrun import run_glsl
 from facerig.gamekit.prepare import shader_plan
 from facerig.gamekit.shader import identifier, shader_source
-from facerig.io.images import read_image
 from facerig.maps.blend import method_names
-from facerig.maps.colour import srgb_to_linear
 from facerig.maps.normals import encode
 
+from support.exported import exported_textures
 from support.gamekit import STEP, make_config
 
 WEIGHTS = {"brow_L": 0.8, "brow_R": 0.35, "cheek_L": 1.0, "cheek_R": 0.55}
-
-
-def _textures(plan, out: Path) -> dict[str, np.ndarray]:
-    """Every exported texture the snippet samples, as an engine samples it (colour as sRGB)."""
-    s, rig = plan.settings, plan.rig.name
-    textures = {"facerig_base_normal": read_image(out / f"{s.name('base_normal', rig)}.png"),
-                "facerig_base_albedo": srgb_to_linear(
-                    read_image(out / f"{s.name('base_albedo', rig)}.png"))}
-    for group in plan.layout.groups:
-        textures[f"facerig_{group}_layer"] = read_image(
-            out / f"{s.name('wrinkle_layer', rig, group=group)}.png")
-        textures[f"facerig_{group}_albedo"] = srgb_to_linear(
-            read_image(out / f"{s.name('wrinkle_albedo', rig, group=group)}.png"))
-    manifest = json.loads((out / s.name("manifest", rig)).read_text())
-    for name, entry in manifest["textures"].items():
-        textures[f"facerig_masks_{name}"] = read_image(out / entry["file"])
-    return textures
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +27,7 @@ def exported(tmp_path_factory):
     folder = tmp_path_factory.mktemp("shader")
     plan = plan_prepare(make_config(folder, "bits: 16\ndither: false\n"))
     run_prepare(plan)
-    return plan, _textures(plan, folder / "out")
+    return plan, exported_textures(plan, folder / "out")
 
 
 @pytest.mark.parametrize("method", method_names())
@@ -73,7 +53,7 @@ def test_two_channel_directx_exports_rebuild_z_in_the_shader(tmp_path):
     plan = plan_prepare(make_config(tmp_path, "bits: 16\ndither: false\nnormal_channels: 2\n"
                                               "convention: dx\n"))
     run_prepare(plan)
-    textures = _textures(plan, tmp_path / "out")
+    textures = exported_textures(plan, tmp_path / "out")
     assert np.all(textures["facerig_base_normal"][..., 2] == 0)
     snippet = shader_source("glsl", shader_plan(plan.rig, plan.layout, plan.settings))
     uniforms = {f"facerig_w_{identifier(k)}": v for k, v in WEIGHTS.items()}
