@@ -11,7 +11,7 @@ from facerig.cli.maps import add_bits_option, add_repair_option
 from facerig.curves.curve import Curve
 from facerig.curves.readers.livelink import GAP_RULES
 from facerig.curves.timing import parse_fps, parse_frame_range
-from facerig.rig import load_rig
+from facerig.rig import Rig, load_rig
 
 __all__ = ["register", "add_curve_options", "CurveOptions"]
 
@@ -78,6 +78,26 @@ def _validate(args: argparse.Namespace) -> None:
                 print(f"    layer {layer.name} only in {', '.join(map(str, tiles))}")
     size = "each tile's base normal map's size" if rig.tiles else "the base normal map's size"
     print(f"  files ({len(rig.files)}) all present, readable and {size}")
+    if rig.head is not None or rig.tension_layers:
+        _validate_tension(rig)
+
+
+def _validate_tension(rig: Rig) -> None:
+    """The rig's head read, and each tension layer's mask measured on it."""
+    from facerig.autorig.tension import TensionPlan
+    from facerig.heads import load_head
+
+    tension = [layer.name for layer in rig.tension_layers]
+    print(f"  weights from {rig.weights_from}; layers with tension {_names(tension)}")
+    if rig.head is None:
+        return
+    head = load_head(rig.head.path)
+    print(f"  head {rig.head.path}: {len(head.positions):,} vertices, {len(head.faces):,} "
+          f"triangles, {len(head.shapes)} shapes")
+    if tension:
+        plan = TensionPlan.of_rig(rig, head)
+        print(f"    tension measured on {len(plan.triangles):,} triangles that shapes move "
+              f"under the masks")
 
 
 def _weights(args: argparse.Namespace) -> None:
@@ -90,8 +110,19 @@ def _weights(args: argparse.Namespace) -> None:
     if args.plot:
         check_plot_path(args.plot)
     rig = load_rig(args.rig)
+    tension = args.tension is not None or rig.weights_from == "tension"
+    if tension:
+        from facerig.autorig.tension import TensionPlan, rig_head, tension_table
+
+        head = rig_head(rig, args.tension)
+        plan = TensionPlan.of_rig(rig, head)  # the masks read and checked before the curves
     curves = options.read(args.curves, report=print)  # what was found, assumed
-    table = rig_weights(rig, curves, options.fps, frames=frames, source=str(args.curves))
+    if tension:
+        table = tension_table(rig, head, curves, options.fps, frames=frames,
+                              source=str(args.curves), plan=plan)
+        print(f"tension: {len(plan.names)} layers weighed from {head.source}'s strain")
+    else:
+        table = rig_weights(rig, curves, options.fps, frames=frames, source=str(args.curves))
     if args.plot:
         plot_weights(args.plot, table, title=f"{Path(args.curves).name} through {rig.name}")
     write_weights_csv(args.output, table)
@@ -125,6 +156,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "weights", help="per-frame layer weights of a rig driven by curves",
         description="Evaluate RIG's layer weights at each frame of CURVES (.anim, Live Link "
                     "Face .csv, keyframes .yaml/.json, glTF) and write one CSV row per frame. "
+                    "With --tension (or a rig with weights_from: tension), layers with "
+                    "tension are weighed from the head's strain at each frame instead. "
                     "Prints the rate each file's times were read at, and a take's dropouts.",
     )
     p.add_argument("rig", metavar="RIG")
@@ -134,6 +167,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_curve_options(p)
     p.add_argument("-o", "--output", required=True, metavar="weights.csv")
     p.add_argument("--plot", metavar="weights.png", help="also draw inputs and weights over time")
+    p.add_argument("--tension", metavar="HEAD",
+                   help="weigh each layer that has tension: {gain: G} from HEAD (a folder of "
+                        "OBJ files or a mesh with blendshapes) deformed by CURVES: G times the "
+                        "mean compression under the layer's mask, clamped to 0..1 (a rig with "
+                        "weights_from: tension does so with its own head)")
     p.set_defaults(func=_weights)
 
     p = subparsers.add_parser(

@@ -301,3 +301,68 @@ def test_unknown_pose_lists_valid_ones(rig: Path, tmp_path: Path, capsys) -> Non
     assert code == 2
     assert "unknown pose 'joy'" in err and "poses: neutral, raised" in err
     assert outputs(tmp_path) == before
+
+
+# --- weights in tension mode ---------------------------------------------------------------
+
+SMILE, BLINK = [0.0, 0.3, 0.7, 1.0], [0.2, 0.4, 0.6, 0.8]
+
+
+def write_take(path: Path) -> Path:
+    """Keyframes at frames 0..3 of MouthSmileLeft and EyeBlinkLeft (SMILE, BLINK)."""
+    lines = ["fps: 24", "channels:"]
+    for name, values in (("MouthSmileLeft", SMILE), ("EyeBlinkLeft", BLINK)):
+        lines += [f"  {name}:", "    keys:"]
+        lines += [f"    - {{frame: {f}, value: {v}}}" for f, v in enumerate(values)]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def read_columns(path: Path) -> dict[str, list[float]]:
+    with path.open() as f:
+        rows = list(csv.DictReader(f))
+    return {key: [float(row[key]) for row in rows] for key in rows[0]}
+
+
+def test_weights_from_tension(tmp_path: Path, capsys, random_normals) -> None:
+    from support.planes import N
+    from support.tension import smile_weight, write_tension_rig
+
+    rig = write_tension_rig(tmp_path, random_normals(N, N, min_z=0.5))
+    take = write_take(tmp_path / "take.yaml")
+    code, out, err = run(capsys, "weights", rig, take, "-o", tmp_path / "w.csv")
+    assert code == 0, err
+    assert "tension: 1 layers weighed from" in out
+    columns = read_columns(tmp_path / "w.csv")
+    np.testing.assert_allclose(columns["smile"], smile_weight(SMILE), atol=2e-6)
+    np.testing.assert_allclose(columns["blink"], BLINK, atol=1e-6)
+    # a rig weighed by drivers takes its head from --tension, and its drivers without
+    drivers = tmp_path / "drivers.yaml"
+    drivers.write_text(rig.read_text().replace("weights_from: tension\n", "")
+                       .replace("head: head\n", ""))
+    assert run(capsys, "weights", drivers, take, "--tension", tmp_path / "head",
+               "-o", tmp_path / "t.csv")[0] == 0
+    assert (tmp_path / "t.csv").read_text() == (tmp_path / "w.csv").read_text()
+    assert run(capsys, "weights", drivers, take, "-o", tmp_path / "d.csv")[0] == 0
+    np.testing.assert_allclose(read_columns(tmp_path / "d.csv")["smile"],
+                               0.5 * np.array(SMILE), atol=1e-6)
+
+
+def test_validate_reports_the_head_and_its_tension_layers(tmp_path: Path, capsys,
+                                                          random_normals) -> None:
+    from support.planes import N
+    from support.tension import write_tension_rig
+
+    rig = write_tension_rig(tmp_path, random_normals(N, N, min_z=0.5))
+    code, out, err = run(capsys, "validate", rig)
+    assert code == 0, err
+    assert "weights from tension; layers with tension (1) smile" in out
+    assert f"head {tmp_path / 'head'}: 1,681 vertices, 3,200 triangles, 1 shapes" in out
+
+
+def test_tension_without_tension_layers_is_refused(rig: Path, tmp_path: Path, capsys) -> None:
+    take = write_take(tmp_path / "take.yaml")
+    code, _, err = run(capsys, "weights", rig, take, "--tension", tmp_path / "nohead",
+                       "-o", tmp_path / "w.csv")
+    assert code == 2 and not (tmp_path / "w.csv").exists()
+    assert "no layer has tension: {gain: G}" in err  # said before the head is looked for
