@@ -21,7 +21,7 @@ from facerig.blender.nodes import Inexpressible, Program, Value, translate
 from facerig.curves.names import apple_raw_name, livelink_name
 from facerig.errors import FacerigError, InputError, MissingBackend
 from facerig.heads.names import match_shapes
-from facerig.io.files import atomic_target, ensure_folder, read_bytes, staged, write_text
+from facerig.io.files import atomic_target, ensure_folder, read_bytes, staged, unstaged, write_text
 from facerig.maps.blend import METHODS
 from facerig.rig.schema import Rig
 
@@ -198,14 +198,15 @@ def find_blender(given: str | None = None) -> list[str]:
 
 def write_blender(export: BlenderExport, folder: str | os.PathLike, *, blend: bool = False,
                   blender: str | None = None, mkdir: bool = False) -> list[Path]:
-    """Write the folder: maps, head, the script; then, with ``blend``, the .blend that
-    Blender makes by running the script. Returns the files written."""
+    """Write the folder: maps, head, the script, landing together; then, with ``blend``,
+    the .blend that Blender makes by running the script (where Blender fails, the folder
+    stays without it). Returns the files written."""
     folder = Path(folder)
     if not folder.is_dir() and not mkdir:
         raise InputError(f"{folder}: output folder does not exist (give --mkdir to make it)")
     command = find_blender(blender) if blend else None
     written = []
-    with staged():
+    with unstaged(), staged():  # the folder lands whole before Blender reads it
         ensure_folder(folder / "maps")
         for source, name in export.copies:
             with atomic_target(folder / name) as tmp:

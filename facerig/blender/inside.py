@@ -252,7 +252,8 @@ def key_take(obj, keys):
     fps = take["fps"]
     scene.render.fps = max(1, round(fps))
     scene.render.fps_base = scene.render.fps / fps
-    frames = [take["start"] + i for i in range(len(next(iter(take["keys"].values()))))]
+    count = len(next(iter(take["keys"].values()))["values"])
+    frames = [take["start"] + i for i in range(count)]
     scene.frame_start, scene.frame_end = frames[0], frames[-1]
     shape_keys = obj.data.shape_keys
     for channel, spec in take["keys"].items():

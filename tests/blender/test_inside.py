@@ -59,7 +59,7 @@ def baked(tmp_path_factory: pytest.TempPathFactory) -> dict:
         references[method] = {kind: read_image(out / f"{kind}.{frame:04d}.png")[..., :3]
                               for kind in ("normal", "albedo")}
         bakes.append({"script": str(out / f"facerig_t_{method}.py"), "inputs": inputs,
-                      "size": 128, "out": str(out / "blender")})
+                      "size": 128, "out": str(out / "blender"), "interpolation": "Closest"})
     run_job(folder, {"bakes": bakes})
     return {method: {kind: (np.load(folder / method / f"blender_{kind}.npy"),
                             references[method][kind]) for kind in ("normal", "albedo")}
@@ -156,7 +156,10 @@ def test_the_blend_plays_the_take_on_the_head_and_renders(tmp_path: Path) -> Non
     i = list(table.frames).index(frame)
     assert result["fps"] == pytest.approx(24.0)
     assert result["range"] == [int(table.frames[0]), int(table.frames[-1])]
-    assert result["keys"]["jawOpen"] == pytest.approx(inputs["jawOpen"], abs=1e-6)
+    shared = [name for name in inputs if name in result["keys"]]
+    assert len(shared) == len(inputs)  # the head has a shape for every input of the rig
+    for name in shared:
+        assert result["keys"][name] == pytest.approx(inputs[name], abs=1e-6)
     for layer, weights in table.weights.items():
         assert result["weights"][layer] == pytest.approx(weights[i], abs=1e-5)
     image = read_image(tmp_path / "frame.png")

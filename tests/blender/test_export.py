@@ -1,0 +1,82 @@
+"""What ``facerig blender`` puts in its folder: the rig's files as they are, each once,
+the head, and a script holding the rig's program, drivers and take; bad input is refused
+before anything is written."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from facerig.blender import plan_blender, write_blender
+from facerig.blender.export import script_text
+from facerig.errors import InputError
+from facerig.rig.parse import load_rig
+from facerig.rig.weights import load_curves
+
+from support.blender import shrunk_rig
+from support.paths import ROOT
+
+TAKE = ROOT / "configs" / "performances" / "demo.csv"
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The arkit52 rig on 32x32 maps."""
+    return shrunk_rig(tmp_path_factory.mktemp("rig"), "small", size=32)
+
+
+def _payload(script: Path) -> dict:
+    line = next(l for l in script.read_text().splitlines() if l.startswith("RIG = json.loads("))
+    return json.loads(json.loads(line[len("RIG = json.loads("):-1]))
+
+
+def test_the_folder_holds_the_rigs_files_and_the_script(tmp_path: Path, small: Path) -> None:
+    rig = load_rig(small)
+    written = write_blender(plan_blender(rig, head=ROOT / "maps" / "head.glb", take=TAKE),
+                            tmp_path / "out", mkdir=True)
+    script = tmp_path / "out" / "facerig_small.py"
+    assert script in written
+    payload = _payload(script)
+    assert payload["rig"] == "small" and payload["layers"] == [layer.name for layer in rig.layers]
+    # each file once, byte for byte; albedo is colour, the rest data
+    for spec in payload["images"]:
+        copy = tmp_path / "out" / spec["file"]
+        source = next(p for p in rig.files if p.name == copy.name)
+        assert copy.read_bytes() == source.read_bytes()
+        assert spec["data"] == ("albedo" not in copy.name)
+    assert len(payload["images"]) == len(rig.files)
+    assert (tmp_path / "out" / payload["head"]).read_bytes() == (ROOT / "maps" / "head.glb").read_bytes()
+    # the take: every head shape keyed per frame with its curve's values
+    take = payload["take"]
+    curves = load_curves(TAKE, 24.0)
+    values = np.asarray(take["keys"]["mouthSmileLeft"]["values"])
+    seconds = (take["start"] + np.arange(len(values))) / 24.0
+    np.testing.assert_allclose(values, curves["MouthSmileLeft"].evaluate(seconds), atol=1e-6)
+    assert take["fps"] == 24.0 and len(take["keys"]) == 37
+    assert payload["inputs"]["mouthSmileLeft"]["spellings"][0] == "mouthsmileleft"
+    assert "import facerig" not in script.read_text() and "yaml" not in script.read_text()
+
+
+def test_the_script_compiles_and_names_no_facerig_module(tmp_path: Path, small: Path) -> None:
+    rig = load_rig(small)
+    text = script_text(plan_blender(rig))
+    compile(text, "facerig_small.py", "exec")
+    imports = {line.split()[1] for line in text.splitlines()
+               if line.startswith(("import ", "from "))}
+    assert imports <= {"json", "os", "sys", "bpy"}
+
+
+def test_a_head_blender_cannot_import_shapes_from_is_refused(tmp_path: Path, small: Path) -> None:
+    rig = load_rig(small)
+    with pytest.raises(InputError, match=r"head.obj: Blender imports a head's shapes from glTF"):
+        plan_blender(rig, head=ROOT / "maps" / "head.obj")
+
+
+def test_a_missing_folder_is_refused_unless_made(tmp_path: Path, small: Path) -> None:
+    export = plan_blender(load_rig(small))
+    with pytest.raises(InputError, match="output folder does not exist"):
+        write_blender(export, tmp_path / "none")
+    assert not (tmp_path / "none").exists()
