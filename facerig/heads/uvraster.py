@@ -17,7 +17,7 @@ import numpy as np
 
 from facerig.errors import InputError
 
-__all__ = ["UVRaster", "texel_triangles", "rasterise", "pad_seams", "tile_origin"]
+__all__ = ["MAX_SIDE", "UVRaster", "texel_triangles", "rasterise", "pad_seams", "tile_origin"]
 
 
 def tile_origin(tile: int) -> tuple[int, int]:
@@ -27,10 +27,16 @@ def tile_origin(tile: int) -> tuple[int, int]:
     return (tile - 1001) % 10, (tile - 1001) // 10
 
 
+#: The largest side drawn: a 16K map, as the image reader's limit.
+MAX_SIDE = 16384
+
+
 def _shape(size: int | tuple[int, int]) -> tuple[int, int]:
     height, width = (size, size) if np.ndim(size) == 0 else tuple(size)
-    if not (int(height) == height >= 1 and int(width) == width >= 1):
-        raise InputError(f"size {size!r}: expected a positive texel count or (height, width)")
+    if not (int(height) == height and int(width) == width
+            and 1 <= height <= MAX_SIDE and 1 <= width <= MAX_SIDE):
+        raise InputError(f"size {size!r}: expected a texel count 1 to {MAX_SIDE}, or "
+                         f"(height, width)")
     return int(height), int(width)
 
 

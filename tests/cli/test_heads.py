@@ -179,7 +179,7 @@ def test_strain_exr_and_a_chosen_shape(tmp_path, head):
     (["--shapes", "nosuch"], "no shape named 'nosuch'"),
     (["--tile", "1002"], "no triangle's UVs lie in tile 1002 (they lie in 1001)"),
     (["--material", "skni"], "no material named 'skni' (it has skin, lips); did you mean 'skin'?"),
-    (["--size", "0"], "size 0: expected a positive texel count"),
+    (["--size", "0"], "size 0: expected a texel count 1 to 16384"),
 ])
 def test_strain_refuses_a_bad_request_and_writes_nothing(tmp_path, head, extra, message, capsys):
     out = tmp_path / "strain"

@@ -155,7 +155,8 @@ def test_degenerate_and_non_finite_triangles_cover_nothing():
 
 @pytest.mark.parametrize("call, message", [
     (lambda: texel_triangles(checker(1), 8, tile=1000), "tile 1000"),
-    (lambda: texel_triangles(checker(1), 0), "size 0"),
+    (lambda: texel_triangles(checker(1), 0), "size 0: expected a texel count 1 to 16384"),
+    (lambda: texel_triangles(checker(1), (8, 20000)), "size (8, 20000)"),
     (lambda: texel_triangles(np.zeros((2, 3)), 8), "Fx3x2"),
     (lambda: rasterise(checker(1), np.zeros(3), 8), "(F,) or (F, C)"),
     (lambda: rasterise(checker(1), np.zeros(2), 8, corners=True), "(F, 3) or (F, 3, C)"),
