@@ -46,7 +46,7 @@ def uv_tiles(uv_faces: np.ndarray) -> np.ndarray:
     return (1001 + np.floor(centre[:, 0]) + 10 * np.floor(centre[:, 1])).astype(np.int64)
 
 
-def examples(indices: np.ndarray) -> str:
+def _examples(indices: np.ndarray) -> str:
     """``count (e.g. 3, 17, 40, ...)``: a few triangle numbers for a message."""
     shown = ", ".join(str(i) for i in indices[:EXAMPLES])
     return f"{len(indices):,} (e.g. {shown}{', ...' if len(indices) > EXAMPLES else ''})"
@@ -204,7 +204,7 @@ def write_strain_maps(maps: HeadStrainMaps, folder: str | os.PathLike, *, fmt: s
         head.shape_index(name)
     say = report or (lambda line: None)
     if len(maps.overlapping):
-        say(f"warning: {head.source}: {examples(maps.overlapping)} triangles overlap in UV "
+        say(f"warning: {head.source}: {_examples(maps.overlapping)} triangles overlap in UV "
             f"tile {tile}; where they do, the lowest-numbered triangle's strain is drawn")
     if maps.left_out:
         say(f"{head.source}: tile {tile} draws {', '.join(maps.materials)}; left out, as "
@@ -226,7 +226,7 @@ def write_strain_maps(maps: HeadStrainMaps, folder: str | os.PathLike, *, fmt: s
         shape = maps.shape(name)
         entry = _summary(shape, coverage)
         if len(shape.flipped):
-            say(f"warning: {name}: turns over {examples(shape.flipped)} triangles")
+            say(f"warning: {name}: turns over {_examples(shape.flipped)} triangles")
         extra = shape.degenerate - maps.rest_degenerate
         if extra:
             say(f"{name}: {extra:,} degenerate triangles skipped (counted as no strain)")
