@@ -15,6 +15,7 @@ masks meet at the midline (the glabella's lines are one fold, not two).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from itertools import zip_longest
 
 import numpy as np
@@ -65,8 +66,9 @@ class FaceStrain:
     plan: StrainPlan
     face: np.ndarray
     strains: dict[str, Strain]
+    _combinations: dict[tuple, Strain] = field(default_factory=dict, repr=False)
 
-    @property
+    @cached_property
     def area(self) -> np.ndarray:
         return np.where(self.face, self.plan.area, 0.0)
 
@@ -80,15 +82,18 @@ class FaceStrain:
         return float((values * weight).sum() / total) if total > 0 else 0.0
 
     def combined(self, weights: dict[str, float]) -> Strain:
-        """The strain of the head with its shapes at ``weights`` (others 0); one shape at
-        full strength is its strain as :func:`face_strain` measured it."""
+        """The strain of the head with its shapes at ``weights`` (others 0), measured once
+        for each set of weights; one shape at full strength is :attr:`strains`' own."""
         (name, weight), *more = weights.items()
         if not more and weight == 1.0 and name in self.strains:
             return self.strains[name]
-        values = np.zeros(len(self.head.shapes), np.float32)
-        for name, weight in weights.items():
-            values[self.head.shape_index(name)] = weight
-        return self.plan(deform(self.head, values))
+        key = tuple(sorted(weights.items()))
+        if key not in self._combinations:
+            values = np.zeros(len(self.head.shapes), np.float32)
+            for name, weight in weights.items():
+                values[self.head.shape_index(name)] = weight
+            self._combinations[key] = self.plan(deform(self.head, values))
+        return self._combinations[key]
 
 
 def face_triangles(head: Head, face_materials: tuple[str, ...] = ()) -> np.ndarray:
