@@ -97,7 +97,8 @@ def main() -> None:
     if not args.no_render:
         rows["render 512x512"] = render_ms(head, frame, 512, args.repeat)
     print(f"\ntension per frame ({len(head.positions):,} vertices, {len(plan.faces):,} triangles)")
-    print(f"{'':>28} {'best ms':>8} {'of kernel':>10}" + ("" if args.no_render else f" {'of render':>10}"))
+    header = f"{'':>28} {'best ms':>8} {'of kernel':>10}"
+    print(header + ("" if args.no_render else f" {'of render':>10}"))
     for label, ms in rows.items():
         line = f"{label:>28} {ms:>8.2f} {ms / rows['strain (kernel)']:>9.1f}x"
         if not args.no_render:

@@ -119,7 +119,8 @@ class StrainPlan:
                        np.einsum("fkc,fc->fk", edges, e2)], axis=1)  # rows: frame axis
         uv_edges = np.stack([uv_faces[:, 1] - uv_faces[:, 0], uv_faces[:, 2] - uv_faces[:, 0]],
                             axis=2)  # columns: edge
-        uv_area2 = np.abs(np.linalg.det(uv_edges))
+        uv_area2 = np.abs(uv_edges[:, 0, 0] * uv_edges[:, 1, 1]
+                          - uv_edges[:, 0, 1] * uv_edges[:, 1, 0])
         uv_scale = np.max(np.abs(uv_edges), axis=(1, 2)) ** 2
         self.rest_valid = ~_flat(edges) & (uv_area2 > DEGENERATE * uv_scale)
         d0[~self.rest_valid] = np.eye(2)

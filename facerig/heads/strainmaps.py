@@ -140,8 +140,9 @@ def _choose(head: Head, uv_faces: np.ndarray, size: int | tuple[int, int], tile:
         chosen = []
         for name in materials:
             if name not in head.materials:
+                hint = did_you_mean(name, head.materials)
                 raise InputError(f"{head.source}: no material named {name!r} (it has "
-                                 f"{', '.join(head.materials)}){did_you_mean(name, head.materials)}")
+                                 f"{', '.join(head.materials)}){hint}")
             if head.materials.index(name) not in present:
                 raise InputError(f"{head.source}: material {name!r} has no UVs in tile {tile}")
             chosen.append(head.materials.index(name))

@@ -36,8 +36,9 @@ def strain_sheet(images: Mapping[str, np.ndarray], coverage: np.ndarray, *,
         scale = float(np.percentile(values, 99.5)) if values.size else 0.0
     scale = scale if scale > 0 else 1.0
     layout = (_LAYOUT * np.asarray(coverage, np.float32))[..., None]
-    cards = [Card(name, [np.maximum(heat(image / scale), layout)], [f"peak {(peaks or {}).get(name, image.max()):.3f}"])
-             for name, image in images.items()]
+    peaks = peaks or {}
+    cards = [Card(name, [np.maximum(heat(image / scale), layout)],
+                  [f"peak {peaks.get(name, image.max()):.3f}"]) for name, image in images.items()]
     ramp = np.broadcast_to(np.linspace(0, 1, tile, dtype=np.float32), (tile, tile))
     cards.append(Card("scale", [heat(ramp)], [f"0 .. {scale:.3f} (ln)"]))
     return contact_sheet(cards, columns=columns, tile=tile, font=13)

@@ -157,7 +157,8 @@ def test_a_triangle_turned_over_is_flagged():
     moved = positions.copy()
     moved[4] = (2.2, 2.2, 0.0)  # the centre pushed past the far corner
     strain = triangle_strain(positions, moved, faces, (positions[:, :2] / 2)[faces])
-    normals = np.cross(moved[faces[:, 1]] - moved[faces[:, 0]], moved[faces[:, 2]] - moved[faces[:, 0]])
+    corners = moved[faces]
+    normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
     assert strain.flipped.any()
     np.testing.assert_array_equal(strain.flipped, strain.valid & (normals[:, 2] < 0))
 
@@ -180,11 +181,14 @@ def test_bad_input_is_an_input_error(faces, uv, deformed, message):
 #: mesh (the left eye's opening and the mouth's, holes in the face's surface): x and y
 #: ranges of a triangle's centroid in the neutral, in front of z = 5.
 REGIONS = {
-    "forehead": lambda eye, mouth: ((eye.inner - 1.0, eye.outer + 0.5), (eye.top + 2.75, eye.top + 5.75)),
+    "forehead": lambda eye, mouth: ((eye.inner - 1.0, eye.outer + 0.5),
+                                    (eye.top + 2.75, eye.top + 5.75)),
     "nasolabial": lambda eye, mouth: ((mouth.corner - 0.3, mouth.corner + 1.5),
                                       (mouth.middle - 0.25, mouth.middle + 2.35)),
-    "crows_feet": lambda eye, mouth: ((eye.outer + 0.35, eye.outer + 2.05), (eye.middle - 1.0, eye.middle + 1.0)),
-    "lower_lid": lambda eye, mouth: ((eye.inner + 0.15, eye.outer - 0.05), (eye.bottom - 1.2, eye.bottom - 0.1)),
+    "crows_feet": lambda eye, mouth: ((eye.outer + 0.35, eye.outer + 2.05),
+                                      (eye.middle - 1.0, eye.middle + 1.0)),
+    "lower_lid": lambda eye, mouth: ((eye.inner + 0.15, eye.outer - 0.05),
+                                     (eye.bottom - 1.2, eye.bottom - 0.1)),
 }
 #: Where each shape folds the skin: those regions must compress more than the others.
 FOLDS = {"browInnerUp_L": ("forehead",), "browOuterUp_L": ("forehead",),
@@ -197,7 +201,8 @@ class Opening:
     x, ``bottom``/``top``/``middle`` y."""
 
     def __init__(self, points: np.ndarray):
-        (self.inner, self.bottom), (self.outer, self.top) = points[:, :2].min(0), points[:, :2].max(0)
+        (self.inner, self.bottom) = points[:, :2].min(axis=0)
+        (self.outer, self.top) = points[:, :2].max(axis=0)
         self.corner, self.middle = self.outer, points[:, 1].mean()
 
 
@@ -216,8 +221,9 @@ def openings(head) -> tuple[Opening, Opening]:
     _, label = connected_components(graph, directed=False)
     loops = [head.positions[np.unique(boundary[label[boundary[:, 0]] == k])]
              for k in np.unique(label[boundary[:, 0]])]
-    eye = next(p for p in loops if p[:, 0].mean() > 1 and p[:, 1].mean() > 0 and len(p) < 100)
-    mouth = next(p for p in loops if abs(p[:, 0].mean()) < 0.1 and p[:, 1].mean() < 0 and len(p) < 100)
+    holes = [p for p in loops if len(p) < 100]  # not the face's outer edge
+    eye = next(p for p in holes if p[:, 0].mean() > 1 and p[:, 1].mean() > 0)
+    mouth = next(p for p in holes if abs(p[:, 0].mean()) < 0.1 and p[:, 1].mean() < 0)
     return Opening(eye), Opening(mouth)
 
 

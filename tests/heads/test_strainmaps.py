@@ -45,8 +45,9 @@ def test_the_files_hold_the_values_at_their_scale(tmp_path, fmt, step):
     maps = HeadStrainMaps(grid_head(STRETCH_U), 16)
     written = write_strain_maps(maps, tmp_path / "out", fmt=fmt, side=4)
     names = sorted(p.name for p in written.files)
-    assert names == sorted([f"{s}_{k}.1001.{fmt}" for s in STRETCH_U
-                            for k in ("compression", "stretch", "direction")] + ["strain.1001.json"])
+    kinds = ("compression", "stretch", "direction")
+    assert names == sorted([f"{s}_{k}.1001.{fmt}" for s in STRETCH_U for k in kinds]
+                           + ["strain.1001.json"])
     scale = PNG_SCALE if fmt == "png" else 1.0
     stretch = read_image(tmp_path / "out" / f"stretchU_stretch.1001.{fmt}")[..., 0] * scale
     np.testing.assert_allclose(stretch, np.log(1.2), atol=step)
@@ -55,7 +56,8 @@ def test_the_files_hold_the_values_at_their_scale(tmp_path, fmt, step):
     np.testing.assert_allclose(signed, np.broadcast_to((-1, 0, 0), (16, 16, 3)), atol=2 / 65535)
     sidecar = json.loads((tmp_path / "out" / "strain.1001.json").read_text())
     assert sidecar["png_scale"] == PNG_SCALE and sidecar["size"] == [16, 16]
-    assert sidecar["shapes"]["squeezeV"]["max_compression"] == pytest.approx(-np.log(0.75), abs=1e-6)
+    peak = sidecar["shapes"]["squeezeV"]["max_compression"]
+    assert peak == pytest.approx(-np.log(0.75), abs=1e-6)
     assert written.record == sidecar
     assert written.thumbnails["squeezeV"].shape == (4, 4)
     np.testing.assert_allclose(written.thumbnails["squeezeV"], -np.log(0.75), atol=1e-6)
@@ -122,13 +124,16 @@ def test_turned_over_and_degenerate_triangles_are_reported_and_give_no_nan(tmp_p
         assert np.isfinite(read_image(path)).all()
     sidecar = json.loads((tmp_path / "strain.1001.json").read_text())
     assert sidecar["shapes"]["collapse"]["degenerate"] == 2
-    assert sidecar["shapes"]["fold"]["flipped"] == len(sidecar["shapes"]["fold"]["flipped_examples"]) > 0
+    fold = sidecar["shapes"]["fold"]
+    assert fold["flipped"] == len(fold["flipped_examples"]) > 0
 
 
 @pytest.mark.parametrize("change, message", [
-    (lambda h: {"uv": np.zeros_like(h.uv)}, "grid.obj: none of the 32 triangles in tile 1001 has an "
-                                            "area in both 3D and UV; the head needs a UV layout"),
-    (lambda h: {"uv": h.uv + (3, 0)}, "grid.obj: no triangle's UVs lie in tile 1001 (they lie in 1004)"),
+    (lambda h: {"uv": np.zeros_like(h.uv)},
+     "grid.obj: none of the 32 triangles in tile 1001 has an area in both 3D and UV; the head "
+     "needs a UV layout"),
+    (lambda h: {"uv": h.uv + (3, 0)},
+     "grid.obj: no triangle's UVs lie in tile 1001 (they lie in 1004)"),
 ])
 def test_a_head_without_a_uv_layout_here_is_an_input_error(change, message):
     from dataclasses import replace

@@ -42,5 +42,6 @@ def grid_head(shapes: dict[str, Callable[[np.ndarray], np.ndarray]], n: int = 4,
         face_material=np.asarray(materials, np.int32),
         materials=tuple(f"m{k}" for k in range(int(np.max(materials)) + 1)),
         shapes=Shapes(tuple(shapes), tuple(everyone for _ in shapes),
-                      tuple((f(positions) - positions).astype(np.float32) for f in shapes.values())),
+                      tuple((f(positions) - positions).astype(np.float32)
+                            for f in shapes.values())),
         source=source)
