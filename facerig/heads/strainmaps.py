@@ -74,7 +74,8 @@ class HeadStrainMaps:
     (:meth:`shape`). ``triangles`` are the head's triangle numbers drawn (``uv_faces``
     their corners' UVs, ``plan`` their :class:`~facerig.heads.strain.StrainPlan`),
     ``materials`` the materials they come from, ``left_out`` those in the tile left out,
-    ``overlapping`` the head's numbers of drawn triangles whose UVs overlap."""
+    ``overlapping`` the head's numbers of drawn triangles whose UVs overlap and
+    ``rest_degenerate`` how many drawn triangles are degenerate in the neutral."""
 
     head: Head
     size: int | tuple[int, int] = 1024
