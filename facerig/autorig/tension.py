@@ -12,7 +12,8 @@ the triangles a masked layer can see.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import os
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -27,7 +28,7 @@ from facerig.rig.schema import Layer, Rig
 from facerig.rig.weights import WeightTable, rig_weights
 
 __all__ = ["FACE_TILE", "centroid_mask", "rig_masks", "TensionPlan", "fit_gains", "rig_head",
-           "tension_table"]
+           "tension_table", "weigher"]
 
 #: The UDIM tile a rig without tiles covers: u and v in 0..1.
 FACE_TILE = 1001
@@ -165,7 +166,7 @@ def fit_gains(head: Head, masks: Mapping[str, np.ndarray],
     return {layer: 1.0 / m for layer, m in strongest.items()}
 
 
-def rig_head(rig: Rig, head: str | None = None) -> Head:
+def rig_head(rig: Rig, head: str | os.PathLike | None = None) -> Head:
     """The head tension mode measures: ``head`` where given (a path as the user wrote
     it), else the rig's ``head``; a rig with no layer to weigh that way is refused first."""
     if not rig.tension_layers:
@@ -195,3 +196,19 @@ def tension_table(rig: Rig, head: Head, curves: Mapping[str, Curve], fps: float,
     measured = (plan or TensionPlan.of_rig(rig, head)).weights(shapes.weights)
     return replace(table, weights={name: measured.get(name, weight)
                                    for name, weight in table.weights.items()})
+
+
+def weigher(head: str | os.PathLike | None = None) -> Callable[..., WeightTable]:
+    """A function of :func:`~facerig.rig.weights.rig_weights`' arguments that weighs a rig
+    as it asks: by :func:`tension_table` where the rig has ``weights_from: tension`` or
+    ``head`` is given (that head, else the rig's), else by its drivers. Stages that may
+    not import the autorig (a bake) take it from the command line."""
+
+    def weigh(rig: Rig, curves: Mapping[str, Curve], fps: float, *,
+              frames: np.ndarray | None = None, source: str = "the curves") -> WeightTable:
+        if head is None and rig.weights_from != "tension":
+            return rig_weights(rig, curves, fps, frames=frames, source=source)
+        return tension_table(rig, rig_head(rig, head), curves, fps, frames=frames,
+                             source=source)
+
+    return weigh

@@ -27,11 +27,12 @@ from facerig.batch.manifest import (
     read_manifest,
     write_manifest,
 )
-from facerig.batch.plan import BakePlan, Chunk, frame_ranges, plan_bake
+from facerig.batch.plan import BakePlan, Chunk, Weigh, frame_ranges, plan_bake
 from facerig.batch.runners import Runner, cores, dask_runner, run_local
 from facerig.batch.worker import FrameTask
 from facerig.errors import FacerigError, InputError
 from facerig.io.files import remove_stale_temps
+from facerig.rig.weights import rig_weights
 
 __all__ = ["MANIFEST_EVERY", "BakeSummary", "bake", "run_plan"]
 
@@ -190,12 +191,14 @@ def bake(
     manifest: str | os.PathLike | None = None,
     progress: bool = True,
     command: Sequence[str] = (),
+    weigh: Weigh = rig_weights,
 ) -> BakeSummary:
     """Bake ``rig`` driven by ``curves`` over ``frames`` (default: the curves' span) into
     the sequence ``template`` names, one per channel; see :func:`plan_bake` for the checks
     and :func:`run_plan` for the running. ``workers`` defaults to the cores; ``dask`` is
-    ``local`` or a scheduler's ``tcp://HOST:PORT``."""
+    ``local`` or a scheduler's ``tcp://HOST:PORT``; ``weigh`` gives the layer weights
+    (:func:`plan_bake`)."""
     plan = plan_bake(rig, curves, template, fps=fps, frames=frames, channels=channels,
                      bits=bits, compression=compression, chunk=chunk, repair=repair,
-                     mkdir=mkdir, manifest=manifest, command=command)
+                     mkdir=mkdir, manifest=manifest, command=command, weigh=weigh)
     return run_plan(plan, workers=workers, dask=dask, resume=resume, progress=progress)

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -36,12 +36,14 @@ from facerig.io.files import (
 )
 from facerig.io.sequences import UDIM, SequencePath, check_tile_output, parse_sequence
 from facerig.rig import Problem, Rig, RigError, load_rig
-from facerig.rig.weights import curve_frames, load_curves, rig_weights
+from facerig.rig.weights import WeightTable, curve_frames, load_curves, rig_weights
 
 __all__ = ["Chunk", "BakePlan", "plan_bake", "chunk_frames", "frame_ranges"]
 
 #: How near (in frames) to a curve's end a frame counts as on it, as ``curve_frames`` counts.
 _FRAME_SLACK = 1e-6
+#: What gives a bake its layer weights: ``rig_weights``' arguments, its table.
+Weigh = Callable[..., WeightTable]
 
 
 @dataclass(frozen=True)
@@ -140,10 +142,10 @@ def _check_outputs(paths: Sequence[Path], mkdir: bool) -> None:
 
 
 def _weights(rig: Rig, curves_path: Path, fps: float, frames: str | None, chunk: Chunk | None,
-             notes: list[str]) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+             notes: list[str], weigh: Weigh) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """The frames to bake (the range, or the curves' span, or a chunk of either) and each
-    layer's weight there; a note where they reach past the curves (the curves' infinity
-    rules give the weights there: held, by default)."""
+    layer's weight there, by ``weigh``; a note where they reach past the curves (the
+    curves' infinity rules give the weights there: held, by default)."""
     source = str(curves_path)
     curves = load_curves(curves_path, fps)
     if frames is None:
@@ -155,7 +157,7 @@ def _weights(rig: Rig, curves_path: Path, fps: float, frames: str | None, chunk:
             raise InputError(f"--frames {frames}: frame {unique[counts > 1][0]} is in the "
                              f"range twice")
     numbers = chunk_frames(numbers, chunk)
-    table = rig_weights(rig, curves, fps, frames=numbers, source=source)
+    table = weigh(rig, curves, fps, frames=numbers, source=source)
     notes += _outside_curves(curves, fps, numbers)
     return numbers, table.weights
 
@@ -190,11 +192,13 @@ def plan_bake(
     mkdir: bool = False,
     manifest: str | os.PathLike | None = None,
     command: Sequence[str] = (),
+    weigh: Weigh = rig_weights,
 ) -> BakePlan:
     """Check a bake and decide its frames and files; nothing is written but the output
     folders ``mkdir`` allows. Errors come in the order a user fixes them: the template and
     encoding, the rig, its files (every missing one at once), the curves and range, the
-    outputs (none may be a file the bake reads)."""
+    outputs (none may be a file the bake reads). ``weigh`` gives the layer weights, as
+    :func:`~facerig.rig.weights.rig_weights` does (tension mode passes its own)."""
     sequence = parse_sequence(template)
     channels = tuple(channels)
     if len(channels) > 1 and not sequence.has_channel:
@@ -209,7 +213,7 @@ def plan_bake(
                                   bits=bits, compression=compression, convention=rig.convention)
         inputs = _check_files(rig, channels)
         notes: list[str] = []
-        numbers, weights = _weights(rig, Path(curves_path), fps, frames, chunk, notes)
+        numbers, weights = _weights(rig, Path(curves_path), fps, frames, chunk, notes, weigh)
     outputs = {frame_key(int(f), tile): {c: sequence.path(int(f), c, tile).absolute()
                                          for c in channels}
                for tile in tiles for f in numbers}

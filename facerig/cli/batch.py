@@ -38,6 +38,7 @@ def _command(args: argparse.Namespace) -> list[str]:
 
 
 def _bake(args: argparse.Namespace) -> None:
+    from facerig.autorig.tension import weigher
     from facerig.batch import bake, parse_channels
 
     summary = bake(
@@ -45,7 +46,7 @@ def _bake(args: argparse.Namespace) -> None:
         channels=parse_channels(args.channels), bits=args.bits, compression=args.compression,
         workers=args.workers, dask=args.dask, chunk=_chunk(args), resume=args.resume,
         repair=args.repair, mkdir=args.mkdir, manifest=args.manifest,
-        progress=not args.quiet, command=_command(args),
+        progress=not args.quiet, command=_command(args), weigh=weigher(args.tension),
     )
     if not args.quiet:
         print("\n".join(summary.lines()))
@@ -90,6 +91,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--manifest", metavar="FILE.json",
                    help="the manifest (default: beside the sequence, named for it)")
     p.add_argument("--mkdir", action="store_true", help="create missing output folders")
+    p.add_argument("--tension", metavar="HEAD",
+                   help="weigh each layer that has tension: {gain: G} from HEAD deformed by "
+                        "CURVES, as facerig weights --tension does (a rig with weights_from: "
+                        "tension does so with its own head)")
     add_repair_option(p)
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
     p.set_defaults(func=_bake, staged=False)  # frames land as they finish: see batch.bake

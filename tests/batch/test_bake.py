@@ -30,6 +30,8 @@ from facerig.rig import load_rig
 from facerig.rig.weights import load_curves, rig_weights
 
 from support.bake import SIZE, bake, folder_bytes, run, sha256, write_rig
+from support.planes import N
+from support.tension import BLINK, SMILE, smile_weight, write_take, write_tension_rig
 
 
 @pytest.fixture
@@ -463,3 +465,16 @@ def test_a_udim_frame_equals_the_pose_of_each_tile(tmp_path: Path, capsys) -> No
                            [read_normals(tmp_path / "squint.png")], "compound",
                            weights=[0.2], masks=[mask])
     np.testing.assert_allclose(read_normals(tmp_path / "f.1002.3.png"), expected, atol=1e-4)
+
+
+def test_a_rig_in_tension_mode_bakes_its_measured_weights(tmp_path: Path, capsys,
+                                                         random_normals) -> None:
+    rig_path = write_tension_rig(tmp_path, random_normals(N, N, min_z=0.5))
+    keys = write_take(tmp_path / "keys.yaml")
+    out = tmp_path / "out"
+    code, _, err = run(capsys, "bake", rig_path, keys, "-o", out / "face.####.png", "--mkdir")
+    assert code == 0, err
+    frames = json.loads((out / "face.manifest.json").read_text())["frames"]
+    np.testing.assert_allclose([item["weights"]["smile"] for item in frames],
+                               smile_weight(SMILE), atol=2e-6)
+    np.testing.assert_allclose([item["weights"]["blink"] for item in frames], BLINK, atol=1e-9)

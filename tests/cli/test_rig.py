@@ -19,6 +19,8 @@ from facerig.rig import load_rig
 from facerig.engine.rigfiles import pose_normals
 
 from support.bake import run
+from support.planes import N
+from support.tension import BLINK, SMILE, smile_weight, write_take, write_tension_rig
 
 RIG = """
 method: compound
@@ -305,19 +307,6 @@ def test_unknown_pose_lists_valid_ones(rig: Path, tmp_path: Path, capsys) -> Non
 
 # --- weights in tension mode ---------------------------------------------------------------
 
-SMILE, BLINK = [0.0, 0.3, 0.7, 1.0], [0.2, 0.4, 0.6, 0.8]
-
-
-def write_take(path: Path) -> Path:
-    """Keyframes at frames 0..3 of MouthSmileLeft and EyeBlinkLeft (SMILE, BLINK)."""
-    lines = ["fps: 24", "channels:"]
-    for name, values in (("MouthSmileLeft", SMILE), ("EyeBlinkLeft", BLINK)):
-        lines += [f"  {name}:", "    keys:"]
-        lines += [f"    - {{frame: {f}, value: {v}}}" for f, v in enumerate(values)]
-    path.write_text("\n".join(lines) + "\n")
-    return path
-
-
 def read_columns(path: Path) -> dict[str, list[float]]:
     with path.open() as f:
         rows = list(csv.DictReader(f))
@@ -325,9 +314,6 @@ def read_columns(path: Path) -> dict[str, list[float]]:
 
 
 def test_weights_from_tension(tmp_path: Path, capsys, random_normals) -> None:
-    from support.planes import N
-    from support.tension import smile_weight, write_tension_rig
-
     rig = write_tension_rig(tmp_path, random_normals(N, N, min_z=0.5))
     take = write_take(tmp_path / "take.yaml")
     code, out, err = run(capsys, "weights", rig, take, "-o", tmp_path / "w.csv")
@@ -350,9 +336,6 @@ def test_weights_from_tension(tmp_path: Path, capsys, random_normals) -> None:
 
 def test_validate_reports_the_head_and_its_tension_layers(tmp_path: Path, capsys,
                                                           random_normals) -> None:
-    from support.planes import N
-    from support.tension import write_tension_rig
-
     rig = write_tension_rig(tmp_path, random_normals(N, N, min_z=0.5))
     code, out, err = run(capsys, "validate", rig)
     assert code == 0, err

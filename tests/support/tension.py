@@ -21,6 +21,9 @@ START, STOP, RATIO = 0.5, 0.75, 0.8
 #: mean is 19 2/3 of 20 of the strip's compression.
 MASK_SHARE = 59 / 60
 GAIN = 4.0
+#: The take of :func:`write_take`: MouthSmileLeft (drives mouthSmile_L) and EyeBlinkLeft at
+#: frames 0..3.
+SMILE, BLINK = (0.0, 0.3, 0.7, 1.0), (0.2, 0.4, 0.6, 0.8)
 
 RIG = """
     head: head
@@ -56,3 +59,13 @@ def smile_weight(smile: np.ndarray) -> np.ndarray:
     """The smile layer's tension weight at mouthSmile_L weights ``smile``, by hand."""
     strip = -np.log(1 - np.asarray(smile, float) * (1 - RATIO))
     return np.minimum(1.0, GAIN * MASK_SHARE * strip)
+
+
+def write_take(path: Path) -> Path:
+    """Keyframes (24 fps) of :data:`SMILE` and :data:`BLINK`, a key at each frame 0..3."""
+    lines = ["fps: 24", "channels:"]
+    for name, values in (("MouthSmileLeft", SMILE), ("EyeBlinkLeft", BLINK)):
+        lines += [f"  {name}:", "    keys:"]
+        lines += [f"    - {{frame: {f}, value: {v}}}" for f, v in enumerate(values)]
+    path.write_text("\n".join(lines) + "\n")
+    return path
