@@ -117,8 +117,9 @@ class HeadStrainMaps:
     def shape(self, name: str) -> ShapeMaps:
         """Shape ``name``'s maps."""
         strain = self.strain(name)
-        return ShapeMaps(name, self.raster(strain.compression), self.raster(strain.stretch),
-                         self.raster(strain.direction), strain.degenerate,
+        drawn = self.raster(np.column_stack([strain.compression, strain.stretch,
+                                             strain.direction]).astype(np.float32))
+        return ShapeMaps(name, drawn[..., 0], drawn[..., 1], drawn[..., 2:], strain.degenerate,
                          self.triangles[strain.flipped])
 
     def __iter__(self) -> Iterator[ShapeMaps]:

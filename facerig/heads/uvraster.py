@@ -123,7 +123,9 @@ class UVRaster:
         shared = other >= 0
         self.overlapping = np.union1d(self.triangle[shared], other[shared]).astype(np.int64)
         source = _nearest(self.coverage, pad)
-        self._triangle = np.where(source >= 0, self.triangle.reshape(-1)[source], -1)
+        drawn = np.where(source >= 0, self.triangle.reshape(-1)[source], -1)
+        self._empty = drawn < 0  # neither covered nor padded
+        self._index = np.maximum(drawn, 0)  # the triangle each texel takes its value from
         self._barycentric = _gather(self.barycentric, source)
 
     @property
@@ -141,14 +143,14 @@ class UVRaster:
             form = "(F, 3) or (F, 3, C)" if corners else "(F,) or (F, C)"
             raise InputError(f"values of shape {values.shape} for {self.face_count} "
                              f"triangles: expected {form}")
-        index = np.maximum(self._triangle, 0)
+        index = self._index
         if corners:
             picked = values[index].astype(np.float32)  # H x W x 3 [x C]
             weights = self._barycentric if values.ndim == 2 else self._barycentric[..., None]
             image = np.sum(picked * weights, axis=2)
         else:
             image = values[index].astype(np.float32)
-        image[self._triangle < 0] = 0
+        image[self._empty] = 0
         return image
 
 
