@@ -217,8 +217,8 @@ def write_blender(export: BlenderExport, folder: str | os.PathLike, *, blend: bo
         target = folder / f"{export.rig.name}.blend"
         with atomic_target(target) as tmp:
             tmp.unlink()  # Blender keeps a file it writes over as .blend1
-            run = subprocess.run([*command, str(folder / export.script_name), "--", "--save",
-                                  str(tmp)], capture_output=True, text=True)
+            run = subprocess.run([*command, str(folder / export.script_name), "--", "--empty",
+                                  "--save", str(tmp)], capture_output=True, text=True)
             if run.returncode != 0 or not tmp.is_file():
                 tail = (run.stderr or run.stdout).strip().splitlines()[-3:]
                 raise FacerigError(f"Blender ({command[0]}) failed writing {target}: "

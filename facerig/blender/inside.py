@@ -4,7 +4,7 @@ Runs in Blender's own Python with nothing but bpy, numpy and the standard librar
 export fills in ``RIG`` (the rig's node program, drivers, images, inputs and take as
 JSON). Run it from Blender's Text Editor with the head selected, or from a shell::
 
-    blender --background --python facerig_<rig>.py -- [--target OBJECT] [--save FILE.blend]
+    blender --background --python facerig_<rig>.py -- [--target OBJECT] [--save FILE.blend] [--empty]
 
 It builds a node group that composites the rig's maps as facerig's engine does, a
 material that wires the group into a Principled BSDF through a tangent-space Normal Map
@@ -275,14 +275,14 @@ def key_take(obj, keys):
 
 
 def frame_view(obj):
-    """A camera facing the head and a light, where the scene has none."""
+    """A camera facing the head, the scene's, and a light where the scene has none."""
     import mathutils
 
     scene = bpy.context.scene
     corners = [obj.matrix_world @ mathutils.Vector(c) for c in obj.bound_box]
     centre = sum(corners, mathutils.Vector()) / 8
     size = max((max(c[i] for c in corners) - min(c[i] for c in corners)) for i in range(3))
-    if scene.camera is None:
+    if scene.camera is None or scene.camera.name != "facerig camera":
         camera = bpy.data.objects.new("facerig camera", bpy.data.cameras.new("facerig camera"))
         scene.collection.objects.link(camera)
         camera.location = centre + mathutils.Vector((0.0, -2.2 * size, 0.1 * size))
@@ -302,12 +302,16 @@ def _arguments(argv):
     parser.add_argument("--target", help="the mesh to carry the rig (default: the exported "
                                          "head, else the active object)")
     parser.add_argument("--save", metavar="FILE.blend", help="write the scene to a .blend")
+    parser.add_argument("--empty", action="store_true",
+                        help="start from an empty scene (not Blender's cube)")
     parser.add_argument("--interpolation", default="Linear", choices=["Linear", "Closest"])
     return parser.parse_args(argv[argv.index("--") + 1:] if "--" in argv else argv[1:])
 
 
 def main(argv):
     args = _arguments(argv)
+    if args.empty:
+        bpy.ops.wm.read_factory_settings(use_empty=True)
     if args.target:
         obj = bpy.data.objects[args.target]
     elif RIG["head"]:

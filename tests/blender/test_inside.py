@@ -123,7 +123,8 @@ def test_every_driver_is_a_simple_expression(driven: dict, name: str) -> None:
 
 
 OPEN_AND_RENDER = """
-import sys, bpy
+import json, sys, bpy
+from bpy_extras.object_utils import world_to_camera_view
 blend, frame, out = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 bpy.ops.wm.open_mainfile(filepath=blend)
 scene = bpy.context.scene
@@ -131,13 +132,19 @@ scene.frame_set(frame)
 head = next(o for o in scene.objects if o.type == "MESH" and o.data.shape_keys)
 keys = {k.name: k.value for k in head.data.shape_keys.key_blocks}
 weights = {k[len("facerig "):]: float(head[k]) for k in head.keys() if k.startswith("facerig ")}
+seen = [world_to_camera_view(scene, scene.camera, head.matrix_world @ v.co) for v in head.data.vertices]
 scene.render.engine, scene.cycles.device, scene.cycles.samples = "CYCLES", "CPU", 4
 scene.render.resolution_x = scene.render.resolution_y = 48
-scene.render.filepath = out
+scene.render.filepath = out + "_wrinkled.png"
 bpy.ops.render.render(write_still=True)
-import json
-print("RESULT" + json.dumps({"keys": keys, "weights": weights, "fps": scene.render.fps / scene.render.fps_base,
-                             "range": [scene.frame_start, scene.frame_end]}))
+tree = head.active_material.node_tree
+tree.links.remove(tree.nodes["facerig"].outputs["Normal"].links[0])  # the vertex normal only
+scene.render.filepath = out + "_plain.png"
+bpy.ops.render.render(write_still=True)
+print("RESULT" + json.dumps({
+    "keys": keys, "weights": weights, "fps": scene.render.fps / scene.render.fps_base,
+    "range": [scene.frame_start, scene.frame_end], "objects": len(scene.objects),
+    "in_view": sum(0 <= p.x <= 1 and 0 <= p.y <= 1 and p.z > 0 for p in seen) / len(seen)}))
 """
 
 
@@ -150,7 +157,7 @@ def test_the_blend_plays_the_take_on_the_head_and_renders(tmp_path: Path) -> Non
     frame, inputs = _busiest_frame(rig_path)
     script = tmp_path / "open.py"
     script.write_text(OPEN_AND_RENDER)
-    run = run_blender(script, tmp_path / "out" / "arkit52.blend", frame, tmp_path / "frame.png")
+    run = run_blender(script, tmp_path / "out" / "arkit52.blend", frame, tmp_path / "frame")
     result = json.loads(run.stdout.split("RESULT", 1)[1].splitlines()[0])
     table = rig_weights(load_rig(rig_path), load_curves(TAKE, 24.0), 24.0)
     i = list(table.frames).index(frame)
@@ -162,5 +169,8 @@ def test_the_blend_plays_the_take_on_the_head_and_renders(tmp_path: Path) -> Non
         assert result["keys"][name] == pytest.approx(inputs[name], abs=1e-6)
     for layer, weights in table.weights.items():
         assert result["weights"][layer] == pytest.approx(weights[i], abs=1e-5)
-    image = read_image(tmp_path / "frame.png")
-    assert image.shape[:2] == (48, 48) and image[..., :3].std() > 0.02  # the head, lit
+    assert result["in_view"] > 0.5 and result["objects"] == 3  # head (the neck cut), camera, light
+    wrinkled = read_image(tmp_path / "frame_wrinkled.png")[..., :3]
+    plain = read_image(tmp_path / "frame_plain.png")[..., :3]
+    assert wrinkled.shape[:2] == (48, 48) and wrinkled.std() > 0.05  # the head, lit
+    assert np.abs(wrinkled - plain).max() > 0.05  # its normals are the rig's
