@@ -54,6 +54,7 @@ nav:
       - Baking sequences: bake.md
       - Turntables and review: review.md
       - Strain maps: strain.md
+      - Rigs fitted to a head: autorig.md
       - Game assets: gamekit.md
       - The demo face: demo-face.md
   - Reference:
@@ -77,4 +78,5 @@ nav:
       - facerig.gamekit: api/gamekit.md
       - facerig.paper: api/paper.md
       - facerig.demo: api/demo.md
+      - facerig.autorig: api/autorig.md
       - facerig.cli: api/cli.md

@@ -42,7 +42,8 @@ class RegionParams:
     edge: float = 0.15
     merge: float = 0.4
     min_area: float = 0.1  #: a patch under this fraction of its shape's largest is dropped
-    share: float = 0.5  #: a shape drives a region it compresses this fraction as much as the strongest
+    #: a shape drives a region it compresses this fraction as much as the strongest does
+    share: float = 0.5
     meet: float = 0.1  #: twins whose masks share this fraction of the smaller are one region
 
 

@@ -28,7 +28,8 @@ def test_the_region_is_the_squeezed_strip_and_its_sides_split():
     assert (right.side, right.shapes) == ("R", ("squeeze_R",))
     np.testing.assert_array_equal(left.mask, _strip(head, 0.6, 0.7))
     np.testing.assert_array_equal(right.mask, _strip(head, 0.3, 0.4))
-    assert strain.mean(strain.compression("squeeze_L"), left.mask) == pytest.approx(-np.log(0.8), rel=1e-5)
+    mean = strain.mean(strain.compression("squeeze_L"), left.mask)
+    assert mean == pytest.approx(-np.log(0.8), rel=1e-5)
 
 
 def test_shapes_folding_one_strip_are_one_region_strongest_first():
