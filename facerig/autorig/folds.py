@@ -18,7 +18,7 @@ import numpy as np
 
 from facerig.errors import InputError
 
-__all__ = ["FoldParams", "wavelength", "amplitude", "synthesise"]
+__all__ = ["FoldParams", "wavelength", "amplitude", "synthesise", "fold_error"]
 
 #: The shortest fold wavelength drawn, in texels: shorter aliases (Nyquist is 2).
 SHORTEST = 3.0
@@ -296,3 +296,23 @@ def synthesise(compression: np.ndarray, direction: np.ndarray, coverage: np.ndar
     normals[coverage] = vector[coverage].astype(np.float32)
     normals[~coverage] = (0.0, 0.0, 1.0)
     return normals
+
+
+def fold_error(normals: np.ndarray, direction: np.ndarray, region: np.ndarray
+               ) -> tuple[float, float]:
+    """How far a map's folds run from across ``direction`` (HxWx2 UV-space, either sign)
+    over ``region`` (HxW bool or weights), in degrees: the bias, half the angle of the
+    doubled-angle mean of the differences, and the spread, their mean absolute value;
+    both weighted by slope. The folds' gradient is the height's, read from the normals
+    (HxWx3) as ``(h_u, h_v) = (-x / z, -y / z)``."""
+    normals = np.asarray(normals, np.float64)
+    h_u, h_v = -normals[..., 0] / normals[..., 2], -normals[..., 1] / normals[..., 2]
+    weight = np.hypot(h_u, h_v) * np.asarray(region, np.float64)
+    if not weight.any():
+        raise InputError("the region holds no fold to measure (no slope there)")
+    turn = np.exp(2j * (np.arctan2(h_v, h_u) - np.arctan2(direction[..., 1],
+                                                           direction[..., 0])))
+    bias = math.degrees(float(np.angle(np.sum(weight * turn))) / 2)
+    spread = math.degrees(float(np.sum(weight * np.abs(np.angle(turn)))) / 2
+                          / float(np.sum(weight)))
+    return bias, spread

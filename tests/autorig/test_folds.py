@@ -12,24 +12,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from facerig.autorig.folds import FoldParams, amplitude, synthesise, wavelength
+from facerig.autorig.folds import FoldParams, amplitude, fold_error, synthesise, wavelength
 from facerig.errors import InputError
 from facerig.heads.strain import head_plan, shape_strain
 from facerig.heads.uvraster import UVRaster
-
-
-def fold_error(normals: np.ndarray, direction: np.ndarray, region: np.ndarray
-               ) -> tuple[float, float]:
-    """The folds' gradient against ``direction`` (UV-space, axial) over ``region``, in
-    degrees: the bias (the doubled-angle mean of the differences, weighted by slope) and
-    the mean absolute difference (weighted alike). The gradient is the height's, from
-    the normals: ``(h_u, h_v) = (-x / z, -y / z)``."""
-    h_u, h_v = -normals[..., 0] / normals[..., 2], -normals[..., 1] / normals[..., 2]
-    weight = np.hypot(h_u, h_v) * region
-    turn = np.exp(2j * (np.arctan2(h_v, h_u) - np.arctan2(direction[..., 1], direction[..., 0])))
-    bias = math.degrees(np.angle(np.sum(weight * turn)) / 2)
-    spread = math.degrees(np.sum(weight * np.abs(np.angle(turn)) / 2) / np.sum(weight))
-    return bias, spread
 
 
 def uv_grid(size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -40,6 +26,32 @@ def uv_grid(size: int) -> tuple[np.ndarray, np.ndarray]:
 
 def unit(theta: np.ndarray) -> np.ndarray:
     return np.stack([np.cos(theta), np.sin(theta)], axis=-1)
+
+
+def test_the_measure_of_a_fold_map_made_by_hand():
+    """A height h = sin(k (u cos 30 + v sin 30)) varies along 30 degrees; its normals are
+    normalize(-h_u, -h_v, 1). Measured against 30 degrees it is exact, against 75 or -15
+    (either sign) 45 off, and against 50 degrees on every second column (whose slopes are
+    alike on average) its bias is -10 and its spread 10."""
+    size = 128
+    u, v = uv_grid(size)
+    k = 2 * math.pi * 6
+    along = math.radians(30)
+    slope = k * np.cos(k * (u * math.cos(along) + v * math.sin(along)))
+    normals = np.stack([-slope * math.cos(along), -slope * math.sin(along),
+                        np.ones_like(u)], axis=-1)
+    normals /= np.linalg.norm(normals, axis=-1, keepdims=True)
+    full = np.ones((size, size), bool)
+    bias, spread = fold_error(normals, unit(np.full((size, size), along)), full)
+    assert bias == pytest.approx(0, abs=1e-9) and spread == pytest.approx(0, abs=1e-9)
+    assert fold_error(normals, unit(np.full((size, size), math.radians(75))), full) \
+        == pytest.approx((-45, 45))
+    assert fold_error(normals, -unit(np.full((size, size), math.radians(-15))), full) \
+        == pytest.approx((45, 45))
+    tilted = np.where((np.arange(size) % 2 == 0)[None, :], math.radians(50), along)
+    assert fold_error(normals, unit(tilted), full) == pytest.approx((-10, 10), abs=0.2)
+    with pytest.raises(InputError, match="no slope"):
+        fold_error(np.dstack([0 * u, 0 * u, 1 + 0 * u]), unit(tilted), full)
 
 
 def test_folds_run_across_a_constant_direction():
