@@ -111,8 +111,10 @@ def test_the_direction_runs_across_the_fold_lines_in_uv(matrix, uv_map):
     _, (s1, s2), (stretch_axis, squeeze_axis) = np.linalg.svd(matrix[:, :2])
     if s1 - s2 < 1e-3 * s1:
         return  # isotropic: every direction is principal
-    assert abs(stretch_axis @ squeeze_axis) < 1e-12  # perpendicular in the rest frame
     strain = planar(matrix, uv_map)
+    rest = strain.direction @ uv_map  # back in the rest plane: M^T d, d being M^-T a
+    rest /= np.linalg.norm(rest, axis=1, keepdims=True)
+    np.testing.assert_allclose(rest @ stretch_axis, 0, atol=1e-9)  # perpendicular to stretch
     fold_line = uv_map @ stretch_axis  # a fold line's direction, seen in the texture
     across = np.linalg.inv(uv_map).T @ squeeze_axis  # the gradient of a fold's height
     across /= np.linalg.norm(across)
