@@ -189,3 +189,24 @@ def test_each_left_shape_mirrors_its_right_twin(ict_maps):
     assert min(correlations.values()) > MIRROR_CORRELATION, correlations
     # the measure can fail: the twin's map as it stands does not match
     assert np.median(list(unmirrored.values())) < 0.5, unmirrored
+
+
+def test_the_bundled_head_folds_each_side_where_its_shapes_say():
+    """maps/head.glb (metres, the character's left at +x and u > 0.5): every *Left shape
+    compresses the skin mostly right of u = 0.5, its *Right twin left of it, and
+    browInnerUp (one shape for both brows) about the middle."""
+    from facerig.heads import load_head
+    from facerig.io.bundled import BUNDLED_HEAD_SHAPES
+
+    maps = HeadStrainMaps(load_head(BUNDLED_HEAD_SHAPES), 64)
+    assert maps.materials == ("face",) and len(maps.overlapping) == 0
+    u = maps.uv_faces[..., 0].mean(axis=1)
+
+    def centre(name: str) -> float:
+        return np.average(u, weights=maps.strain(name).compression * maps.plan.area)
+
+    lefts = [n for n in maps.head.shapes.names if n.endswith("Left")]
+    assert len(lefts) == 15
+    for left in lefts:
+        assert centre(left) > 0.52 and centre(left.replace("Left", "Right")) < 0.48, left
+    assert abs(centre("browInnerUp") - 0.5) < 0.01
