@@ -55,7 +55,9 @@ nav:
       - Turntables and review: review.md
       - Strain maps: strain.md
       - Rigs fitted to a head: autorig.md
+      - Folds and tension: folds-and-tension.md
       - Game assets: gamekit.md
+      - Wrinkles in Blender: blender.md
       - The demo face: demo-face.md
   - Reference:
       - Conventions: conventions.md
@@ -76,6 +78,7 @@ nav:
       - facerig.batch: api/batch.md
       - facerig.review: api/review.md
       - facerig.gamekit: api/gamekit.md
+      - facerig.blender: api/blender.md
       - facerig.paper: api/paper.md
       - facerig.demo: api/demo.md
       - facerig.autorig: api/autorig.md
