@@ -31,16 +31,15 @@ def folder():
     return os.path.dirname(os.path.abspath(__file__))
 
 
-def load_images(interpolation="Linear"):
-    """The rig's images, colour maps as sRGB and the others as data; and the settings
-    each texture node takes."""
+def load_images():
+    """The rig's images, colour maps as sRGB and the others as data."""
     images = []
     for spec in RIG["images"]:
         image = bpy.data.images.load(os.path.join(folder(), spec["file"]), check_existing=True)
         image.colorspace_settings.name = "Non-Color" if spec["data"] else "sRGB"
         image.alpha_mode = "CHANNEL_PACKED"
         images.append(image)
-    return images, interpolation
+    return images
 
 
 def _identified(sockets, identifier):
@@ -68,9 +67,10 @@ _NODE_TYPES = {"vector": "ShaderNodeVectorMath", "math": "ShaderNodeMath",
                "mix": "ShaderNodeMix"}
 
 
-def build_group(images, interpolation="Linear"):
-    """The node group of the rig's blend: a weight input per layer, the program's nodes,
-    an output per channel."""
+def build_group(images, interpolation="Closest"):
+    """The node group of the rig's blend: a weight input per layer, a texture node per
+    image sampled by ``interpolation`` (Closest: texel for texel, as the engine), the
+    program's nodes, an output per channel."""
     name = f"facerig {RIG['rig']}"
     old = bpy.data.node_groups.get(name)
     if old is not None:
@@ -225,11 +225,10 @@ def add_drivers(obj, material, keys):
         v.targets[0].data_path = f'["facerig {layer}"]'
 
 
-def apply(obj, interpolation="Linear"):
+def apply(obj, interpolation="Closest"):
     """The rig on mesh ``obj``: group, material, input shape keys and drivers; returns the
     material."""
-    images, interpolation = load_images(interpolation)
-    group = build_group(images, interpolation)
+    group = build_group(load_images(), interpolation)
     material = build_material(obj, group)
     add_drivers(obj, material, input_keys(obj))
     return material
@@ -304,7 +303,9 @@ def _arguments(argv):
     parser.add_argument("--save", metavar="FILE.blend", help="write the scene to a .blend")
     parser.add_argument("--empty", action="store_true",
                         help="start from an empty scene (not Blender's cube)")
-    parser.add_argument("--interpolation", default="Linear", choices=["Linear", "Closest"])
+    parser.add_argument("--interpolation", default="Closest", choices=["Closest", "Linear"],
+                        help="texture sampling: Closest, texel for texel as facerig's engine "
+                             "(default), or Linear, smoother close up")
     return parser.parse_args(argv[argv.index("--") + 1:] if "--" in argv else argv[1:])
 
 

@@ -3,9 +3,9 @@ scripts that ``facerig blender`` wrote, puts each rig on a UV-mapped plane and a
 Blender what it makes of it. Writes its answers as .npy and .json files where the job
 says. No facerig here: what Blender does is measured, facerig's side is the test's.
 
-The job is JSON: ``bakes``, each ``{"script", "inputs", "size", "out"}``: the plane's
-shape keys set to ``inputs``, Cycles (CPU, one sample at each texel centre) bakes the
-tangent-space normal (``out``_normal.npy, encoded 0..1) and the group's albedo through
+The job is JSON: ``bakes``, each ``{"script", "inputs", "size", "interpolation", "out"}``:
+the plane's shape keys set to ``inputs``, Cycles (CPU, one sample at each texel centre)
+bakes the tangent-space normal (``out``_normal.npy, encoded 0..1) and the group's albedo through
 an emission shader (``out``_albedo.npy, linear); ``drivers``, each ``{"script",
 "vectors", "out"}``: for each input vector the weight inputs of the group as the drivers
 set them, and whether every driver is a simple expression (``out``.json).
@@ -75,7 +75,7 @@ def main(job):
     for i, spec in enumerate(job.get("bakes", [])):
         module = load(spec["script"], f"bake{i}")
         obj = plane(f"bake{i}")
-        material = module.apply(obj, spec.get("interpolation", "Linear"))
+        material = module.apply(obj, spec["interpolation"])
         set_inputs(module, obj, spec["inputs"])
         for kind in ("normal", "albedo"):
             np.save(f"{spec['out']}_{kind}.npy", bake(obj, material, spec["size"], kind))
