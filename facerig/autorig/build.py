@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -14,8 +15,9 @@ from facerig.autorig.choose import choose_maps, detail, read_choices
 from facerig.autorig.folds import FoldParams, synthesise
 from facerig.autorig.gains import fit_driver, shape_inputs
 from facerig.autorig.masks import corner_values, draw_mask, face_raster
-from facerig.autorig.regions import FaceStrain, Region, RegionParams, face_strain, find_regions
+from facerig.autorig.regions import FaceStrain, RegionParams, face_strain, find_regions
 from facerig.autorig.rigfile import FittedLayer, write_rig
+from facerig.autorig.tension import centroid_mask
 from facerig.curves.names import canonical_input
 from facerig.errors import InputError
 from facerig.heads import load_head
@@ -48,8 +50,8 @@ def _size(size: int | None, base: Path | None, maps: dict[Path, np.ndarray]) -> 
     return shape[0]
 
 
-def _folds(strain: FaceStrain, raster: UVRaster, region: Region, shapes: tuple[str, ...],
-           mask: np.ndarray, params: FoldParams) -> np.ndarray:
+def _folds(strain: FaceStrain, raster: UVRaster, shapes: tuple[str, ...], mask: np.ndarray,
+           params: FoldParams) -> np.ndarray:
     """The fold map of a region: its strongest input's strain, inside its mask."""
     top = strain.combined(dict.fromkeys(shapes, 1.0))
     compression = raster(corner_values(strain, top.compression * strain.face), corners=True)
@@ -78,6 +80,8 @@ def autorig(head_path: str | os.PathLike, output: str | os.PathLike, *,
     size = _size(size, None if base is None else Path(base), maps)
     raster = face_raster(strain, size)
     masks = {r.name: draw_mask(strain, raster, r.mask) for r in found}
+    # gains are fitted to the masks as written, read back as tension mode reads them
+    found = [replace(r, mask=centroid_mask(head, masks[r.name])) for r in found]
     stem = output.stem
     mask_folder = ensure_folder(output.parent / f"{stem}_masks")
     map_folder = output.parent / f"{stem}_maps"
@@ -102,7 +106,7 @@ def autorig(head_path: str | os.PathLike, output: str | os.PathLike, *,
                     f"{detail(maps[normal], masks[region.name]):.4f})")
         else:
             normal = write_normals(map_folder / f"{region.name}_normal.png",
-                                   _folds(strain, raster, region, driver.terms[0].shapes,
+                                   _folds(strain, raster, driver.terms[0].shapes,
                                           masks[region.name], folds))
             note = "folds synthesised from the strain"
         layers.append(FittedLayer(region, driver, normal, mask_path, note))

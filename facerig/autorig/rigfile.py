@@ -44,7 +44,8 @@ def _fitted(driver: Driver) -> str:
     top = driver.terms[0]
     parts = [f"{t.input} {t.compression:.4f}" + ("" if t is top else f" (gain {t.gain:g})")
              for t in driver.terms]
-    how = (f"; combined by {driver.combine}, as their measured pairs add up"
+    nearer = {"sum": "their sum", "max": "the strongest's"}[driver.combine]
+    how = (f"; combined by {driver.combine}: with all at 1 the compression is nearer {nearer}"
            if len(driver.terms) > 1 else "")
     gamma = f"; gamma {driver.gamma:g} from the response at half strength" \
         if driver.gamma != 1 else ""

@@ -10,7 +10,10 @@ import pytest
 from support.planes import squeeze, write_plane
 
 from facerig.autorig.build import autorig
+from facerig.autorig.tension import centroid_mask
 from facerig.errors import InputError
+from facerig.heads import load_head
+from facerig.heads.strain import head_plan
 from facerig.io.images import read_image
 from facerig.io.mapfiles import read_mask, read_normals, write_normals
 from facerig.maps.normals import from_slopes
@@ -37,8 +40,15 @@ def test_a_head_without_maps_gets_fold_maps_and_a_rig_that_validates(head, tmp_p
     gain = round(math.log(0.9) / math.log(0.8), 3)
     assert rig.evaluate({"sneer": 1.0})["cheekSquint_fold_L"][0] == pytest.approx(
         gain ** layers[0].driver.gamma)
-    assert rig.layers[0].tension.gain == pytest.approx(1 / -math.log(0.8), rel=1e-3)
     mask = read_mask(tmp_path / "rig_masks" / "cheekSquint_fold_L.png")
+    # the tension gain is 1 over the mean compression under the mask as written (read at
+    # triangle centroids, as tension mode reads it): -ln 0.8 on the strip, 0 beside it
+    head_mesh = load_head(head)
+    weight = centroid_mask(head_mesh, mask) * head_plan(head_mesh).area
+    u_centre = head_mesh.uv[head_mesh.faces][:, :, 0].mean(axis=1)
+    strip = (u_centre > 0.6) & (u_centre < 0.7)
+    mean = -math.log(0.8) * weight[strip].sum() / weight.sum()
+    assert rig.layers[0].tension.gain == pytest.approx(1 / mean, rel=1e-3)
     u = (np.arange(64) + 0.5) / 64
     assert mask[:, (u > 0.63) & (u < 0.67)].min() == 1.0
     assert mask[:, (u < 0.55) | (u > 0.75)].max() == 0.0
