@@ -282,6 +282,8 @@ def synthesise(compression: np.ndarray, direction: np.ndarray, coverage: np.ndar
     doubled = _smoothed(doubled, compression * inside, params.smoothing)
     angle = np.mod(0.5 * np.arctan2(doubled[..., 1], doubled[..., 0]), math.pi)
     active = c > 0
+    if not active.any():  # compression too slight to survive the smoothing's float32
+        return normals
     value, (d_col, d_row) = _noise((height, width), angle, wavelength(c, params), active,
                                    params)
     # a unit sine has standard deviation 1/sqrt(2); the profile's slope is 1 at 0
