@@ -92,7 +92,10 @@ def autorig(head_path: str | os.PathLike, output: str | os.PathLike, *,
         flat = np.zeros((size, size, 3), np.float32)
         flat[..., 2] = 1.0
         write_normals(base, flat)
-    picked = (read_choices(choices, tuple(masks), tuple(maps)) if choices is not None else {})
+    if choices is not None and not maps:
+        raise InputError(f"--choices {choices}: choices pick among wrinkle maps; give them "
+                         f"with --wrinkles")
+    picked = read_choices(choices, tuple(masks), tuple(maps)) if choices is not None else {}
     chosen = choose_maps(maps, masks, picked) if maps else {}
     layers = []
     for region in found:
@@ -101,9 +104,11 @@ def autorig(head_path: str | os.PathLike, output: str | os.PathLike, *,
                                 bits=16)
         if maps:
             normal = chosen[region.name]
+            slope = detail(maps[normal], masks[region.name])
             note = ("chosen in the choices file" if region.name in picked else
-                    f"most detail under the mask (mean slope "
-                    f"{detail(maps[normal], masks[region.name]):.4f})")
+                    f"most detail under the mask (mean slope {slope:.4f})" if slope > 0 else
+                    "no map has detail under the mask: the first given; a choices file "
+                    "picks another")
         else:
             normal = write_normals(map_folder / f"{region.name}_normal.png",
                                    _folds(strain, raster, driver.terms[0].shapes,

@@ -81,3 +81,10 @@ def test_maps_of_another_size_are_refused(head, tmp_path):
     wm = _bumpy(tmp_path / "wm1.png", slice(0, 4))
     with pytest.raises(InputError, match="--size 64: the maps given are 32x32"):
         autorig(head, tmp_path / "rig.yaml", wrinkles=[wm], size=64)
+
+
+def test_choices_without_wrinkle_maps_are_refused(head, tmp_path):
+    (tmp_path / "choices.yaml").write_text("cheekSquint_fold_L: wm1.png\n")
+    with pytest.raises(InputError, match="choices pick among wrinkle maps; give them with "
+                                         "--wrinkles"):
+        autorig(head, tmp_path / "rig.yaml", size=32, choices=tmp_path / "choices.yaml")
