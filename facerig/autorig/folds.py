@@ -18,10 +18,13 @@ import numpy as np
 
 from facerig.errors import InputError
 
-__all__ = ["FoldParams", "wavelength", "amplitude", "synthesise", "fold_error"]
+__all__ = ["MOST", "FoldParams", "wavelength", "amplitude", "synthesise", "fold_error"]
 
 #: The shortest fold wavelength drawn, in texels: shorter aliases (Nyquist is 2).
 SHORTEST = 3.0
+#: The compression a fold map reads at most (skin shortened to e^-10, 0.005 % of its length:
+#: no real shape comes near), so no slope overflows.
+MOST = 10.0
 #: Neighbouring wavelength bands of the filter bank differ by this ratio.
 _BAND_RATIO = math.sqrt(2.0)
 #: Each filter's radial bandwidth (Gaussian sigma) as a fraction of its frequency.
@@ -267,7 +270,8 @@ def synthesise(compression: np.ndarray, direction: np.ndarray, coverage: np.ndar
     within the coverage (directions as ``(cos 2t, sin 2t)``, weighted by compression, so
     opposite signs agree); the height is :func:`amplitude` times the crease profile of
     oriented noise whose stripes vary along the direction, at :func:`wavelength`. Zero
-    compression, and every texel outside the coverage, is the flat normal exactly.
+    compression, and every texel outside the coverage, is the flat normal exactly; a
+    compression over :data:`MOST` reads as MOST.
     """
     compression, direction, coverage = _checked(compression, direction, coverage)
     height, width = compression.shape
@@ -276,6 +280,7 @@ def synthesise(compression: np.ndarray, direction: np.ndarray, coverage: np.ndar
     inside = coverage.astype(np.float64)
     if not (compression * inside).any():
         return normals
+    compression = np.minimum(compression, MOST)
     c = _smoothed(compression, inside, params.smoothing) * inside
     theta = _pixel_angles(direction, height, width)
     doubled = np.stack([np.cos(2 * theta), np.sin(2 * theta)], axis=-1)

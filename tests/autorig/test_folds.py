@@ -101,6 +101,7 @@ def test_no_compression_and_no_coverage_are_flat_exactly():
        compression=hnp.arrays(np.float64, (24, 24), elements=st.floats(0, 2)),
        coverage=hnp.arrays(np.bool_, (24, 24)))
 @example(seed=0, compression=np.full((24, 24), 1e-308), coverage=np.ones((24, 24), bool))
+@example(seed=0, compression=np.full((24, 24), 1e300), coverage=np.ones((24, 24), bool))
 def test_normals_are_unit_and_face_out(seed, compression, coverage):
     theta = np.random.default_rng(seed).uniform(0, 2 * math.pi, (24, 24))
     normals = synthesise(compression, unit(theta), coverage, FoldParams(seed=seed))
