@@ -19,7 +19,7 @@ from dataclasses import replace
 import numpy as np
 
 from facerig.curves.curve import Curve
-from facerig.errors import InputError
+from facerig.errors import InputError, located
 from facerig.heads import Head, deform, load_head
 from facerig.heads.frames import shape_weights
 from facerig.heads.strain import StrainPlan, head_plan
@@ -28,7 +28,7 @@ from facerig.rig.schema import Layer, Rig
 from facerig.rig.weights import WeightTable, rig_weights
 
 __all__ = ["FACE_TILE", "centroid_mask", "rig_masks", "TensionPlan", "fit_gains", "rig_head",
-           "tension_table", "weigher"]
+           "read_rig_head", "tension_table", "weigher"]
 
 #: The UDIM tile a rig without tiles covers: u and v in 0..1.
 FACE_TILE = 1001
@@ -172,12 +172,21 @@ def rig_head(rig: Rig, head: str | os.PathLike | None = None) -> Head:
     if not rig.tension_layers:
         raise InputError(f"{rig.path}: no layer has tension: {{gain: G}}, so there is no "
                          f"weight to measure from the head")
-    if head is None:
-        if rig.head is None:
-            raise InputError(f"{rig.path}: the rig names no head (head: PATH); give the head "
-                             f"to measure")
-        head = rig.head.path
-    return load_head(head)
+    if head is not None:
+        return load_head(head)
+    if rig.head is None:
+        raise InputError(f"{rig.path}: the rig names no head (head: PATH); give the head "
+                         f"to measure")
+    return read_rig_head(rig)
+
+
+def read_rig_head(rig: Rig) -> Head:
+    """The head the rig's ``head`` names, read; a problem with it is told at that line."""
+    try:
+        return load_head(rig.head.path)
+    except InputError as exc:
+        mark = rig.head.mark
+        raise InputError(f"{located(rig.path, mark.line, mark.column)}: head: {exc}") from None
 
 
 def tension_table(rig: Rig, head: Head, curves: Mapping[str, Curve], fps: float, *,

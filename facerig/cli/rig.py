@@ -84,14 +84,13 @@ def _validate(args: argparse.Namespace) -> None:
 
 def _validate_tension(rig: Rig) -> None:
     """The rig's head read, and each tension layer's mask measured on it."""
-    from facerig.autorig.tension import TensionPlan
-    from facerig.heads import load_head
+    from facerig.autorig.tension import TensionPlan, read_rig_head
 
     tension = [layer.name for layer in rig.tension_layers]
     print(f"  weights from {rig.weights_from}; layers with tension {_names(tension)}")
     if rig.head is None:
         return
-    head = load_head(rig.head.path)
+    head = read_rig_head(rig)
     print(f"  head {rig.head.path}: {len(head.positions):,} vertices, {len(head.faces):,} "
           f"triangles, {len(head.shapes)} shapes")
     if tension:

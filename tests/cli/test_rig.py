@@ -349,3 +349,11 @@ def test_tension_without_tension_layers_is_refused(rig: Path, tmp_path: Path, ca
                        "-o", tmp_path / "w.csv")
     assert code == 2 and not (tmp_path / "w.csv").exists()
     assert "no layer has tension: {gain: G}" in err  # said before the head is looked for
+
+
+def test_a_missing_head_is_told_at_its_line(tmp_path: Path, capsys, random_normals) -> None:
+    rig = write_tension_rig(tmp_path, random_normals(N, N, min_z=0.5))
+    rig.write_text(rig.read_text().replace("head: head", "head: gone"))
+    code, _, err = run(capsys, "validate", rig)
+    assert code == 2
+    assert f"{rig}:1:7: head: {tmp_path / 'gone'}" in err and "does not exist" in err
