@@ -21,7 +21,7 @@ from facerig.maps.modes import MODES
 from facerig.rig.parse import load_rig
 from facerig.rig.weights import load_curves, rig_weights
 
-from support.blender import PYTHON, blender_python, eight_bit_steps, run_blender, run_job, shrunk_rig
+from support.blender import blender_python, eight_bit_steps, run_blender, run_job, shrunk_rig
 from support.paths import ROOT
 
 TAKE = ROOT / "configs" / "performances" / "demo.csv"
@@ -40,11 +40,9 @@ def _busiest_frame(rig_path: Path) -> tuple[int, dict[str, float]]:
     return int(table.frames[i]), {name: float(v[i]) for name, v in table.inputs.items()}
 
 
-@pytest.fixture(scope="module")
-def baked(tmp_path_factory: pytest.TempPathFactory) -> dict:
-    """Each method's rig baked by facerig and by Blender at the take's busiest frame."""
-    blender_python()
-    folder = tmp_path_factory.mktemp("bakes")
+def _bake_both(folder: Path) -> dict[tuple[str, str], dict[str, tuple[np.ndarray, np.ndarray]]]:
+    """Each method's rig (with its mode) baked by Blender and by facerig at the take's
+    busiest frame: {(method, mode): {kind: (blender, facerig)}}."""
     frame, inputs = None, None
     bakes, references = [], {}
     for method, mode in METHOD_MODES:
@@ -61,22 +59,23 @@ def baked(tmp_path_factory: pytest.TempPathFactory) -> dict:
         bakes.append({"script": str(out / f"facerig_t_{method}.py"), "inputs": inputs,
                       "size": 128, "out": str(out / "blender"), "interpolation": "Closest"})
     run_job(folder, {"bakes": bakes})
-    return {method: {kind: (np.load(folder / method / f"blender_{kind}.npy"),
-                            references[method][kind]) for kind in ("normal", "albedo")}
-            for method, _ in METHOD_MODES}
+    return {(method, mode): {kind: (np.load(folder / method / f"blender_{kind}.npy"),
+                                    references[method][kind]) for kind in ("normal", "albedo")}
+            for method, mode in METHOD_MODES}
 
 
-@pytest.mark.parametrize("method", [m for m, _ in METHOD_MODES])
-def test_cycles_bakes_the_normal_facerig_bakes(baked: dict, method: str) -> None:
-    blender, facerig = baked[method]["normal"]
-    assert np.abs(facerig - 0.5).max() > 0.05  # the frame is wrinkled, not flat
-    assert eight_bit_steps(blender, facerig) <= 1.0
-
-
-@pytest.mark.parametrize("method, mode", METHOD_MODES)
-def test_cycles_bakes_the_albedo_facerig_bakes(baked: dict, method: str, mode: str) -> None:
-    blender, facerig = baked[method]["albedo"]
-    assert eight_bit_steps(linear_to_srgb(np.clip(blender, 0, None)), facerig) <= 1.0
+def test_cycles_bakes_what_facerig_bakes_for_every_method_and_mode(tmp_path: Path) -> None:
+    """One Blender run bakes every method (and so every mode): each within an 8-bit step."""
+    blender_python()
+    steps = {}
+    for (method, mode), baked in _bake_both(tmp_path).items():
+        blender, facerig = baked["normal"]
+        assert np.abs(facerig - 0.5).max() > 0.05  # the frame is wrinkled, not flat
+        steps[method] = eight_bit_steps(blender, facerig)
+        blender, facerig = baked["albedo"]
+        steps[f"{method} albedo ({mode})"] = eight_bit_steps(
+            linear_to_srgb(np.clip(blender, 0, None)), facerig)
+    assert max(steps.values()) <= 1.0, steps
 
 
 def test_no_method_lacks_a_node_graph() -> None:
@@ -84,42 +83,30 @@ def test_no_method_lacks_a_node_graph() -> None:
     assert inexpressible_methods() == {}
 
 
-@pytest.fixture(scope="module")
-def driven(tmp_path_factory: pytest.TempPathFactory) -> dict:
+def test_drivers_give_the_rig_weights_for_random_shape_keys(tmp_path: Path) -> None:
     """Each bundled rig's group weights for 20 random input vectors, as Blender's drivers
-    set them, with facerig's weights for the same inputs."""
+    set them, are facerig's weights for the same inputs; every driver is simple."""
     blender_python()
-    folder = tmp_path_factory.mktemp("drivers")
     rng = np.random.default_rng(18)
     jobs, expected = [], {}
     for name in BUNDLED:
         rig = load_rig(ROOT / "configs" / f"{name}.yaml")
         vectors = [{i: float(rng.uniform(*rig.input_range(i))) for i in rig.inputs}
                    for _ in range(20)]
-        write_blender(plan_blender(rig), folder / name, mkdir=True)
-        jobs.append({"script": str(folder / name / f"facerig_{name}.py"), "vectors": vectors,
-                     "out": str(folder / f"{name}.json")})
-        expected[name] = [{k: float(v[0]) for k, v in rig.evaluate(vector).items()}
-                          for vector in vectors]
-    run_job(folder, {"drivers": jobs})
-    return {name: (json.loads((folder / f"{name}.json").read_text()), expected[name])
-            for name in BUNDLED}
-
-
-@pytest.mark.parametrize("name", BUNDLED)
-def test_drivers_give_the_rig_weights(driven: dict, name: str) -> None:
-    answer, expected = driven[name]
-    worst = max(abs(got[layer] - want[layer])
-                for got, want in zip(answer["weights"], expected) for layer in want)
-    assert worst <= 1e-5
-    assert any(w > 0.05 for want in expected for w in want.values())
-
-
-@pytest.mark.parametrize("name", BUNDLED)
-def test_every_driver_is_a_simple_expression(driven: dict, name: str) -> None:
-    answer, _ = driven[name]
-    assert answer["count"] > len(load_rig(ROOT / "configs" / f"{name}.yaml").layers)
-    assert answer["simple"] == [] and answer["invalid"] == []
+        write_blender(plan_blender(rig), tmp_path / name, mkdir=True)
+        jobs.append({"script": str(tmp_path / name / f"facerig_{name}.py"), "vectors": vectors,
+                     "out": str(tmp_path / f"{name}.json")})
+        expected[name] = ([{k: float(v[0]) for k, v in rig.evaluate(vector).items()}
+                           for vector in vectors], len(rig.layers))
+    run_job(tmp_path, {"drivers": jobs})
+    for name in BUNDLED:
+        answer = json.loads((tmp_path / f"{name}.json").read_text())
+        weights, layers = expected[name]
+        worst = max(abs(got[layer] - want[layer])
+                    for got, want in zip(answer["weights"], weights) for layer in want)
+        assert worst <= 1e-5, name
+        assert any(w > 0.05 for want in weights for w in want.values())
+        assert answer["count"] > layers and answer["simple"] == answer["invalid"] == [], name
 
 
 OPEN_AND_RENDER = """
