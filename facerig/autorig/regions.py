@@ -7,9 +7,11 @@ A shape's *peak* is a robust maximum of its compression: the area-weighted
 ``peak_quantile`` over the face, so a few crushed slivers (an eyelid closing) do not set
 the scale. Its soft mask rises from 0 at ``edge`` times the peak to 1 at ``core`` times
 it; a *patch* is one connected piece of the mask's support that holds some of its core.
-Patches whose masks overlap (soft intersection over union, ``sum(min) / sum(max)``, at
-least ``merge``) are one region; so are a left region and its mirror twin where their
-masks meet at the midline (the glabella's lines are one fold, not two).
+Patches join into regions, the most overlapping pair of groups first, while two groups
+whose sides agree overlap by ``merge`` (soft intersection over union,
+``sum(min) / sum(max)``); a left region and its mirror twin whose masks meet at the
+midline are one region too (the glabella's lines are one fold, not two). A left shape's
+patches are left, a right one's right, a midline shape's take the side they lie on.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ import numpy as np
 
 from facerig.errors import InputError
 from facerig.heads.head import Head, deform
-from facerig.heads.strain import StrainPlan, Strain, head_plan
+from facerig.heads.strain import Strain, StrainPlan, head_plan
 from facerig.maps.ramps import smoothstep
 
 __all__ = ["RegionParams", "Region", "FaceStrain", "face_triangles", "side_of", "twin_of",
@@ -84,10 +86,7 @@ class FaceStrain:
 
     def combined(self, weights: dict[str, float]) -> Strain:
         """The strain of the head with its shapes at ``weights`` (others 0), measured once
-        for each set of weights; one shape at full strength is :attr:`strains`' own."""
-        (name, weight), *more = weights.items()
-        if not more and weight == 1.0 and name in self.strains:
-            return self.strains[name]
+        for each set of weights."""
         key = tuple(sorted(weights.items()))
         if key not in self._combinations:
             values = np.zeros(len(self.head.shapes), np.float32)
