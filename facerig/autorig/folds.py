@@ -277,31 +277,53 @@ def synthesise(compression: np.ndarray, direction: np.ndarray, coverage: np.ndar
     height, width = compression.shape
     normals = np.zeros((height, width, 3), np.float32)
     normals[..., 2] = 1.0
-    inside = coverage.astype(np.float64)
-    if not (compression * inside).any():
+    rows, cols = np.nonzero(coverage & (compression > 0))
+    if not rows.size:
         return normals
-    compression = np.minimum(compression, MOST)
+    # the region's box, with room for the smoothing to reach in and spread out (3 sigmas
+    # each way): only the box is filtered, so a small region costs a small transform
+    margin = math.ceil(6 * params.smoothing) + 2
+    box = (slice(max(rows.min() - margin, 0), min(rows.max() + margin + 1, height)),
+           slice(max(cols.min() - margin, 0), min(cols.max() + margin + 1, width)))
+    theta = _pixel_angles(direction[box], height, width)
+    normals[box] = _folds(np.minimum(compression[box], MOST), theta, coverage[box],
+                          height / width, params)
+    return normals
+
+
+def _folds(compression: np.ndarray, theta: np.ndarray, coverage: np.ndarray, aspect: float,
+           params: FoldParams) -> np.ndarray:
+    """:func:`synthesise` in a box of the map: ``theta`` the directions as texel angles,
+    ``aspect`` the whole map's height over its width."""
+    import scipy.fft
+
+    normals = np.zeros((*compression.shape, 3), np.float32)
+    normals[..., 2] = 1.0
+    inside = coverage.astype(np.float64)
     c = _smoothed(compression, inside, params.smoothing) * inside
-    theta = _pixel_angles(direction, height, width)
     doubled = np.stack([np.cos(2 * theta), np.sin(2 * theta)], axis=-1)
     doubled = _smoothed(doubled, compression * inside, params.smoothing)
     angle = np.mod(0.5 * np.arctan2(doubled[..., 1], doubled[..., 0]), math.pi)
     active = c > 0
     if not active.any():  # compression too slight to survive the smoothing's float32
         return normals
-    value, (d_col, d_row) = _noise((height, width), angle, wavelength(c, params), active,
-                                   params)
+    # the transforms run on a size they are fast at, the box in its top-left corner
+    fast = tuple(scipy.fft.next_fast_len(n, real=True) for n in compression.shape)
+    pad = [(0, f - n) for f, n in zip(fast, compression.shape)]
+    value, slopes = _noise(fast, np.pad(angle, pad), np.pad(wavelength(c, params), pad,
+                                                            constant_values=1.0),
+                           np.pad(active, pad), params)
+    crop = tuple(slice(0, n) for n in compression.shape)
+    value, (d_col, d_row) = value[crop], (slope[crop] for slope in slopes)
     # a unit sine has standard deviation 1/sqrt(2); the profile's slope is 1 at 0
     s = value / math.sqrt(2.0)
     beta = params.sharpness
     bend = np.ones_like(s) if beta == 0 else 2.0 / (1.0 + np.exp(np.clip(beta * s, -50, 50)))
     scale = np.where(active, amplitude(c, params) * bend / math.sqrt(2.0), 0.0)
     # slopes in texels of u: h_u = dh/dcol, h_v = -(H / W) dh/drow (v grows towards row 0)
-    vector = np.stack([-scale * d_col, (height / width) * scale * d_row, np.ones_like(s)],
-                      axis=-1)
+    vector = np.stack([-scale * d_col, aspect * scale * d_row, np.ones_like(s)], axis=-1)
     vector /= np.linalg.norm(vector, axis=-1, keepdims=True)
     normals[coverage] = vector[coverage].astype(np.float32)
-    normals[~coverage] = (0.0, 0.0, 1.0)
     return normals
 
 
