@@ -91,14 +91,38 @@ class _Images:
         return self.index[path]
 
 
+def _channels(path: Path) -> int:
+    from facerig.io.images import ImageReader
+
+    reader = ImageReader(path)
+    reader.close()
+    return reader.shape[2]
+
+
+def _normal(images: _Images, path: Path, what: str) -> int:
+    if _channels(path) < 3:
+        raise InputError(f"{path}: the {what} has two channels (X, Y), which Blender reads as "
+                         f"grey and alpha; write it with three")
+    return images.add(path, True, what)
+
+
+def _mask(images: _Images, layer) -> tuple[int, int]:
+    """The mask's image and channel as Blender holds it: a grey and alpha file's second
+    channel is Blender's alpha."""
+    index = layer.mask.index
+    if index == 1 and _channels(layer.mask.file.path) == 2:
+        index = 3
+    return images.add(layer.mask.file.path, True, f"layer {layer.name!r} mask"), index
+
+
 def _group_plan(rig: Rig, images: _Images) -> GroupPlan:
-    base = {kind: images.add(asset.path, kind != "albedo", f"base {kind}")
+    base = {kind: _normal(images, asset.path, "base normal map") if kind == "normal" else
+            images.add(asset.path, kind != "albedo", f"base {kind}")
             for kind, asset in rig.base.items()}
     layers = []
     for layer in rig.layers:
-        normal = images.add(layer.maps["normal"].path, True, f"layer {layer.name!r} normal")
-        mask = None if layer.mask is None else (
-            images.add(layer.mask.file.path, True, f"layer {layer.name!r} mask"), layer.mask.index)
+        normal = _normal(images, layer.maps["normal"].path, f"layer {layer.name!r} normal map")
+        mask = None if layer.mask is None else _mask(images, layer)
         colour = {kind: (images.add(asset.path, kind != "albedo", f"layer {layer.name!r} {kind}"),
                          layer.mode(kind))
                   for kind, asset in layer.maps.items() if kind != "normal" and kind in base}

@@ -80,3 +80,29 @@ def test_a_missing_folder_is_refused_unless_made(tmp_path: Path, small: Path) ->
     with pytest.raises(InputError, match="output folder does not exist"):
         write_blender(export, tmp_path / "none")
     assert not (tmp_path / "none").exists()
+
+
+def _two_layer_rig(folder: Path, layer_channels: int, mask_channels: int) -> Path:
+    from facerig.io.images import write_image
+    from facerig.maps.normals import encode
+
+    from support.engine import tilted
+
+    rng = np.random.default_rng(5)
+    write_image(folder / "base.png", encode(tilted(rng, (8, 8), 0.3)))
+    write_image(folder / "layer.png", encode(tilted(rng, (8, 8), 0.3))[..., :layer_channels])
+    write_image(folder / "mask.png", rng.random((8, 8, mask_channels), np.float32))
+    (folder / "rig.yaml").write_text(
+        "name: two\nbase: {normal: base.png}\nlayers:\n"
+        "  - {name: a, maps: {normal: layer.png}, mask: {file: mask.png, channel: 1}, weight: 1}\n")
+    return folder / "rig.yaml"
+
+
+def test_a_two_channel_normal_map_is_refused_and_a_grey_alpha_masks_second_is_alpha(
+        tmp_path: Path) -> None:
+    with pytest.raises(InputError, match=r"layer.png: the layer 'a' normal map has two channels"):
+        plan_blender(load_rig(_two_layer_rig(tmp_path, 2, 2)))
+    nodes = json.dumps(plan_blender(load_rig(_two_layer_rig(tmp_path, 3, 2))).payload["program"])
+    assert '"alpha2"' in nodes
+    nodes = json.dumps(plan_blender(load_rig(_two_layer_rig(tmp_path, 3, 3))).payload["program"])
+    assert '"alpha2"' not in nodes and '"rgb2"' in nodes
