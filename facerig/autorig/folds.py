@@ -161,16 +161,22 @@ class _Bank:
 
     def fields(self, spectrum: np.ndarray, i: int, j: int) -> list[np.ndarray]:
         """Filter (i, j)'s output of the noise whose rfft is ``spectrum``, and its slopes
-        per texel of column and of row: three H x W fields."""
+        per texel of column and of row: three H x W fields. The inverse transform runs
+        down the columns the filter spans only, then along every row."""
         import scipy.fft
 
         (rows, cols), gain = self.response(i, j)
-        box = np.ix_(rows, cols)
-        band = np.zeros_like(spectrum)
-        band[box] = spectrum[box] * gain.astype(np.float32)
-        return [scipy.fft.irfft2(band if factor is None else band * factor, s=self.shape,
-                                 workers=-1)
-                for factor in (None, *self.slopes)]
+        height, width = self.shape
+        band = np.zeros((height, len(cols)), np.complex64)
+        band[rows] = spectrum[np.ix_(rows, cols)] * gain.astype(np.float32)
+        down = scipy.fft.ifft(band, axis=0, workers=-1)
+        down_v = scipy.fft.ifft(band * self.slopes[1][:, :1], axis=0, workers=-1)
+        out = []
+        for part in (down, down * self.slopes[0][:, cols], down_v):
+            full = np.zeros((height, width // 2 + 1), np.complex64)
+            full[:, cols] = part
+            out.append(scipy.fft.irfft(full, n=width, axis=1, workers=-1))
+        return out
 
 
 def _noise(shape: tuple[int, int], angle: np.ndarray, length_px: np.ndarray,
