@@ -272,15 +272,33 @@ def _region(strain: FaceStrain, group: list[_Patch], params: RegionParams) -> Re
     return Region(_base_name(shapes[0]), side, shapes, mask)
 
 
-def _join_twins(strain: FaceStrain, regions: list[Region], meet: float) -> list[Region]:
-    """A left region and the right region of its twin shape, meeting at the midline, as one."""
-    tops = {(r.side, r.shapes[0]): i for i, r in enumerate(regions)}
-    joined, dropped = list(regions), set()
+def _uv_centre(strain: FaceStrain, mask: np.ndarray) -> np.ndarray:
+    weight = mask * strain.area
+    centre = strain.head.uv[strain.head.faces].astype(np.float64).mean(axis=1)
+    return (centre * weight[:, None]).sum(axis=0) / weight.sum()
+
+
+def _twins(strain: FaceStrain, regions: list[Region]) -> dict[int, int]:
+    """Left region -> its twin: the right region of its strongest shape's twin whose UV
+    centre lies nearest its own mirrored across u = 0.5, each right region once."""
+    centres = [_uv_centre(strain, r.mask) for r in regions]
+    pairs: dict[int, int] = {}
     for i, left in enumerate(regions):
-        j = tops.get(("R", twin_of(left.shapes[0]))) if left.side == "L" else None
-        if j is None:
+        if left.side != "L":
             continue
-        right = regions[j]
+        mirrored = centres[i] * (-1, 1) + (1, 0)
+        free = [j for j, r in enumerate(regions) if r.side == "R" and j not in pairs.values()
+                and r.shapes[0] == twin_of(left.shapes[0])]
+        if free:
+            pairs[i] = min(free, key=lambda j: float(np.hypot(*(centres[j] - mirrored))))
+    return pairs
+
+
+def _join_twins(strain: FaceStrain, regions: list[Region], meet: float) -> list[Region]:
+    """A left region and its twin, meeting at the midline, as one."""
+    joined, dropped = list(regions), set()
+    for i, j in _twins(strain, regions).items():
+        left, right = regions[i], regions[j]
         shared = np.sum(np.minimum(left.mask, right.mask) * strain.area)
         smaller = min(np.sum(left.mask * strain.area), np.sum(right.mask * strain.area))
         if shared >= meet * smaller:
@@ -289,6 +307,17 @@ def _join_twins(strain: FaceStrain, regions: list[Region], meet: float) -> list[
             joined[i] = Region(left.name, None, shapes, np.maximum(left.mask, right.mask))
             dropped.add(j)
     return [r for k, r in enumerate(joined) if k not in dropped]
+
+
+def _paired(strain: FaceStrain, regions: list[Region]) -> list[Region]:
+    """Regions strongest first, a left region and its twin together, left first."""
+    partner = {}
+    for i, j in _twins(strain, regions).items():
+        partner[i], partner[j] = (i, j), (i, j)
+    ordered: list[int] = []
+    for k in range(len(regions)):
+        ordered += [m for m in partner.get(k, (k,)) if m not in ordered]
+    return [regions[k] for k in ordered]
 
 
 def _named(regions: list[Region]) -> list[Region]:
@@ -303,7 +332,8 @@ def _named(regions: list[Region]) -> list[Region]:
 
 
 def find_regions(strain: FaceStrain, params: RegionParams = RegionParams()) -> list[Region]:
-    """The regions where ``strain``'s shapes fold the skin, strongest first."""
+    """The regions where ``strain``'s shapes fold the skin, strongest first, a left region
+    and its right twin together."""
     groups = _group(_patches(strain, params), strain.area, params.merge)
     regions = _join_twins(strain, [_region(strain, g, params) for g in groups], params.meet)
-    return _named(regions)
+    return _named(_paired(strain, regions))

@@ -53,7 +53,10 @@ def test_a_head_without_maps_gets_fold_maps_and_a_rig_that_validates(head, tmp_p
     assert mask[:, (u > 0.63) & (u < 0.67)].min() == 1.0
     assert mask[:, (u < 0.55) | (u > 0.75)].max() == 0.0
     folds = read_normals(tmp_path / "rig_maps" / "cheekSquint_fold_L_normal.png")
-    assert folds[:, (u > 0.63) & (u < 0.67), 2].min() < 0.99  # folds inside
+    inside = folds[:, (u > 0.63) & (u < 0.67)]
+    # folds inside, running across the squeeze (along v): their slopes point along u
+    assert np.abs(inside[..., 0]).max() > 0.01
+    assert np.abs(inside[..., 0]).mean() > 3 * np.abs(inside[..., 1]).mean()
     assert np.abs(folds[:, u < 0.5] - [0, 0, 1]).max() < 1e-4  # flat outside
     assert read_image(tmp_path / "rig_maps" / "base_normal.png").shape == (64, 64, 3)
 
