@@ -78,3 +78,21 @@ def test_face_triangles_are_the_face_material_in_tile_1001():
 def test_a_head_without_shapes_is_refused():
     with pytest.raises(InputError, match="no blendshapes"):
         face_strain(plane_head({}))
+
+
+def test_a_shape_with_two_patches_pairs_each_with_its_mirror():
+    def both(a, b):
+        return lambda p: a(p) + b(p) - p
+
+    head = plane_head({"squeeze_L": both(squeeze(0.6, 0.65, 0.8), squeeze(0.85, 0.9, 0.7)),
+                       "squeeze_R": both(squeeze(0.35, 0.4, 0.8), squeeze(0.1, 0.15, 0.7))})
+    regions = find_regions(face_strain(head))
+    names = [r.name for r in regions]
+    assert sorted(names) == ["squeeze_fold_L", "squeeze_fold_L2", "squeeze_fold_R",
+                             "squeeze_fold_R2"]
+    assert [r.side for r in regions] == ["L", "R", "L", "R"]  # each left, then its twin
+    u = head.uv[head.faces][:, :, 0].mean(axis=1)
+    for left, right in (regions[:2], regions[2:]):
+        assert right.name == left.name.replace("_L", "_R")
+        centre = (u * left.mask).sum() / left.mask.sum()
+        assert (u * right.mask).sum() / right.mask.sum() == pytest.approx(1 - centre)
