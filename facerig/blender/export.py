@@ -25,8 +25,8 @@ from facerig.io.files import atomic_target, ensure_folder, read_bytes, staged, u
 from facerig.maps.blend import METHODS
 from facerig.rig.schema import Rig
 
-__all__ = ["BlenderExport", "READABLE", "inexpressible_methods", "plan_blender",
-           "write_blender", "find_blender"]
+__all__ = ["BlenderExport", "READABLE", "HEADS", "inexpressible_methods", "spellings",
+           "plan_blender", "script_text", "find_blender", "write_blender"]
 
 #: The image files Blender reads, by suffix.
 READABLE = (".png", ".tif", ".tiff", ".exr", ".tga", ".jpg", ".jpeg", ".bmp", ".hdr", ".webp")

@@ -27,8 +27,14 @@ _INTERPOLATION = {"CONSTANT": 0, "LINEAR": 1}
 
 
 def folder():
-    """The folder the export wrote, where this script lies."""
-    return os.path.dirname(os.path.abspath(__file__))
+    """The folder the export wrote, where this script lies (run from the Text Editor,
+    ``__file__`` is the text's name: its file is the text's path)."""
+    here = os.path.abspath(__file__)
+    if not os.path.isfile(here):
+        text = bpy.data.texts.get(os.path.basename(__file__))
+        if text is not None and text.filepath:
+            here = bpy.path.abspath(text.filepath)
+    return os.path.dirname(here)
 
 
 def load_images():
