@@ -62,6 +62,7 @@ def _lighting(args: argparse.Namespace):
 
 
 def _turntable(args: argparse.Namespace) -> None:
+    from facerig.autorig.tension import weigher
     from facerig.curves.timing import parse_fps
     from facerig.review.frames import Shot
     from facerig.review.jobs import run_turntable
@@ -73,13 +74,14 @@ def _turntable(args: argparse.Namespace) -> None:
         maps=args.maps or (), convention=args.convention, count=args.count,
         fps=parse_fps(args.fps), methods=_methods(args.compare), split=args.split, shot=shot,
         lighting=_lighting(args), progress=not args.quiet, say=_say(args),
-        workers=args.workers, dask=args.dask)
+        workers=args.workers, dask=args.dask, weigh=weigher())
     if not args.quiet:
         print(f"{result.pattern} ({len(result.frames)} frames)")
         print("\n".join(str(p) for p in (result.mp4, result.gif, result.sheet)))
 
 
 def _review(args: argparse.Namespace) -> None:
+    from facerig.autorig.tension import weigher
     from facerig.curves.timing import parse_fps
     from facerig.review.frames import Shot
     from facerig.review.jobs import run_review
@@ -90,7 +92,7 @@ def _review(args: argparse.Namespace) -> None:
         count=args.count, bake_frame=args.bake_frame, fps=parse_fps(args.fps),
         shot=Shot(size=args.size, frame=args.frame, swing=args.swing),
         lighting=_lighting(args), progress=not args.quiet, say=_say(args),
-        workers=args.workers, dask=args.dask, **kwargs)
+        workers=args.workers, dask=args.dask, weigh=weigher(), **kwargs)
     if not args.quiet:
         print(review.index)
 

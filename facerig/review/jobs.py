@@ -25,6 +25,7 @@ from facerig.review.lights import STUDIO, LightRig, environment_rig
 from facerig.review.motion import Motion, take_weights
 from facerig.review.page import COMPARED_METHODS, Review, write_review
 from facerig.review.turntable import Turntable, check_output, render_turntable
+from facerig.rig.weights import WeightTable
 
 __all__ = ["DEFAULT_COUNT", "Lighting", "HeadSpec", "run_turntable", "run_review"]
 
@@ -32,6 +33,9 @@ __all__ = ["DEFAULT_COUNT", "Lighting", "HeadSpec", "run_turntable", "run_review
 DEFAULT_COUNT = 48
 
 Path_ = str | os.PathLike
+#: What gives a take its layer weights: ``rig_weights``' arguments, its table (tension
+#: mode passes its own; None: the rig's drivers).
+Weigh = Callable[..., WeightTable]
 
 
 @dataclass(frozen=True)
@@ -82,7 +86,7 @@ class HeadSpec:
 
 
 def _take(rig_path: Path_, curves_path: Path_, frames: str | None, count: int | None,
-          fps: float) -> Take:
+          fps: float, weigh: Weigh | None) -> Take:
     from facerig.curves.timing import parse_frame_range
     from facerig.rig import load_rig
     from facerig.rig.weights import curve_frames, load_curves, rig_weights
@@ -91,7 +95,8 @@ def _take(rig_path: Path_, curves_path: Path_, frames: str | None, count: int | 
     rig = load_rig(rig_path)
     curves = load_curves(curves_path, fps)
     span = parse_frame_range(frames) if frames else curve_frames(curves, fps, source=source)
-    table = rig_weights(rig, curves, fps, frames=pick_frames(span, count), source=source)
+    table = (weigh or rig_weights)(rig, curves, fps, frames=pick_frames(span, count),
+                                   source=source)
     return Take.from_rig(rig, table, source, fps, curves)
 
 
@@ -132,6 +137,7 @@ def run_turntable(
     say: Callable[[str], None] | None = None,
     workers: int = 1,
     dask: str | None = None,
+    weigh: Weigh | None = None,
 ) -> Turntable:
     """A turntable of a rig driven by curves (``count`` frames spread over ``frames`` or
     the curves' span; every blend method of ``methods`` side by side, or neutral beside
@@ -139,7 +145,8 @@ def run_turntable(
     ``count`` frames; on ``head``, shot as ``shot`` says, lit as ``lighting`` says, drawn
     on ``workers`` processes or ``dask`` (:func:`~facerig.review.turntable.frames_of`), a
     progress bar where ``progress``, notes to ``say``. Every input is read and checked
-    before the first frame is drawn."""
+    before the first frame is drawn. ``weigh`` gives the layer weights (default: the rig's
+    drivers, :func:`~facerig.rig.weights.rig_weights`)."""
     check_output(output)
     lights = lighting.rig()
     if bool(maps) == bool(rig or curves):
@@ -156,7 +163,7 @@ def run_turntable(
     else:
         if count is None and not frames:
             count = DEFAULT_COUNT
-        take = _take(rig, curves, frames, count, fps)
+        take = _take(rig, curves, frames, count, fps, weigh)
         source = TakeSource(take, methods=methods, split=split)
     return render_turntable(output, source, mesh=head.motion(take, say), shot=shot,
                             lights=lights, fps=fps, progress=progress, workers=workers,
@@ -180,13 +187,14 @@ def run_review(
     say: Callable[[str], None] | None = None,
     workers: int = 1,
     dask: str | None = None,
+    weigh: Weigh | None = None,
 ) -> Review:
     """The review page of a take (every frame of ``frames``, or the curves' span) in
     ``folder``: ``count`` turntable frames on ``head`` shot as ``shot`` says, lit and drawn
-    as :func:`run_turntable` lights and draws them."""
+    as :func:`run_turntable` lights and draws them, weighed by ``weigh`` as it weighs."""
     lights = lighting.rig()
     methods = [resolve(name) for name in methods]
-    take = _take(rig, curves, frames, None, fps)
+    take = _take(rig, curves, frames, None, fps, weigh)
     return write_review(folder, take, mesh=head.motion(take, say), shot=shot, lights=lights,
                         count=count, methods=methods, bake_frame=bake_frame,
                         progress=progress, workers=workers, dask=dask)
