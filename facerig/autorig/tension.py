@@ -13,7 +13,7 @@ the triangles a masked layer can see.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -25,7 +25,7 @@ from facerig.heads.frames import shape_weights
 from facerig.heads.strain import StrainPlan, head_plan
 from facerig.io.mapfiles import read_mask
 from facerig.rig.schema import Layer, Rig
-from facerig.rig.weights import WeightTable, rig_weights
+from facerig.rig.weights import Weigh, WeightTable, rig_weights
 
 __all__ = ["FACE_TILE", "centroid_mask", "rig_masks", "TensionPlan", "fit_gains", "rig_head",
            "read_rig_head", "tension_table", "weigher"]
@@ -207,7 +207,7 @@ def tension_table(rig: Rig, head: Head, curves: Mapping[str, Curve], fps: float,
                                    for name, weight in table.weights.items()})
 
 
-def weigher(head: str | os.PathLike | None = None) -> Callable[..., WeightTable]:
+def weigher(head: str | os.PathLike | None = None) -> Weigh:
     """A function of :func:`~facerig.rig.weights.rig_weights`' arguments that weighs a rig
     as it asks: by :func:`tension_table` where the rig has ``weights_from: tension`` or
     ``head`` is given (that head, else the rig's), else by its drivers. Stages that may

@@ -27,12 +27,12 @@ from facerig.batch.manifest import (
     read_manifest,
     write_manifest,
 )
-from facerig.batch.plan import BakePlan, Chunk, Weigh, frame_ranges, plan_bake
+from facerig.batch.plan import BakePlan, Chunk, frame_ranges, plan_bake
 from facerig.batch.runners import Runner, cores, dask_runner, run_local
 from facerig.batch.worker import FrameTask
 from facerig.errors import FacerigError, InputError
 from facerig.io.files import remove_stale_temps
-from facerig.rig.weights import rig_weights
+from facerig.rig.weights import Weigh, rig_weights
 
 __all__ = ["MANIFEST_EVERY", "BakeSummary", "bake", "run_plan"]
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -36,14 +36,12 @@ from facerig.io.files import (
 )
 from facerig.io.sequences import UDIM, SequencePath, check_tile_output, parse_sequence
 from facerig.rig import Problem, Rig, RigError, load_rig
-from facerig.rig.weights import WeightTable, curve_frames, load_curves, rig_weights
+from facerig.rig.weights import Weigh, curve_frames, load_curves, rig_weights
 
 __all__ = ["Chunk", "BakePlan", "plan_bake", "chunk_frames", "frame_ranges"]
 
 #: How near (in frames) to a curve's end a frame counts as on it, as ``curve_frames`` counts.
 _FRAME_SLACK = 1e-6
-#: What gives a bake its layer weights: ``rig_weights``' arguments, its table.
-Weigh = Callable[..., WeightTable]
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,7 @@ from facerig.review.lights import STUDIO, LightRig, environment_rig
 from facerig.review.motion import Motion, take_weights
 from facerig.review.page import COMPARED_METHODS, Review, write_review
 from facerig.review.turntable import Turntable, check_output, render_turntable
-from facerig.rig.weights import WeightTable
+from facerig.rig.weights import Weigh
 
 __all__ = ["DEFAULT_COUNT", "Lighting", "HeadSpec", "run_turntable", "run_review"]
 
@@ -33,9 +33,6 @@ __all__ = ["DEFAULT_COUNT", "Lighting", "HeadSpec", "run_turntable", "run_review
 DEFAULT_COUNT = 48
 
 Path_ = str | os.PathLike
-#: What gives a take its layer weights: ``rig_weights``' arguments, its table (tension
-#: mode passes its own; None: the rig's drivers).
-Weigh = Callable[..., WeightTable]
 
 
 @dataclass(frozen=True)

@@ -11,6 +11,7 @@ import math
 import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+
 import numpy as np
 
 from facerig.curves.curve import Curve
@@ -20,6 +21,7 @@ from facerig.rig.schema import Rig
 
 __all__ = [
     "WeightTable",
+    "Weigh",
     "load_curves",
     "curve_frames",
     "rig_weights",
@@ -37,6 +39,11 @@ class WeightTable:
     seconds: np.ndarray
     inputs: dict[str, np.ndarray]
     weights: dict[str, np.ndarray]
+
+
+#: What weighs a take: a function of :func:`rig_weights`' arguments that gives its table
+#: (``rig_weights`` itself, or tension mode's, which measures layers from a head).
+Weigh = Callable[..., WeightTable]
 
 
 def load_curves(path: str | os.PathLike, fps: float, *, take_fps: float | None = None,
