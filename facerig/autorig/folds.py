@@ -170,7 +170,7 @@ class _Bank:
         band = np.zeros((height, len(cols)), np.complex64)
         band[rows] = spectrum[np.ix_(rows, cols)] * gain.astype(np.float32)
         down = scipy.fft.ifft(band, axis=0, workers=-1)
-        down_v = scipy.fft.ifft(band * self.slopes[1][:, :1], axis=0, workers=-1)
+        down_v = scipy.fft.ifft(band * self.slopes[1], axis=0, workers=-1)
         out = []
         for part in (down, down * self.slopes[0][:, cols], down_v):
             full = np.zeros((height, width // 2 + 1), np.complex64)
