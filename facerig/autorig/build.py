@@ -5,7 +5,7 @@ from the strain) beside it."""
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
 
@@ -63,18 +63,22 @@ def autorig(head_path: str | os.PathLike, output: str | os.PathLike, *,
             wrinkles: Sequence[str | os.PathLike] = (), size: int | None = None,
             base: str | os.PathLike | None = None, method: str = "compound",
             choices: str | os.PathLike | None = None, face_materials: Sequence[str] = (),
-            regions: RegionParams = RegionParams(), folds: FoldParams = FoldParams()
-            ) -> list[FittedLayer]:
+            regions: RegionParams = RegionParams(), folds: FoldParams = FoldParams(),
+            report: Callable[[str], None] | None = None) -> list[FittedLayer]:
     """Fit a rig to the head at ``head_path`` and write it to ``output``, its masks in
     ``<stem>_masks/`` and any maps it makes (a flat base where none is given, fold maps
-    where no wrinkle maps are) in ``<stem>_maps/`` beside it. Returns its layers."""
+    where no wrinkle maps are) in ``<stem>_maps/`` beside it. Returns its layers;
+    ``report`` receives a line at each step."""
+    say = report or (lambda line: None)
     output = Path(output)
-    head = load_head(head_path)
+    head = load_head(head_path, report=report)
     strain = face_strain(head, tuple(face_materials))
     found = find_regions(strain, regions)
     if not found:
         raise InputError(f"{head_path}: no shape compresses the face's skin by "
                          f"{regions.min_compression:g} or more; there is nothing to rig")
+    say(f"{head_path}: {len(head.shapes)} shapes, {len(found)} regions where they compress "
+        f"the skin; fitting drivers and {'choosing' if wrinkles else 'synthesising'} maps")
     inputs = shape_inputs(head.shapes.names)
     maps = {Path(p): read_normals(p) for p in wrinkles}
     size = _size(size, None if base is None else Path(base), maps)

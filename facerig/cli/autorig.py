@@ -13,15 +13,18 @@ __all__ = ["register"]
 def _autorig(args: argparse.Namespace) -> None:
     from facerig.autorig.build import autorig
 
+    def say(line: str) -> None:
+        if not args.quiet:
+            print(line, file=sys.stderr, flush=True)
+
     layers = autorig(args.head, args.output, wrinkles=args.wrinkles, size=args.size,
                      base=args.base, method=resolve(args.method), choices=args.choices,
                      face_materials=[name.strip() for name in args.face_materials.split(",")
-                                     if name.strip()])
-    if not args.quiet:
-        for layer in layers:
-            print(f"{layer.region.name}: {', '.join(t.input for t in layer.driver.terms)} "
-                  f"-> {layer.normal.name}", file=sys.stderr)
-        print(f"{args.output}: {len(layers)} layers", file=sys.stderr)
+                                     if name.strip()], report=say)
+    for layer in layers:
+        say(f"{layer.region.name}: {', '.join(t.input for t in layer.driver.terms)} "
+            f"-> {layer.normal.name}")
+    say(f"{args.output}: {len(layers)} layers")
 
 
 def _size(text: str) -> int:
