@@ -139,9 +139,16 @@ class TensionPlan:
 
     @classmethod
     def of_rig(cls, rig: Rig, head: Head) -> TensionPlan:
-        """The plan of ``rig``'s layers with ``tension`` on ``head``."""
-        return cls(head, rig_masks(rig, head),
-                   {layer.name: layer.tension.gain for layer in rig.tension_layers})
+        """The plan of ``rig``'s layers with ``tension`` on ``head``; a layer whose mask
+        covers none of the head's triangles is told at its ``tension`` line."""
+        masks = rig_masks(rig, head)
+        for layer in rig.tension_layers:
+            if not masks[layer.name].any():
+                mark = layer.tension.mark
+                raise InputError(f"{located(rig.path, mark.line, mark.column)}: layer "
+                                 f"{layer.name!r} has tension, but its mask covers none of "
+                                 f"{head.source}'s triangles (read at their UV centroids)")
+        return cls(head, masks, {layer.name: layer.tension.gain for layer in rig.tension_layers})
 
 
 def fit_gains(head: Head, masks: Mapping[str, np.ndarray],

@@ -357,3 +357,12 @@ def test_a_missing_head_is_told_at_its_line(tmp_path: Path, capsys, random_norma
     code, _, err = run(capsys, "validate", rig)
     assert code == 2
     assert f"{rig}:1:7: head: {tmp_path / 'gone'}" in err and "does not exist" in err
+
+
+def test_a_tension_mask_that_covers_no_triangle_is_told_at_its_line(tmp_path: Path, capsys,
+                                                                   random_normals) -> None:
+    rig = write_tension_rig(tmp_path, random_normals(N, N, min_z=0.5))
+    write_image(tmp_path / "mask.png", np.zeros((N, N, 1), np.float32), bits=16)
+    code, _, err = run(capsys, "validate", rig)
+    assert code == 2
+    assert f"{rig}:9:21: layer 'smile' has tension, but its mask covers none" in err
