@@ -70,18 +70,74 @@ def _socket_out(node, kind, operation, index):
 
 _NODE_TYPES = {"vector": "ShaderNodeVectorMath", "math": "ShaderNodeMath",
                "split": "ShaderNodeSeparateXYZ", "join": "ShaderNodeCombineXYZ",
-               "mix": "ShaderNodeMix"}
+               "mix": "ShaderNodeMix", "group": "ShaderNodeGroup"}
+
+
+def _new_tree(name):
+    old = bpy.data.node_groups.get(name)
+    if old is not None:
+        bpy.data.node_groups.remove(old)
+    return bpy.data.node_groups.new(name, "ShaderNodeTree")
+
+
+def _build_nodes(tree, program, named, trees):
+    """The nodes of ``program`` in ``tree``, its named inputs the sockets ``named``, its
+    group nodes calling ``trees``; returns how to feed a socket one of its values."""
+    made = []
+
+    def feed(socket, arg):
+        if isinstance(arg, str):
+            tree.links.new(named[arg], socket)
+        elif isinstance(arg, list):
+            kind, operation, _ = program["nodes"][arg[0]]
+            tree.links.new(_socket_out(made[arg[0]], kind, operation, arg[1]), socket)
+        elif isinstance(arg, dict):
+            socket.default_value = arg["v"]
+        else:
+            socket.default_value = arg
+
+    for i, (kind, operation, args) in enumerate(program["nodes"]):
+        node = tree.nodes.new(_NODE_TYPES[kind])
+        node.location = (200 * (i // 20), -160 * (i % 20))
+        if kind in ("vector", "math"):
+            node.operation = operation
+        elif kind == "mix":
+            node.data_type, node.factor_mode, node.clamp_factor = "VECTOR", "UNIFORM", False
+        elif kind == "group":
+            node.node_tree = trees[operation]
+        for index, arg in enumerate(args):
+            feed(_socket_in(node, kind, operation, index), arg)
+        made.append(node)
+    return feed
+
+
+def _socket_type(size):
+    return "NodeSocketFloat" if size == 1 else "NodeSocketVector"
+
+
+def build_groups():
+    """The groups the rig's program calls (the decode, the layer step, each colour mode),
+    each a small node group of its own, by name."""
+    trees = {}
+    for name, spec in RIG["program"]["groups"].items():
+        tree = _new_tree(f"facerig {RIG['rig']} {name}")
+        for i, size in enumerate(spec["inputs"]):
+            tree.interface.new_socket(f"in{i}", in_out="INPUT", socket_type=_socket_type(size))
+        tree.interface.new_socket("out", in_out="OUTPUT", socket_type=_socket_type(spec["size"]))
+        inputs, outputs = tree.nodes.new("NodeGroupInput"), tree.nodes.new("NodeGroupOutput")
+        inputs.location = (-300, 0)
+        named = {f"in{i}": inputs.outputs[i] for i in range(len(spec["inputs"]))}
+        _build_nodes(tree, spec, named, trees)(outputs.inputs["out"], spec["outputs"]["out"])
+        outputs.location = (200 * (len(spec["nodes"]) // 20 + 1), 0)
+        trees[name] = tree
+    return trees
 
 
 def build_group(images, interpolation="Closest"):
     """The node group of the rig's blend: a weight input per layer, a texture node per
     image sampled by ``interpolation`` (Closest: texel for texel, as the engine), the
     program's nodes, an output per channel."""
-    name = f"facerig {RIG['rig']}"
-    old = bpy.data.node_groups.get(name)
-    if old is not None:
-        bpy.data.node_groups.remove(old)
-    group = bpy.data.node_groups.new(name, "ShaderNodeTree")
+    group = _new_tree(f"facerig {RIG['rig']}")
     for layer in RIG["layers"]:
         socket = group.interface.new_socket(f"w {layer}", in_out="INPUT",
                                             socket_type="NodeSocketFloat")
@@ -89,44 +145,17 @@ def build_group(images, interpolation="Closest"):
     for output in RIG["program"]["outputs"]:
         kind = "NodeSocketColor" if output in ("Normal", "Albedo") else "NodeSocketFloat"
         group.interface.new_socket(output, in_out="OUTPUT", socket_type=kind)
-    nodes, links = group.nodes, group.links
-    inputs = nodes.new("NodeGroupInput")
-    inputs.location = (-1200, 0)
+    inputs = group.nodes.new("NodeGroupInput")
+    inputs.location = (-900, 300)
     named = {f"w{j}": inputs.outputs[j] for j in range(len(RIG["layers"]))}
     for i, image in enumerate(images):
-        texture = nodes.new("ShaderNodeTexImage")
+        texture = group.nodes.new("ShaderNodeTexImage")
         texture.image, texture.interpolation = image, interpolation
-        texture.location = (-900, -300 * i)
+        texture.location = (-600, -300 * i)
         named[f"rgb{i}"], named[f"alpha{i}"] = texture.outputs["Color"], texture.outputs["Alpha"]
-    made = []
-
-    def source(arg):
-        if isinstance(arg, str):
-            return named[arg]
-        node, index = arg
-        kind, operation, _ = RIG["program"]["nodes"][node]
-        return _socket_out(made[node], kind, operation, index)
-
-    def feed(socket, arg):
-        if isinstance(arg, (str, list)):
-            links.new(source(arg), socket)
-        elif isinstance(arg, dict):
-            socket.default_value = arg["v"]
-        else:
-            socket.default_value = arg
-
-    for i, (kind, operation, args) in enumerate(RIG["program"]["nodes"]):
-        node = nodes.new(_NODE_TYPES[kind])
-        node.location = (-600 + 200 * (i // 25), -160 * (i % 25))
-        if kind in ("vector", "math"):
-            node.operation = operation
-        if kind == "mix":
-            node.data_type, node.factor_mode, node.clamp_factor = "VECTOR", "UNIFORM", False
-        for index, arg in enumerate(args):
-            feed(_socket_in(node, kind, operation, index), arg)
-        made.append(node)
-    outputs = nodes.new("NodeGroupOutput")
-    outputs.location = (-400 + 200 * (len(made) // 25 + 1), 0)
+    feed = _build_nodes(group, RIG["program"], named, build_groups())
+    outputs = group.nodes.new("NodeGroupOutput")
+    outputs.location = (200 * (len(RIG["program"]["nodes"]) // 20 + 1), 0)
     for name, arg in RIG["program"]["outputs"].items():
         feed(outputs.inputs[name], arg)
     return group

@@ -13,7 +13,7 @@ their ``shader`` forms, translated (:mod:`facerig.blender.nodes`).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from facerig.blender.nodes import Program, Value, translate
@@ -49,9 +49,8 @@ class GroupPlan:
     layers: tuple[GroupLayer, ...]
 
 
-def _decode(program: Program, image: int, convention: str) -> Value:
+def _decode(program: Program, rgb: Value, convention: str) -> Value:
     """A stored normal (0..1) as a unit OpenGL normal, as facerig.maps.normals.decode."""
-    rgb = Value(f"rgb{image}", 3)
     v = program.binary("SUBTRACT", program.binary("MULTIPLY", rgb, program.const(2.0, 2.0, 2.0)),
                        program.const(1.0, 1.0, 1.0))
     if convention == "dx":
@@ -95,21 +94,31 @@ def _hemisphere(program: Program, n: Value) -> Value:
     return program.mix(program.math("LESS_THAN", z, program.const(Z_FLOOR)), n, lifted)
 
 
+def _layer(body: str) -> Callable[[Program, Value, Value, Value], Value]:
+    """One layer over ``b``: ``a`` weighted by ``w``, the method's ``body``, the horizon
+    rule, and ``b`` itself where ``w`` is 0."""
+
+    def build(program: Program, b: Value, a: Value, w: Value) -> Value:
+        blended = translate(body, program, {"b": b, "a": _weighted(program, a, w)})
+        nonzero = program.math("GREATER_THAN", program.math("ABSOLUTE", w), program.const(0.0))
+        return program.mix(nonzero, b, _hemisphere(program, blended))
+    return build
+
+
 def _normal(program: Program, plan: GroupPlan, strengths: Sequence[Value]) -> Value:
-    body = METHODS.lookup(plan.method).shader
+    step = _layer(METHODS.lookup(plan.method).shader)
     decoded: dict[int, Value] = {}
 
     def normal_of(image: int) -> Value:
         if image not in decoded:
-            decoded[image] = _decode(program, image, plan.convention)
+            decoded[image] = program.call(
+                "decode", lambda inner, rgb: _decode(inner, rgb, plan.convention),
+                Value(f"rgb{image}", 3))
         return decoded[image]
 
     n = normal_of(plan.base["normal"])
     for layer, w in zip(plan.layers, strengths):
-        a = _weighted(program, normal_of(layer.normal), w)
-        blended = _hemisphere(program, translate(body, program, {"b": n, "a": a}))
-        nonzero = program.math("GREATER_THAN", program.math("ABSOLUTE", w), program.const(0.0))
-        n = program.mix(nonzero, n, blended)
+        n = program.call(f"layer {plan.method}", step, n, normal_of(layer.normal), w)
     return program.binary("ADD", program.binary("MULTIPLY", n, program.const(0.5, 0.5, 0.5)),
                           program.const(0.5, 0.5, 0.5))
 
@@ -124,19 +133,21 @@ def _colour(program: Program, plan: GroupPlan, kind: str, strengths: Sequence[Va
         image, mode = layer.colour[kind]
         value = Value(f"rgb{image}", 3)
         value = value if kind == "albedo" else program.components(value)[0]
-        c = translate(MODES.lookup(mode).shader.format(l="l"), program,
-                      {"c": c, "w": w, "l": value})
+        body = MODES.lookup(mode).shader.format(l="l")
+        c = program.call(f"{mode} {kind}", lambda inner, c, w, l, body=body: translate(
+            body, inner, {"c": c, "w": w, "l": l}), c, w, value)
     return c
 
 
 def group_program(plan: GroupPlan) -> dict:
-    """The node program of ``plan``'s group: its nodes and an output per socket
-    (``Normal`` encoded 0..1 for a Normal Map node, then each colour channel the base
-    has), as JSON-ready lists."""
+    """The node program of ``plan``'s group: its nodes, an output per socket (``Normal``
+    encoded 0..1 for a Normal Map node, then each colour channel the base has) and the
+    groups it calls (the decode, the layer step of the rig's method, each colour mode), as
+    JSON-ready lists."""
     program = Program()
     strengths = [_strength(program, j, layer) for j, layer in enumerate(plan.layers)]
     outputs = {"Normal": _normal(program, plan, strengths).ref}
     for kind, socket in OUTPUTS.items():
         if kind in plan.base:
             outputs[socket] = _colour(program, plan, kind, strengths).ref
-    return {"nodes": program.nodes, "outputs": outputs}
+    return {"nodes": program.nodes, "outputs": outputs, "groups": program.groups}

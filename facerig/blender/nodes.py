@@ -4,8 +4,8 @@ A *program* is a list of nodes, each ``[kind, operation, [argument, ...]]``, tha
 script inside Blender builds one for one: ``vector`` a ShaderNodeVectorMath, ``math`` a
 ShaderNodeMath, ``split`` a ShaderNodeSeparateXYZ, ``join`` a ShaderNodeCombineXYZ, ``mix``
 a ShaderNodeMix of two vectors by a float factor (a vector ``SCALE`` takes its vector
-and its scale). An argument is a number, a constant
-vector ``{"v": [x, y, z]}``, a named input (a string) or ``[node, output]``, an earlier
+and its scale), ``group`` a ShaderNodeGroup calling one of the program's groups (its
+operation the group's name). An argument is a number, a constant vector ``{"v": [x, y, z]}``, a named input (a string) or ``[node, output]``, an earlier
 node's output (a vector math node's first output is its vector, or its value for
 ``DOT_PRODUCT`` and ``LENGTH``; a split's are X, Y, Z).
 
@@ -41,14 +41,28 @@ class Value:
 
 @dataclass
 class Program:
-    """Nodes in the order built, each a value of the one before it or of named inputs."""
+    """Nodes in the order built, each a value of the ones before it or of named inputs;
+    ``groups`` the node groups its ``group`` nodes call, by name, each defined before any
+    group that calls it (a program of its own, its inputs named ``in0``, ``in1``, ...,
+    its one output ``out``)."""
 
     nodes: list[list] = field(default_factory=list)
+    groups: dict[str, dict] = field(default_factory=dict)
     _splits: dict[str, Value] = field(default_factory=dict)
 
     def node(self, kind: str, operation: str, *args: Value, size: int) -> Value:
         self.nodes.append([kind, operation, [a.ref for a in args]])
         return Value([len(self.nodes) - 1, 0], size)
+
+    def call(self, name: str, build: Callable[..., Value], *args: Value) -> Value:
+        """``build(program, *inputs)`` as the node group ``name`` (made at its first call),
+        called on ``args``: a node tree stays small however many layers call it."""
+        if name not in self.groups:
+            inner = Program(groups=self.groups)
+            out = build(inner, *(Value(f"in{i}", a.size) for i, a in enumerate(args)))
+            self.groups[name] = {"inputs": [a.size for a in args], "nodes": inner.nodes,
+                                 "outputs": {"out": out.ref}, "size": out.size}
+        return self.node("group", name, *args, size=self.groups[name]["size"])
 
     def output(self, value: Value, index: int) -> Value:
         return Value([value.ref[0], index], 1)

@@ -35,10 +35,11 @@ MATH = {
 }
 
 
-def run_program(program: Mapping, inputs: Mapping[str, np.ndarray], shape: tuple[int, ...]
-                ) -> dict[str, np.ndarray]:
+def run_program(program: Mapping, inputs: Mapping[str, np.ndarray], shape: tuple[int, ...],
+                groups: Mapping | None = None) -> dict[str, np.ndarray]:
     """Every output of ``program`` for named ``inputs`` (floats ``shape``, vectors
-    ``shape + (3,)``)."""
+    ``shape + (3,)``); a group node runs its group (``groups``: the top program's)."""
+    groups = program.get("groups", {}) if groups is None else groups
     results: list[list[np.ndarray]] = []
 
     def value(arg):
@@ -60,6 +61,9 @@ def run_program(program: Mapping, inputs: Mapping[str, np.ndarray], shape: tuple
             out = [a[0][..., i] for i in range(3)]
         elif kind == "join":
             out = [np.stack(a, axis=-1)]
+        elif kind == "group":
+            inner = {f"in{i}": v for i, v in enumerate(a)}
+            out = [run_program(groups[operation], inner, shape, groups)["out"]]
         else:  # mix
             factor = a[0][..., None]
             out = [a[1] + factor * (a[2] - a[1])]
