@@ -16,9 +16,9 @@ from __future__ import annotations
 
 import argparse
 import time
-from collections.abc import Callable
 
 import numpy as np
+from bench_heads import timed
 
 from facerig.autorig.tension import TensionPlan, fit_gains
 from facerig.curves.readers import read_curves
@@ -36,16 +36,6 @@ PAIRS = [("mouthSmile_L", "cheekSquint_L"), ("cheekSquint_L", "eyeSquint_L"),
          ("browInnerUp_L", "browOuterUp_L"), ("mouthSmile_L", "mouthFrown_L"),
          ("jawOpen", "mouthClose")]
 HALF = 0.5
-
-
-def timed(function: Callable[[], object], repeat: int) -> tuple[float, float]:
-    """Best and median milliseconds of ``repeat`` calls."""
-    runs = []
-    for _ in range(repeat):
-        started = time.perf_counter()
-        function()
-        runs.append(time.perf_counter() - started)
-    return 1e3 * min(runs), 1e3 * float(np.median(runs))
 
 
 def main() -> None:
