@@ -77,3 +77,16 @@ def test_a_colour_map_of_one_channel_takes_its_first() -> None:
     assert set(out) == {"Normal", "Roughness"}
     np.testing.assert_allclose(out["Roughness"], MODES["lerp"].function(
         base[..., 0], layer[..., 0], np.float32(0.25)), atol=1e-6)
+
+
+def test_each_layer_is_a_call_of_one_small_group() -> None:
+    """Blender's cost per node grows with its tree: the per-layer work is one group,
+    defined once, so the rig's own tree grows by a few nodes a layer."""
+    layers = tuple(GroupLayer(f"l{j}", 1 + j % 3, (4 + j, j % 4), {"albedo": (50, "overlay")})
+                   for j in range(40))
+    program = group_program(GroupPlan("rnm", "gl", {"normal": 0, "albedo": 49}, layers))
+    assert set(program["groups"]) == {"decode", "layer rnm", "overlay albedo"}
+    assert len(program["nodes"]) <= 6 * len(layers) + 10
+    calls = [op for kind, op, _ in program["nodes"] if kind == "group"]
+    assert calls.count("layer rnm") == calls.count("overlay albedo") == 40
+    assert calls.count("decode") == 4  # each normal map once
