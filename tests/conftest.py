@@ -1,5 +1,6 @@
-"""Shared fixtures: seeded random normal maps, a hypothesis strategy for unit normals, and
-the storage type of a written file as OpenImageIO reads it."""
+"""Shared fixtures: seeded random normal maps, a hypothesis strategy for unit normals, the
+storage type of a written file as OpenImageIO reads it, and the ICT-FaceKit head, unpacked
+and read once per run (skipped where absent)."""
 
 from __future__ import annotations
 
@@ -15,6 +16,9 @@ import pytest
 from hypothesis import settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
+from support.heads import ICT_ARCHIVE, unpack_ict
+
+from facerig.heads import Head, load_head
 
 # CI runs the same examples every time; local runs explore new ones. No deadlines: the
 # suite shares two cores.
@@ -116,3 +120,16 @@ def wait_for_write() -> Callable[[subprocess.Popen, Path], None]:
             time.sleep(0.01)
 
     return wait
+
+
+@pytest.fixture(scope="session")
+def ict_folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    folder = unpack_ict(tmp_path_factory.mktemp("ict"))
+    if folder is None:
+        pytest.skip(f"the ICT-FaceKit head is not here ({ICT_ARCHIVE} is absent)")
+    return folder
+
+
+@pytest.fixture(scope="session")
+def ict_head(ict_folder: Path) -> Head:
+    return load_head(ict_folder)
