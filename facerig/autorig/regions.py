@@ -24,10 +24,11 @@ import numpy as np
 
 from facerig.errors import InputError
 from facerig.heads.head import Head, deform
+from facerig.heads.materials import face_triangles
 from facerig.heads.strain import Strain, StrainPlan, head_plan
 from facerig.maps.ramps import smoothstep
 
-__all__ = ["RegionParams", "Region", "FaceStrain", "face_triangles", "side_of", "twin_of",
+__all__ = ["RegionParams", "Region", "FaceStrain", "side_of", "twin_of",
            "face_strain", "soft_iou", "find_regions"]
 
 _SIDES = {"L": ("Left", "_L"), "R": ("Right", "_R")}
@@ -94,21 +95,6 @@ class FaceStrain:
                 values[self.head.shape_index(name)] = weight
             self._combinations[key] = self.plan(deform(self.head, values))
         return self._combinations[key]
-
-
-def face_triangles(head: Head, face_materials: tuple[str, ...] = ()) -> np.ndarray:
-    """The triangles a rig's maps cover (docs/conventions.md, "UDIM"): those of
-    ``face_materials`` (default: the material named like face, else the first) whose UV
-    centroid lies in tile 1001."""
-    materials = list(head.materials)
-    missing = [name for name in face_materials if name not in materials]
-    if missing:
-        raise InputError(f"--face-materials {', '.join(missing)}: the head has no such "
-                         f"material (it has {', '.join(materials) or 'none'})")
-    chosen = ([materials.index(name) for name in face_materials] or
-              [i for i, name in enumerate(materials) if "face" in name.lower()][:1] or [0])
-    centre = head.uv[head.faces].astype(np.float64).mean(axis=1)
-    return np.isin(head.face_material, chosen) & np.all(np.floor(centre) == 0, axis=1)
 
 
 def side_of(shape: str) -> str | None:

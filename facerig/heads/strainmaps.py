@@ -25,11 +25,12 @@ import numpy as np
 
 from facerig.errors import InputError, did_you_mean
 from facerig.heads.head import Head
+from facerig.heads.materials import udim_tiles
 from facerig.heads.strain import Strain, StrainPlan
 from facerig.heads.uvraster import UVRaster, texel_triangles, tile_origin
 
 __all__ = ["PNG_SCALE", "EXAMPLES", "ShapeMaps", "HeadStrainMaps", "direction_code",
-           "uv_tiles", "thumbnail", "WrittenMaps", "write_strain_maps"]
+           "thumbnail", "WrittenMaps", "write_strain_maps"]
 
 #: PNG codes are ``min(1, value / PNG_SCALE)`` of 65535: full scale is a log strain of 2
 #: (stretched 7.4 times, or shortened to 13.5 %; past it only creased mouth corners and
@@ -38,12 +39,6 @@ PNG_SCALE = 2.0
 #: How many triangle numbers a message names as examples.
 EXAMPLES = 5
 FORMATS = ("png", "exr")
-
-
-def uv_tiles(uv_faces: np.ndarray) -> np.ndarray:
-    """Each triangle's UDIM tile, by its UV centroid (1001 + floor(u) + 10 floor(v))."""
-    centre = np.asarray(uv_faces, np.float64).mean(axis=1)
-    return (1001 + np.floor(centre[:, 0]) + 10 * np.floor(centre[:, 1])).astype(np.int64)
 
 
 def _examples(indices: np.ndarray) -> str:
@@ -131,7 +126,7 @@ def _choose(head: Head, uv_faces: np.ndarray, size: int | tuple[int, int], tile:
     """The triangles to draw in ``tile`` (see the module's rule), their materials and
     the tile's materials left out."""
     tile_origin(tile)
-    tiles = uv_tiles(uv_faces)
+    tiles = udim_tiles(uv_faces)
     here = tiles == tile
     if not here.any():
         found = ", ".join(str(t) for t in np.unique(tiles)[:10])

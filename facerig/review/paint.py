@@ -1,7 +1,7 @@
 """Which triangles of a head wear the rig's maps, and the plain colour of the rest.
 
 A rig's maps are painted for one material of a head (the face) in one UV tile: the first,
-1001 (docs/conventions.md, "UDIM": tile = 1001 + floor(u) + 10 floor(v)). Eyes, teeth,
+1001 (:mod:`facerig.heads.materials` holds the rule). Eyes, teeth,
 lashes and every part whose UVs sit in another tile (ICT-FaceKit gives each part its own)
 would sample the face's wrinkles where they do not belong, so they are drawn plain: the
 vertex normal, no normal map, one constant albedo per material. The see-through shells
@@ -11,15 +11,14 @@ blend and edge) are left out: opaque, they would hide the eyes.
 
 from __future__ import annotations
 
-import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from facerig.errors import InputError
+from facerig.heads.materials import face_material_indices, udim_tiles
 
-__all__ = ["PLAIN_GREY", "Paint", "udim_tiles", "paint"]
+__all__ = ["PLAIN_GREY", "Paint", "paint"]
 
 #: Linear albedo of a plain material that no colour below names.
 PLAIN_GREY = (0.45, 0.45, 0.45)
@@ -32,7 +31,6 @@ _COLOURS = (
     ("tongue", (0.45, 0.12, 0.12)), ("lash", (0.03, 0.025, 0.02)),
 )
 
-_FACE = re.compile(r"(^|[^a-z])face")  # M_Face, face_skin; not surface
 _SHELLS = ("occlusion", "lacrimal", "eyeblend", "eyeedge", "eyeshell")
 
 
@@ -51,12 +49,6 @@ class Paint:
         return not bool(self.mapped.all())
 
 
-def udim_tiles(uv: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """The UDIM tile (1001, 1002, ... 1011 above 1001) of each triangle's UV centroid."""
-    centre = np.asarray(uv, np.float64)[np.asarray(faces)].mean(axis=1)
-    return (1001 + np.floor(centre[:, 0]) + 10 * np.floor(centre[:, 1])).astype(np.int64)
-
-
 def _colour(material: str) -> tuple[float, float, float]:
     name = material.lower()
     return next((colour for word, colour in _COLOURS if word in name), PLAIN_GREY)
@@ -69,18 +61,9 @@ def paint(uv: np.ndarray, faces: np.ndarray, face_material: np.ndarray,
     rest are plain. A name given that the head lacks is refused, listing its materials."""
     materials = list(materials)
     face_material = np.asarray(face_material)
-    if face_materials:
-        missing = [name for name in face_materials if name not in materials]
-        if missing:
-            raise InputError(f"--face-materials {', '.join(missing)}: the head has no such "
-                             f"material (it has {', '.join(materials) or 'none'})")
-        chosen = [materials.index(name) for name in face_materials]
-    elif len(materials) <= 1:
-        chosen = [0]
-    else:
-        named = [i for i, name in enumerate(materials) if _FACE.search(name.lower())]
-        chosen = named[:1] or [0]
-    mapped = np.isin(face_material, chosen) & (udim_tiles(uv, faces) == 1001)
+    chosen = face_material_indices(materials, face_materials)
+    faces = np.asarray(faces)
+    mapped = np.isin(face_material, chosen) & (udim_tiles(np.asarray(uv)[faces]) == 1001)
     table = np.array([_colour(name) for name in materials] or [PLAIN_GREY], np.float32)
     index = np.clip(face_material, 0, len(table) - 1)
     shells = np.array([any(word in name.lower() for word in _SHELLS) for name in materials]

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from support.planes import plane_head, squeeze
 
-from facerig.autorig.regions import (face_strain, face_triangles, find_regions, side_of,
+from facerig.autorig.regions import (face_strain, find_regions, side_of,
                                      soft_iou, twin_of)
 from facerig.errors import InputError
 
@@ -66,13 +66,6 @@ def test_soft_iou():
     ("browInnerUp", None, None), ("mouthLeft", None, None), ("jawRight", None, None)])
 def test_sides_and_twins(name, side, twin):
     assert (side_of(name), twin_of(name)) == (side, twin)
-
-
-def test_face_triangles_are_the_face_material_in_tile_1001():
-    head = plane_head({"s": squeeze(0.2, 0.3, 0.8)})
-    assert face_triangles(head).all()
-    with pytest.raises(InputError, match="--face-materials skin: the head has no such material"):
-        face_triangles(head, ("skin",))
 
 
 def test_a_head_without_shapes_is_refused():

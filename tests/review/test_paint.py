@@ -11,7 +11,7 @@ from facerig.errors import InputError
 from facerig.heads.surface import tangent_mesh
 from facerig.maps.normals import normalize
 from facerig.review.framing import Framing
-from facerig.review.paint import PLAIN_GREY, paint, udim_tiles
+from facerig.review.paint import PLAIN_GREY, paint
 from facerig.review.renderer import Renderer
 
 SIZE = 64
@@ -36,11 +36,6 @@ def _halves(mesh, plan, normal):
         renderer.set_maps(normal=normal, albedo=np.full((1, 1, 3), 0.45))
         image = renderer.render(VIEW)
     return image[8:-8, 4:SIZE // 2 - 4], image[8:-8, SIZE // 2 + 4:-4]
-
-
-def test_tiles_are_udim_numbers_of_each_triangles_centre():
-    uv = np.array([[0.2, 0.2], [0.4, 0.2], [0.3, 0.4], [1.2, 1.2], [1.4, 1.2], [1.3, 1.4]])
-    assert udim_tiles(uv, np.array([[0, 1, 2], [3, 4, 5]])).tolist() == [1001, 1012]
 
 
 @pytest.mark.parametrize("offset,materials,face", [((1.0, 0.0), ("M_Face",), ()),
