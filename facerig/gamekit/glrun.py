@@ -16,7 +16,7 @@ import numpy as np
 from facerig.errors import FacerigError, InputError
 from facerig.gl import GLContext, link_program
 
-__all__ = ["run_glsl"]
+__all__ = ["run_glsl", "rgba"]
 
 _VERTEX = """#version 330 core
 const vec2 corners[4] = vec2[4](vec2(-1.0, -1.0), vec2(1.0, -1.0), vec2(-1.0, 1.0), vec2(1.0, 1.0));
@@ -34,20 +34,27 @@ void main() {{
 """
 
 
-def _texture(gl, unit: int, pixels: np.ndarray) -> int:
+def rgba(pixels: np.ndarray) -> np.ndarray:
+    """An HxW or HxWxC image as HxWx4 float32, as a shader samples it: missing channels
+    0, alpha 1."""
     pixels = np.asarray(pixels, dtype=np.float32)
     if pixels.ndim == 2:
         pixels = pixels[..., None]
-    rgba = np.zeros((*pixels.shape[:2], 4), np.float32)
-    rgba[..., 3] = 1.0
-    rgba[..., :min(4, pixels.shape[2])] = pixels[..., :4]
+    out = np.zeros((*pixels.shape[:2], 4), np.float32)
+    out[..., 3] = 1.0
+    out[..., :min(4, pixels.shape[2])] = pixels[..., :4]
+    return out
+
+
+def _texture(gl, unit: int, pixels: np.ndarray) -> int:
+    texels = rgba(pixels)
     name = gl.glGenTextures(1)
     gl.glActiveTexture(gl.GL_TEXTURE0 + unit)
     gl.glBindTexture(gl.GL_TEXTURE_2D, name)
     for parameter in (gl.GL_TEXTURE_MIN_FILTER, gl.GL_TEXTURE_MAG_FILTER):
         gl.glTexParameteri(gl.GL_TEXTURE_2D, parameter, gl.GL_NEAREST)
-    gl.glTexImage2D(gl.GL_TEXTURE_2D, 0, gl.GL_RGBA32F, rgba.shape[1], rgba.shape[0], 0,
-                    gl.GL_RGBA, gl.GL_FLOAT, np.ascontiguousarray(rgba))
+    gl.glTexImage2D(gl.GL_TEXTURE_2D, 0, gl.GL_RGBA32F, texels.shape[1], texels.shape[0], 0,
+                    gl.GL_RGBA, gl.GL_FLOAT, np.ascontiguousarray(texels))
     return name
 
 

@@ -20,6 +20,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from facerig.errors import FacerigError, InputError, MissingBackend, require
+from facerig.gamekit.glrun import rgba
 
 __all__ = ["run_hlsl"]
 
@@ -66,16 +67,6 @@ def _device():
                              f"its CPU device did not start: {exc}") from exc
 
 
-def _rgba(pixels: np.ndarray) -> np.ndarray:
-    pixels = np.asarray(pixels, dtype=np.float32)
-    if pixels.ndim == 2:
-        pixels = pixels[..., None]
-    rgba = np.zeros((*pixels.shape[:2], 4), np.float32)
-    rgba[..., 3] = 1.0
-    rgba[..., :min(4, pixels.shape[2])] = pixels[..., :4]
-    return rgba.reshape(-1, 4)
-
-
 def run_hlsl(snippet: str, entries: Sequence[str], textures: Mapping[str, np.ndarray],
              uniforms: Mapping[str, float]) -> list[np.ndarray]:
     """Each of ``entries`` (functions of uv returning float3) of ``snippet`` at every
@@ -113,7 +104,7 @@ def run_hlsl(snippet: str, entries: Sequence[str], textures: Mapping[str, np.nda
     for name in declared:
         texels = device.create_buffer(element_count=height * width, struct_size=16,
                                       usage=spy.BufferUsage.shader_resource,
-                                      data=_rgba(textures[name]))
+                                      data=rgba(textures[name]).reshape(-1, 4))
         bound[name] = {"texels": texels, "size": size}
     result = device.create_buffer(element_count=height * width * len(entries),
                                   struct_size=16, usage=spy.BufferUsage.unordered_access)
