@@ -16,7 +16,7 @@ from facerig.gamekit.shader import identifier, shader_source
 from facerig.maps.blend import method_names
 from facerig.maps.normals import encode
 
-from support.exported import exported_textures
+from support.exported import exported_textures, two_channel_dx_export
 from support.gamekit import STEP, make_config
 
 WEIGHTS = {"brow_L": 0.8, "brow_R": 0.35, "cheek_L": 1.0, "cheek_R": 0.55}
@@ -50,11 +50,7 @@ def test_the_glsl_snippet_reproduces_the_offline_frame(exported, method):
 
 
 def test_two_channel_directx_exports_rebuild_z_in_the_shader(tmp_path):
-    plan = plan_prepare(make_config(tmp_path, "bits: 16\ndither: false\nnormal_channels: 2\n"
-                                              "convention: dx\n"))
-    run_prepare(plan)
-    textures = exported_textures(plan, tmp_path / "out")
-    assert np.all(textures["facerig_base_normal"][..., 2] == 0)
+    plan, textures = two_channel_dx_export(tmp_path)
     snippet = shader_source("glsl", shader_plan(plan.rig, plan.layout, plan.settings))
     uniforms = {f"facerig_w_{identifier(k)}": v for k, v in WEIGHTS.items()}
     shaded = run_glsl(snippet, "facerig_wrinkle_normal",

@@ -23,7 +23,7 @@ from facerig.maps.blend import METHODS
 from facerig.maps.modes import MODES
 from facerig.maps.normals import encode
 
-from support.exported import exported_textures
+from support.exported import exported_textures, two_channel_dx_export
 from support.gamekit import STEP, make_config
 
 WEIGHTS = {"brow_L": 0.8, "brow_R": 0.35, "cheek_L": 1.0, "cheek_R": 0.55}
@@ -80,11 +80,7 @@ def test_the_hlsl_snippet_reproduces_the_offline_frame(exported, method, mode):
 
 
 def test_two_channel_directx_exports_rebuild_z_in_the_hlsl(tmp_path):
-    plan = plan_prepare(make_config(tmp_path, "bits: 16\ndither: false\nnormal_channels: 2\n"
-                                              "convention: dx\n"))
-    run_prepare(plan)
-    textures = exported_textures(plan, tmp_path / "out")
-    assert np.all(textures["facerig_base_normal"][..., 2] == 0)
+    plan, textures = two_channel_dx_export(tmp_path)
     snippet = shader_source("hlsl", shader_plan(plan.rig, plan.layout, plan.settings))
     [shaded] = run_hlsl(snippet, ENTRIES[:1], textures, UNIFORMS)
     frame = composite(LayerStack.from_rig(plan.rig), WEIGHTS)

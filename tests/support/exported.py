@@ -1,5 +1,6 @@
 """The textures ``prepare`` exported, as an engine samples them, for the tests that run a
-generated snippet on them (the GLSL in a GL context, the HLSL on the CPU)."""
+generated snippet on them (the GLSL in a GL context, the HLSL on the CPU), and the
+two-channel DirectX export both run."""
 
 from __future__ import annotations
 
@@ -7,7 +8,9 @@ import json
 from pathlib import Path
 
 import numpy as np
+from support.gamekit import make_config
 
+from facerig.gamekit import plan_prepare, run_prepare
 from facerig.io.images import read_image
 from facerig.maps.colour import srgb_to_linear
 
@@ -28,3 +31,14 @@ def exported_textures(plan, out: Path) -> dict[str, np.ndarray]:
     for name, entry in manifest["textures"].items():
         textures[f"facerig_masks_{name}"] = read_image(out / entry["file"])
     return textures
+
+
+def two_channel_dx_export(folder: Path):
+    """``prepare`` run into ``folder`` with two-channel DirectX normals (16-bit, no
+    dither): the plan and its textures, whose stored blue is 0 (the snippet rebuilds z)."""
+    plan = plan_prepare(make_config(folder, "bits: 16\ndither: false\nnormal_channels: 2\n"
+                                            "convention: dx\n"))
+    run_prepare(plan)
+    textures = exported_textures(plan, folder / "out")
+    assert np.all(textures["facerig_base_normal"][..., 2] == 0)
+    return plan, textures
