@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from facerig.cli.lists import comma_list
 from facerig.maps.blend import method_names, resolve
 
 __all__ = ["register"]
@@ -19,8 +20,7 @@ def _autorig(args: argparse.Namespace) -> None:
 
     layers = autorig(args.head, args.output, wrinkles=args.wrinkles, size=args.size,
                      base=args.base, method=resolve(args.method), choices=args.choices,
-                     face_materials=[name.strip() for name in args.face_materials.split(",")
-                                     if name.strip()], report=say)
+                     face_materials=args.face_materials, report=say)
     for layer in layers:
         say(f"{layer.region.name}: {', '.join(t.input for t in layer.driver.terms)} "
             f"-> {layer.normal.name}")
@@ -59,7 +59,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         f"(default compound)")
     p.add_argument("--choices", metavar="FILE",
                    help="YAML mapping layer names to wrinkle maps, overriding the choice")
-    p.add_argument("--face-materials", default="", metavar="M1,M2",
+    p.add_argument("--face-materials", type=comma_list, default=[], metavar="M1,M2",
                    help="the materials the maps cover (default: the one named like face, "
                         "else the first)")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from facerig.cli.lists import comma_list
 from facerig.cli.rig import CurveOptions, add_curve_options
 from facerig.curves.timing import parse_frame_range
 from facerig.heads.strainmaps import PNG_SCALE
@@ -109,7 +110,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--size", type=int, default=1024, help="map size in texels (default 1024)")
     p.add_argument("--format", choices=("png", "exr"), default="png",
                    help=f"16-bit PNG (log strain / {PNG_SCALE:g}) or float EXR (default png)")
-    p.add_argument("--shapes", nargs="+", metavar="NAME", help="only these shapes")
+    p.add_argument("--shapes", type=comma_list, action="extend", metavar="N1,N2",
+                   help="only these shapes (repeatable)")
     p.add_argument("--tile", type=int, default=1001, help="the UDIM tile to draw (default 1001)")
     p.add_argument("--material", action="append", metavar="NAME",
                    help="draw this material's triangles (repeatable; default: the one that "

@@ -7,6 +7,8 @@ import math
 import sys
 from collections.abc import Callable
 
+from facerig.cli.lists import comma_list
+
 __all__ = ["register"]
 
 _VIEWS = {"wireframe": "wireframe", "normals": "normals"}
@@ -48,11 +50,7 @@ def _say(args: argparse.Namespace):
 def _head(args: argparse.Namespace):
     from facerig.review.jobs import HeadSpec
 
-    return HeadSpec(args.mesh, args.static, _methods(args.face_materials))
-
-
-def _methods(text: str | None) -> list[str]:
-    return [name.strip() for name in text.split(",") if name.strip()] if text else []
+    return HeadSpec(args.mesh, args.static, args.face_materials)
 
 
 def _lighting(args: argparse.Namespace):
@@ -72,7 +70,7 @@ def _turntable(args: argparse.Namespace) -> None:
     result = run_turntable(
         args.output, head=_head(args), rig=args.rig, curves=args.curves, frames=args.frames,
         maps=args.maps or (), convention=args.convention, count=args.count,
-        fps=parse_fps(args.fps), methods=_methods(args.compare), split=args.split, shot=shot,
+        fps=parse_fps(args.fps), methods=args.compare, split=args.split, shot=shot,
         lighting=_lighting(args), progress=not args.quiet, say=_say(args),
         workers=args.workers, dask=args.dask, weigh=weigher())
     if not args.quiet:
@@ -86,7 +84,7 @@ def _review(args: argparse.Namespace) -> None:
     from facerig.review.frames import Shot
     from facerig.review.jobs import run_review
 
-    kwargs = {"methods": _methods(args.compare)} if args.compare else {}
+    kwargs = {"methods": args.compare} if args.compare else {}
     review = run_review(
         args.output, rig=args.rig, curves=args.curves, head=_head(args), frames=args.frames,
         count=args.count, bake_frame=args.bake_frame, fps=parse_fps(args.fps),
@@ -119,7 +117,7 @@ def _shared(p: argparse.ArgumentParser, count_help: str) -> None:
                         "blendshapes move with the take (default: the bundled head)")
     p.add_argument("--static", action="store_true",
                    help="hold the head still: the wrinkles play on the neutral face")
-    p.add_argument("--face-materials", metavar="M1,M2",
+    p.add_argument("--face-materials", type=comma_list, default=[], metavar="M1,M2",
                    help="the materials that wear the rig's maps (default: the one named like "
                         "face, else the first); the rest are drawn plain")
     p.add_argument("--workers", type=_at_least_one("worker"), default=1, metavar="N",
@@ -166,7 +164,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--swing", type=_degrees, metavar="DEG",
                    help="instead of turning, sway DEG degrees to each side and back, the face "
                         "always in view")
-    p.add_argument("--compare", metavar="M1,M2",
+    p.add_argument("--compare", type=comma_list, default=[], metavar="M1,M2",
                    help="the same frames through several blend methods, side by side")
     p.add_argument("--split", action="store_true", help="neutral beside the expression")
     _light_options(p)
@@ -187,7 +185,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--curves", required=True, metavar="CURVES")
     p.add_argument("-o", "--output", default="out/review", metavar="FOLDER",
                    help="the page's folder (default out/review)")
-    p.add_argument("--compare", metavar="M1,M2",
+    p.add_argument("--compare", type=comma_list, default=[], metavar="M1,M2",
                    help="methods in the comparison strip (default compound,average,udn,whiteout)")
     p.add_argument("--swing", type=_degrees, metavar="DEG",
                    help="sway the head DEG degrees to each side instead of turning it")

@@ -175,6 +175,15 @@ def test_strain_exr_and_a_chosen_shape(tmp_path, head):
         "mouthSmileLeft_direction.1001.exr", "mouthSmileLeft_stretch.1001.exr", "strain.1001.json"]
 
 
+@pytest.mark.parametrize("shapes", [["--shapes", "jawOpen,mouthSmileLeft"],
+                                    ["--shapes", "jawOpen", "--shapes", "mouthSmileLeft"]])
+def test_strain_shapes_are_a_comma_list_or_repeated(tmp_path, head, shapes):
+    out = tmp_path / "strain"
+    assert main(["strain", str(head), "-o", str(out), "--size", "16", *shapes, "--quiet"]) == 0
+    sidecar = json.loads((out / "strain.1001.json").read_text())
+    assert sorted(sidecar["shapes"]) == ["jawOpen", "mouthSmileLeft"]
+
+
 @pytest.mark.parametrize("extra, message", [
     (["--shapes", "nosuch"], "no shape named 'nosuch'"),
     (["--tile", "1002"], "no triangle's UVs lie in tile 1002 (they lie in 1001)"),
