@@ -1,7 +1,7 @@
-"""``facerig blender``: a rig as a folder Blender opens: its maps and masks as they are
-(every format a rig names that Blender reads), the head and the take where given, and
-the script (:mod:`facerig.blender.inside`) with the rig baked into it as JSON; a .blend
-made by running that script in Blender, when asked.
+"""``facerig blender``: a rig as a folder Blender opens: the base's maps as they are, the
+layers' maps and masks as few textures (:mod:`facerig.blender.textures`), the head and the
+take where given, and the script (:mod:`facerig.blender.inside`) with the rig baked into
+it as JSON; a .blend made by running that script in Blender, when asked.
 """
 
 from __future__ import annotations
@@ -16,12 +16,14 @@ from pathlib import Path
 import numpy as np
 
 from facerig.blender.drivers import SCALE, rig_drivers
-from facerig.blender.material import GroupLayer, GroupPlan, group_program
+from facerig.blender.material import group_program
 from facerig.blender.nodes import Inexpressible, Program, Value, translate
+from facerig.blender.textures import Texture, pack_textures
 from facerig.curves.names import apple_raw_name, livelink_name
 from facerig.errors import FacerigError, InputError, MissingBackend
 from facerig.heads.names import match_shapes
 from facerig.io.files import atomic_target, ensure_folder, read_bytes, staged, unstaged, write_text
+from facerig.io.images import write_image
 from facerig.maps.blend import METHODS
 from facerig.rig.schema import Rig
 
@@ -57,77 +59,17 @@ def spellings(name: str) -> list[str]:
 
 @dataclass
 class BlenderExport:
-    """What the folder holds: the script's JSON, and each file copied in (source, name)."""
+    """What the folder holds: the script's JSON, each file copied in (source, name) and
+    each texture made (:mod:`facerig.blender.textures`)."""
 
     rig: Rig
     payload: dict
     copies: list[tuple[Path, str]] = field(default_factory=list)
+    made: list[Texture] = field(default_factory=list)
 
     @property
     def script_name(self) -> str:
         return f"facerig_{self.rig.name}.py"
-
-
-class _Images:
-    """The rig's files as the group's images, each file once."""
-
-    def __init__(self) -> None:
-        self.specs: list[dict] = []
-        self.copies: list[tuple[Path, str]] = []
-        self.index: dict[Path, int] = {}
-
-    def add(self, path: Path, data: bool, what: str) -> int:
-        if path.suffix.lower() not in READABLE:
-            raise InputError(f"{path}: the {what} is a {path.suffix} file, which Blender does "
-                             f"not read; write it as one of {', '.join(READABLE)}")
-        if path not in self.index:
-            names = {name for _, name in self.copies}
-            name = f"maps/{path.name}"
-            while name in names:
-                name = f"maps/{len(self.copies)}_{path.name}"
-            self.index[path] = len(self.specs)
-            self.specs.append({"file": name, "data": data})
-            self.copies.append((path, name))
-        return self.index[path]
-
-
-def _channels(path: Path) -> int:
-    from facerig.io.images import ImageReader
-
-    reader = ImageReader(path)
-    reader.close()
-    return reader.shape[2]
-
-
-def _normal(images: _Images, path: Path, what: str) -> int:
-    if _channels(path) < 3:
-        raise InputError(f"{path}: the {what} has two channels (X, Y), which Blender reads as "
-                         f"grey and alpha; write it with three")
-    return images.add(path, True, what)
-
-
-def _mask(images: _Images, layer) -> tuple[int, int]:
-    """The mask's image and channel as Blender holds it: a grey and alpha file's second
-    channel is Blender's alpha."""
-    index = layer.mask.index
-    if index == 1 and _channels(layer.mask.file.path) == 2:
-        index = 3
-    return images.add(layer.mask.file.path, True, f"layer {layer.name!r} mask"), index
-
-
-def _group_plan(rig: Rig, images: _Images) -> GroupPlan:
-    base = {kind: _normal(images, asset.path, "base normal map") if kind == "normal" else
-            images.add(asset.path, kind != "albedo", f"base {kind}")
-            for kind, asset in rig.base.items()}
-    layers = []
-    for layer in rig.layers:
-        normal = _normal(images, layer.maps["normal"].path, f"layer {layer.name!r} normal map")
-        mask = None if layer.mask is None else _mask(images, layer)
-        colour = {kind: (images.add(asset.path, kind != "albedo", f"layer {layer.name!r} {kind}"),
-                         layer.mode(kind))
-                  for kind, asset in layer.maps.items() if kind != "normal" and kind in base}
-        layers.append(GroupLayer(layer.name, normal, mask, colour))
-    return GroupPlan(rig.method, rig.convention, base, tuple(layers))
 
 
 def _take(rig: Rig, take: str | os.PathLike, fps: float, shapes: list[str],
@@ -165,10 +107,15 @@ def plan_blender(rig: Rig, *, head: str | os.PathLike | None = None,
                          f"({missing[rig.method]}); methods with one: "
                          f"{', '.join(m for m in METHODS if m not in missing)}")
     LayerStack.from_rig(rig)  # every map read and checked, as bake reads them
-    images = _Images()
-    program = group_program(_group_plan(rig, images))
+    for kind, asset in rig.base.items():
+        if asset.path.suffix.lower() not in READABLE:
+            raise InputError(f"{asset.path}: the base {kind} map is a {asset.path.suffix} "
+                             f"file, which Blender does not read; write it as one of "
+                             f"{', '.join(READABLE)}")
+    packed = pack_textures(rig)
+    program = group_program(packed.plan)
     shapes: list[str] = []
-    copies = list(images.copies)
+    copies = [(t.source, t.file) for t in packed.textures if t.source is not None]
     if head is not None:
         from facerig.heads import load_head
 
@@ -186,7 +133,8 @@ def plan_blender(rig: Rig, *, head: str | os.PathLike | None = None,
             inputs[driver]["spellings"].insert(0, shape.lower())
     payload = {
         "rig": rig.name, "method": rig.method,
-        "images": images.specs, "layers": [layer.name for layer in rig.layers],
+        "images": [{"file": t.file, "data": t.data} for t in packed.textures],
+        "layers": [layer.name for layer in rig.layers],
         "program": program, "inputs": inputs,
         "drivers": [{"name": d.name, "expression": d.expression, "variables": d.variables}
                     for d in rig_drivers(rig)],
@@ -195,7 +143,7 @@ def plan_blender(rig: Rig, *, head: str | os.PathLike | None = None,
         "take": None if take is None else _take(rig, take, fps, shapes, inputs),
         "inexpressible": missing,
     }
-    return BlenderExport(rig, payload, copies)
+    return BlenderExport(rig, payload, copies, [t for t in packed.textures if t.pixels is not None])
 
 
 def script_text(export: BlenderExport) -> str:
@@ -236,6 +184,9 @@ def write_blender(export: BlenderExport, folder: str | os.PathLike, *, blend: bo
             with atomic_target(folder / name) as tmp:
                 tmp.write_bytes(read_bytes(source, "map"))
             written.append(folder / name)
+        for texture in export.made:
+            written.append(write_image(folder / texture.file, texture.pixels, bits=16,
+                                       colorspace="Raw" if texture.data else "sRGB"))
         written.append(write_text(folder / export.script_name, script_text(export)))
     if command is not None:
         target = folder / f"{export.rig.name}.blend"

@@ -12,6 +12,9 @@ import pytest
 
 from facerig.blender import plan_blender, write_blender
 from facerig.blender.export import script_text
+from facerig.blender.textures import pack_textures
+from facerig.io.images import read_image
+from facerig.io.mapfiles import read_mask, read_normals
 from facerig.errors import InputError
 from facerig.rig.parse import load_rig
 from facerig.rig.weights import load_curves
@@ -41,13 +44,23 @@ def test_the_folder_holds_the_rigs_files_and_the_script(tmp_path: Path, small: P
     assert script in written
     payload = _payload(script)
     assert payload["rig"] == "small" and payload["layers"] == [layer.name for layer in rig.layers]
-    # each file once, byte for byte; albedo is colour, the rest data
-    for spec in payload["images"]:
-        copy = tmp_path / "out" / spec["file"]
-        source = next(p for p in rig.files if p.name == copy.name)
-        assert copy.read_bytes() == source.read_bytes()
-        assert spec["data"] == ("albedo" not in copy.name)
-    assert len(payload["images"]) == len(rig.files)
+    assert len(payload["images"]) == 9  # of the rig's 32 files: Eevee samples some 30
+    images = [read_image(tmp_path / "out" / spec["file"]) for spec in payload["images"]]
+    assert [spec["data"] for spec in payload["images"]] == ["albedo" not in spec["file"]
+                                                            for spec in payload["images"]]
+    for kind in ("normal", "albedo"):  # the base's maps as they are
+        copy = tmp_path / "out" / payload["images"][("normal", "albedo").index(kind)]["file"]
+        assert copy.read_bytes() == rig.base[kind].path.read_bytes()
+    # each layer's maps, exactly, wherever its mask is on; its mask, exactly
+    plan = pack_textures(rig).plan
+    for layer, read in zip(rig.layers, plan.layers):
+        texture, channel = read.mask
+        mask = read_mask(layer.mask.file.path, layer.mask.index)
+        np.testing.assert_array_equal(images[texture][..., channel], mask)
+        on = mask > 0
+        for kind, image in [("normal", read.normal), ("albedo", read.colour["albedo"][0])]:
+            own = read_image(layer.maps[kind].path)[..., :3]
+            np.testing.assert_allclose(images[image][on], own[on], atol=1e-6, rtol=0)
     assert (tmp_path / "out" / payload["head"]).read_bytes() == (ROOT / "maps" / "head.glb").read_bytes()
     # the take: every head shape keyed per frame with its curve's values
     take = payload["take"]
@@ -98,11 +111,15 @@ def _two_layer_rig(folder: Path, layer_channels: int, mask_channels: int) -> Pat
     return folder / "rig.yaml"
 
 
-def test_a_two_channel_normal_map_is_refused_and_a_grey_alpha_masks_second_is_alpha(
+def test_a_two_channel_normal_map_gets_its_z_and_a_grey_alpha_masks_second_is_its_alpha(
         tmp_path: Path) -> None:
-    with pytest.raises(InputError, match=r"layer.png: the layer 'a' normal map has two channels"):
-        plan_blender(load_rig(_two_layer_rig(tmp_path, 2, 2)))
-    nodes = json.dumps(plan_blender(load_rig(_two_layer_rig(tmp_path, 3, 2))).payload["program"])
-    assert '"alpha2"' in nodes
-    nodes = json.dumps(plan_blender(load_rig(_two_layer_rig(tmp_path, 3, 3))).payload["program"])
-    assert '"alpha2"' not in nodes and '"rgb2"' in nodes
+    """Blender reads a two-channel file as grey and alpha: the textures are three or four."""
+    rig = load_rig(_two_layer_rig(tmp_path, 2, 2))
+    packed = pack_textures(rig)
+    layer = packed.plan.layers[0]
+    normal = packed.textures[layer.normal].pixels
+    np.testing.assert_allclose(normal * 2 - 1, read_normals(tmp_path / "layer.png"), atol=1e-6)
+    texture, channel = layer.mask
+    np.testing.assert_array_equal(packed.textures[texture].pixels[..., channel],
+                                  read_image(tmp_path / "mask.png")[..., 1])
+    assert packed.textures[texture].pixels.shape[2] in (1, 3, 4)

@@ -89,8 +89,9 @@ def test_drivers_give_the_rig_weights_for_random_shape_keys(tmp_path: Path) -> N
     blender_python()
     rng = np.random.default_rng(18)
     jobs, expected = [], {}
-    for name in BUNDLED:
-        rig = load_rig(ROOT / "configs" / f"{name}.yaml")
+    for name in BUNDLED:  # the drivers as written, the maps shrunk (they play no part)
+        rig = load_rig(shrunk_rig(tmp_path, name, size=32,
+                                  source=ROOT / "configs" / f"{name}.yaml"))
         vectors = [{i: float(rng.uniform(*rig.input_range(i))) for i in rig.inputs}
                    for _ in range(20)]
         write_blender(plan_blender(rig), tmp_path / name, mkdir=True)
@@ -102,6 +103,8 @@ def test_drivers_give_the_rig_weights_for_random_shape_keys(tmp_path: Path) -> N
     for name in BUNDLED:
         answer = json.loads((tmp_path / f"{name}.json").read_text())
         weights, layers = expected[name]
+        assert load_rig(ROOT / "configs" / f"{name}.yaml").graph == load_rig(
+            tmp_path / f"{name}.yaml").graph  # the bundled rig's drivers
         worst = max(abs(got[layer] - want[layer])
                     for got, want in zip(answer["weights"], weights) for layer in want)
         assert worst <= 1e-5, name
@@ -127,6 +130,10 @@ bpy.ops.render.render(write_still=True)
 tree = head.active_material.node_tree
 tree.links.remove(tree.nodes["facerig"].outputs["Normal"].links[0])  # the vertex normal only
 scene.render.filepath = out + "_plain.png"
+bpy.ops.render.render(write_still=True)
+scene.render.engine = "BLENDER_EEVEE"  # the viewport's engine: the material must compile
+scene.render.resolution_x = scene.render.resolution_y = 16
+scene.render.filepath = out + "_eevee.png"
 bpy.ops.render.render(write_still=True)
 print("RESULT" + json.dumps({
     "keys": keys, "weights": weights, "fps": scene.render.fps / scene.render.fps_base,
@@ -161,3 +168,7 @@ def test_the_blend_plays_the_take_on_the_head_and_renders(tmp_path: Path) -> Non
     plain = read_image(tmp_path / "frame_plain.png")[..., :3]
     assert wrinkled.shape[:2] == (48, 48) and wrinkled.std() > 0.05  # the head, lit
     assert np.abs(wrinkled - plain).max() > 0.05  # its normals are the rig's
+    # Eevee (software GL here) compiles the material: its textures fit the samplers
+    log = run.stdout + run.stderr
+    assert "too many samplers" not in log and "gpu.shader" not in log, log[-2000:]
+    assert read_image(tmp_path / "frame_eevee.png")[..., :3].std() > 0.02
