@@ -14,7 +14,7 @@ holds them, imports the head (glTF, its morph targets as shape keys) and keys th
 on its shape keys at the export's frame rate.
 """
 
-import json
+import json  # the export fills RIG in as json.loads(...)
 import os
 import sys
 

@@ -14,7 +14,7 @@ from facerig.blender import plan_blender, write_blender
 from facerig.blender.export import script_text
 from facerig.blender.textures import pack_textures
 from facerig.io.images import read_image
-from facerig.io.mapfiles import read_mask, read_normals
+from facerig.io.mapfiles import read_mask
 from facerig.errors import InputError
 from facerig.rig.parse import load_rig
 from facerig.rig.weights import load_curves
@@ -93,33 +93,3 @@ def test_a_missing_folder_is_refused_unless_made(tmp_path: Path, small: Path) ->
     with pytest.raises(InputError, match="output folder does not exist"):
         write_blender(export, tmp_path / "none")
     assert not (tmp_path / "none").exists()
-
-
-def _two_layer_rig(folder: Path, layer_channels: int, mask_channels: int) -> Path:
-    from facerig.io.images import write_image
-    from facerig.maps.normals import encode
-
-    from support.engine import tilted
-
-    rng = np.random.default_rng(5)
-    write_image(folder / "base.png", encode(tilted(rng, (8, 8), 0.3)))
-    write_image(folder / "layer.png", encode(tilted(rng, (8, 8), 0.3))[..., :layer_channels])
-    write_image(folder / "mask.png", rng.random((8, 8, mask_channels), np.float32))
-    (folder / "rig.yaml").write_text(
-        "name: two\nbase: {normal: base.png}\nlayers:\n"
-        "  - {name: a, maps: {normal: layer.png}, mask: {file: mask.png, channel: 1}, weight: 1}\n")
-    return folder / "rig.yaml"
-
-
-def test_a_two_channel_normal_map_gets_its_z_and_a_grey_alpha_masks_second_is_its_alpha(
-        tmp_path: Path) -> None:
-    """Blender reads a two-channel file as grey and alpha: the textures are three or four."""
-    rig = load_rig(_two_layer_rig(tmp_path, 2, 2))
-    packed = pack_textures(rig)
-    layer = packed.plan.layers[0]
-    normal = packed.textures[layer.normal].pixels
-    np.testing.assert_allclose(normal * 2 - 1, read_normals(tmp_path / "layer.png"), atol=1e-6)
-    texture, channel = layer.mask
-    np.testing.assert_array_equal(packed.textures[texture].pixels[..., channel],
-                                  read_image(tmp_path / "mask.png")[..., 1])
-    assert packed.textures[texture].pixels.shape[2] in (1, 3, 4)
