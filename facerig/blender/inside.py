@@ -23,7 +23,7 @@ import bpy
 RIG = None  # filled in by facerig blender
 
 _VECTOR_VALUE = {"DOT_PRODUCT", "LENGTH"}
-_INTERPOLATION = {"CONSTANT": 0, "LINEAR": 1}
+_LINEAR = 1  # a keyframe's interpolation, LINEAR, as foreach_set takes it
 
 
 def folder():
@@ -303,7 +303,7 @@ def key_take(obj, keys):
             points = curve.keyframe_points
             points.add(len(frames) - 1)
             points.foreach_set("co", [c for f, v in zip(frames, spec["values"]) for c in (f, v)])
-            points.foreach_set("interpolation", [_INTERPOLATION["LINEAR"]] * len(frames))
+            points.foreach_set("interpolation", [_LINEAR] * len(frames))
             curve.update()
     scene.frame_set(frames[0])
 
