@@ -14,6 +14,7 @@ import pytest
 from facerig.blender import plan_blender, write_blender
 from facerig.blender.export import inexpressible_methods
 from facerig.cli import main
+from facerig.curves.names import apple_raw_name, livelink_name
 from facerig.io.images import read_image
 from facerig.maps.blend import METHODS
 from facerig.maps.colour import linear_to_srgb
@@ -95,8 +96,11 @@ def test_drivers_give_the_rig_weights_for_random_shape_keys(tmp_path: Path) -> N
         vectors = [{i: float(rng.uniform(*rig.input_range(i))) for i in rig.inputs}
                    for _ in range(20)]
         write_blender(plan_blender(rig), tmp_path / name, mkdir=True)
+        # arkit52's plane has shape keys of its own, in Live Link's and Apple's spellings
+        keys = [(livelink_name if k % 2 else apple_raw_name)(i)
+                for k, i in enumerate(rig.inputs)] if name == "arkit52" else []
         jobs.append({"script": str(tmp_path / name / f"facerig_{name}.py"), "vectors": vectors,
-                     "out": str(tmp_path / f"{name}.json")})
+                     "out": str(tmp_path / f"{name}.json"), "keys": keys})
         expected[name] = ([{k: float(v[0]) for k, v in rig.evaluate(vector).items()}
                            for vector in vectors], len(rig.layers))
     run_job(tmp_path, {"drivers": jobs})
@@ -110,6 +114,12 @@ def test_drivers_give_the_rig_weights_for_random_shape_keys(tmp_path: Path) -> N
         assert worst <= 1e-5, name
         assert any(w > 0.05 for want in weights for w in want.values())
         assert answer["count"] > layers and answer["simple"] == answer["invalid"] == [], name
+        rig_inputs = load_rig(tmp_path / f"{name}.yaml").inputs
+        if name == "arkit52":  # the drivers read the plane's own keys, and made none
+            assert answer["keys"] == [(livelink_name if k % 2 else apple_raw_name)(i)
+                                      for k, i in enumerate(rig_inputs)]
+        else:  # one made per input
+            assert answer["keys"] == rig_inputs
 
 
 OPEN_AND_RENDER = """

@@ -7,8 +7,9 @@ The job is JSON: ``bakes``, each ``{"script", "inputs", "size", "interpolation",
 the plane's shape keys set to ``inputs``, Cycles (CPU, one sample at each texel centre)
 bakes the tangent-space normal (``out``_normal.npy, encoded 0..1) and the group's albedo through
 an emission shader (``out``_albedo.npy, linear); ``drivers``, each ``{"script",
-"vectors", "out"}``: for each input vector the weight inputs of the group as the drivers
-set them, and whether every driver is a simple expression (``out``.json).
+"vectors", "out"}`` (and ``keys``, shape keys the plane has first): for each input vector
+the weight inputs of the group as the drivers set them, whether every driver is a simple
+expression, and the plane's shape keys (``out``.json).
 """
 
 import importlib.util
@@ -82,6 +83,10 @@ def main(job):
     for i, spec in enumerate(job.get("drivers", [])):
         module = load(spec["script"], f"drivers{i}")
         obj = plane(f"drivers{i}")
+        if spec.get("keys"):
+            obj.shape_key_add(name="Basis", from_mix=False)
+            for name in spec["keys"]:
+                obj.shape_key_add(name=name, from_mix=False)
         material = module.apply(obj)
         group = material.node_tree.nodes["facerig"]
         weights = []
@@ -95,7 +100,8 @@ def main(job):
             json.dump({"weights": weights,
                        "simple": [d.expression for d in drivers if not d.is_simple_expression],
                        "invalid": [d.expression for d in drivers if not d.is_valid],
-                       "count": len(drivers)}, handle)
+                       "count": len(drivers),
+                       "keys": [k.name for k in obj.data.shape_keys.key_blocks[1:]]}, handle)
 
 
 if __name__ == "__main__":
