@@ -10,6 +10,7 @@ import json
 import os
 import shutil
 import subprocess
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -19,6 +20,7 @@ from facerig.blender.drivers import SCALE, rig_drivers
 from facerig.blender.material import group_program
 from facerig.blender.nodes import Inexpressible, Program, Value, translate
 from facerig.blender.textures import Texture, pack_textures
+from facerig.curves.curve import Curve
 from facerig.curves.names import apple_raw_name, livelink_name
 from facerig.errors import FacerigError, InputError, MissingBackend
 from facerig.heads.names import match_shapes
@@ -72,16 +74,15 @@ class BlenderExport:
         return f"facerig_{self.rig.name}.py"
 
 
-def _take(rig: Rig, take: str | os.PathLike, fps: float, shapes: list[str],
+def _take(rig: Rig, curves: Mapping[str, Curve], source: str, fps: float, shapes: list[str],
           inputs: dict[str, dict]) -> dict:
     """The take's keys: every head shape's weight per frame, then each rig input the head
     has no shape for, on the clock :func:`facerig.rig.weights.rig_weights` samples."""
     from facerig.heads.frames import shape_weights
-    from facerig.rig.weights import curve_frames, load_curves
+    from facerig.rig.weights import curve_frames
 
-    curves = load_curves(take, fps)
-    frames = curve_frames(curves, fps, source=str(take))
-    table = shape_weights(shapes, curves, fps, frames, rig=rig, source=str(take))
+    frames = curve_frames(curves, fps, source=source)
+    table = shape_weights(shapes, curves, fps, frames, rig=rig, source=source)
     keys = {shape: {"spellings": [shape.lower()], "values": table.weights[:, s].tolist()}
             for s, shape in enumerate(shapes)}
     for name, curve in curves.items():
@@ -94,8 +95,10 @@ def _take(rig: Rig, take: str | os.PathLike, fps: float, shapes: list[str],
 
 
 def plan_blender(rig: Rig, *, head: str | os.PathLike | None = None,
-                 take: str | os.PathLike | None = None, fps: float = 24.0) -> BlenderExport:
-    """Everything the folder will hold for ``rig``, its maps checked, nothing written."""
+                 take: Mapping[str, Curve] | None = None, source: str = "the take",
+                 fps: float = 24.0) -> BlenderExport:
+    """Everything the folder will hold for ``rig``, its maps checked, nothing written;
+    ``take`` the curves (read from ``source``) to key at ``fps``."""
     from facerig.engine import LayerStack
 
     if rig.tiles:
@@ -140,7 +143,7 @@ def plan_blender(rig: Rig, *, head: str | os.PathLike | None = None,
                     for d in rig_drivers(rig)],
         "driver_scale": SCALE,
         "head": copies[-1][1] if head is not None else None,
-        "take": None if take is None else _take(rig, take, fps, shapes, inputs),
+        "take": None if take is None else _take(rig, take, source, fps, shapes, inputs),
         "inexpressible": missing,
     }
     return BlenderExport(rig, payload, copies, [t for t in packed.textures if t.pixels is not None])

@@ -3,17 +3,23 @@
 from __future__ import annotations
 
 import argparse
+import sys
+
+from facerig.cli.rig import CurveOptions, add_curve_options
 
 __all__ = ["register"]
 
 
 def _blender(args: argparse.Namespace) -> None:
     from facerig.blender import plan_blender, write_blender
-    from facerig.curves.timing import parse_fps
     from facerig.rig.parse import load_rig
 
+    options = CurveOptions.of(args)
     rig = load_rig(args.rig)
-    export = plan_blender(rig, head=args.head, take=args.take, fps=parse_fps(args.fps))
+    take = None if args.take is None else options.read(
+        args.take, report=lambda line: print(line, file=sys.stderr, flush=True))
+    export = plan_blender(rig, head=args.head, take=take, source=str(args.take),
+                          fps=options.fps)
     written = write_blender(export, args.output, blend=args.blend, blender=args.blender,
                             mkdir=args.mkdir)
     print(f"{args.rig}: rig {rig.name} ({rig.method}), {len(rig.layers)} layers, "
@@ -40,8 +46,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                                                       "are the rig's inputs (maps/head.glb)")
     p.add_argument("--take", metavar="CURVES", help="a performance (.csv take, .anim, "
                                                     "keyframes, glTF) keyed on the shape keys")
-    p.add_argument("--fps", default="24", metavar="F",
-                   help="the scene's frame rate, at which the take is sampled (default 24)")
+    add_curve_options(p)
     p.add_argument("--blend", action="store_true", help="also write DIR/<rig>.blend")
     p.add_argument("--blender", metavar="PATH",
                    help="Blender, or a Python with bpy, for --blend (default: "

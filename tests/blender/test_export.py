@@ -38,8 +38,9 @@ def _payload(script: Path) -> dict:
 
 def test_the_folder_holds_the_rigs_files_and_the_script(tmp_path: Path, small: Path) -> None:
     rig = load_rig(small)
-    written = write_blender(plan_blender(rig, head=ROOT / "maps" / "head.glb", take=TAKE),
-                            tmp_path / "out", mkdir=True)
+    curves = load_curves(TAKE, 30.0)
+    written = write_blender(plan_blender(rig, head=ROOT / "maps" / "head.glb", take=curves,
+                                         fps=30.0), tmp_path / "out", mkdir=True)
     script = tmp_path / "out" / "facerig_small.py"
     assert script in written
     payload = _payload(script)
@@ -64,11 +65,10 @@ def test_the_folder_holds_the_rigs_files_and_the_script(tmp_path: Path, small: P
     assert (tmp_path / "out" / payload["head"]).read_bytes() == (ROOT / "maps" / "head.glb").read_bytes()
     # the take: every head shape keyed per frame with its curve's values
     take = payload["take"]
-    curves = load_curves(TAKE, 24.0)
     values = np.asarray(take["keys"]["mouthSmileLeft"]["values"])
-    seconds = (take["start"] + np.arange(len(values))) / 24.0
+    seconds = (take["start"] + np.arange(len(values))) / 30.0
     np.testing.assert_allclose(values, curves["MouthSmileLeft"].evaluate(seconds), atol=1e-6)
-    assert take["fps"] == 24.0 and len(take["keys"]) == 37
+    assert take["fps"] == 30.0 and len(take["keys"]) == 37
     assert payload["inputs"]["mouthSmileLeft"]["spellings"][0] == "mouthsmileleft"
     assert "import facerig" not in script.read_text() and "yaml" not in script.read_text()
 
