@@ -79,6 +79,29 @@ def test_cycles_bakes_what_facerig_bakes_for_every_method_and_mode(tmp_path: Pat
     assert max(steps.values()) <= 1.0, steps
 
 
+def test_at_full_size_the_group_is_the_engine_and_cycles_bends_only_steep_normals(
+        tmp_path: Path) -> None:
+    """The bundled rig at its own 1024x1024 at the take's busiest frame: the group's normal
+    output is the engine's everywhere; Cycles' shading normal (the Normal Map node's) is
+    too, but where the normal tilts past 45 degrees, which Blender bends back towards the
+    surface (its ensure_valid_reflection) and which few texels reach."""
+    blender_python()
+    rig_path = ROOT / "configs" / "arkit52.yaml"
+    frame, inputs = _busiest_frame(rig_path)
+    write_blender(plan_blender(load_rig(rig_path)), tmp_path, mkdir=True)
+    assert main(["bake", str(rig_path), str(TAKE), "-o", str(tmp_path / "{channel}.####.png"),
+                 "--frames", str(frame), "--workers", "1", "--quiet"]) == 0
+    facerig = read_image(tmp_path / f"normal.{frame:04d}.png")[..., :3]
+    run_job(tmp_path, {"bakes": [{"script": str(tmp_path / "facerig_arkit52.py"),
+                                  "inputs": inputs, "size": 1024, "interpolation": "Closest",
+                                  "out": str(tmp_path / "blender"), "kinds": ["group", "normal"]}]})
+    assert eight_bit_steps(np.load(tmp_path / "blender_group.npy"), facerig) <= 1.0
+    shaded = np.load(tmp_path / "blender_normal.npy")
+    within = facerig[..., 2] * 2 - 1 > np.cos(np.radians(45.5))
+    assert 0 < np.count_nonzero(~within) < 0.001 * within.size
+    assert eight_bit_steps(shaded[within], facerig[within]) <= 1.0
+
+
 def test_no_method_lacks_a_node_graph() -> None:
     """Every method's shader form is in the subset the node graph is built from."""
     assert inexpressible_methods() == {}

@@ -3,13 +3,14 @@ scripts that ``facerig blender`` wrote, puts each rig on a UV-mapped plane and a
 Blender what it makes of it. Writes its answers as .npy and .json files where the job
 says. No facerig here: what Blender does is measured, facerig's side is the test's.
 
-The job is JSON: ``bakes``, each ``{"script", "inputs", "size", "interpolation", "out"}``:
-the plane's shape keys set to ``inputs``, Cycles (CPU, one sample at each texel centre)
-bakes the tangent-space normal (``out``_normal.npy, encoded 0..1) and the group's albedo through
-an emission shader (``out``_albedo.npy, linear); ``drivers``, each ``{"script",
-"vectors", "out"}`` (and ``keys``, shape keys the plane has first): for each input vector
-the weight inputs of the group as the drivers set them, whether every driver is a simple
-expression, and the plane's shape keys (``out``.json).
+The job is JSON: ``bakes``, each ``{"script", "inputs", "size", "interpolation", "out"}``
+(and ``kinds``, default normal and albedo): the plane's shape keys set to ``inputs``,
+Cycles (CPU, one sample at each texel centre) bakes the tangent-space normal
+(``out``_normal.npy, encoded 0..1), the group's albedo through an emission shader
+(``out``_albedo.npy, linear) and, as ``group``, its normal output likewise.
+``drivers``, each ``{"script", "vectors", "out"}`` (and ``keys``, shape keys the plane has
+first): for each input vector the weight inputs of the group as the drivers set them,
+whether every driver is a simple expression, and the plane's shape keys (``out``.json).
 """
 
 import importlib.util
@@ -45,6 +46,11 @@ def set_inputs(module, obj, inputs):
     bpy.context.view_layer.update()
 
 
+#: The group output each emitted bake shows: the albedo, and the normal before Blender's
+#: Normal Map node and shading see it (encoded 0..1).
+EMITTED = {"albedo": "Albedo", "group": "Normal"}
+
+
 def bake(obj, material, size, kind):
     image = bpy.data.images.new(f"{obj.name} {kind}", size, size, float_buffer=True, is_data=True)
     tree = material.node_tree
@@ -54,14 +60,16 @@ def bake(obj, material, size, kind):
     for other in bpy.context.scene.objects:
         other.select_set(other == obj)
     bpy.context.view_layer.objects.active = obj
-    if kind == "albedo":
-        emission = tree.nodes.new("ShaderNodeEmission")
-        tree.links.new(tree.nodes["facerig"].outputs["Albedo"], emission.inputs["Color"])
-        tree.links.new(emission.outputs["Emission"],
-                       tree.nodes["Material Output"].inputs["Surface"])
-        bpy.ops.object.bake(type="EMIT", margin=0, use_clear=True)
-    else:
+    if kind == "normal":
         bpy.ops.object.bake(type="NORMAL", normal_space="TANGENT", margin=0, use_clear=True)
+    else:  # a group output as it is, through an emission shader, for this bake only
+        surface = tree.nodes["Material Output"].inputs["Surface"]
+        shader = surface.links[0].from_socket
+        emission = tree.nodes.new("ShaderNodeEmission")
+        tree.links.new(tree.nodes["facerig"].outputs[EMITTED[kind]], emission.inputs["Color"])
+        tree.links.new(emission.outputs["Emission"], surface)
+        bpy.ops.object.bake(type="EMIT", margin=0, use_clear=True)
+        tree.links.new(shader, surface)
     pixels = np.empty(size * size * 4, np.float32)
     image.pixels.foreach_get(pixels)
     return pixels.reshape(size, size, 4)[::-1, :, :3]  # Blender's rows go up
@@ -78,7 +86,7 @@ def main(job):
         obj = plane(f"bake{i}")
         material = module.apply(obj, spec["interpolation"])
         set_inputs(module, obj, spec["inputs"])
-        for kind in ("normal", "albedo"):
+        for kind in spec.get("kinds", ["normal", "albedo"]):
             np.save(f"{spec['out']}_{kind}.npy", bake(obj, material, spec["size"], kind))
     for i, spec in enumerate(job.get("drivers", [])):
         module = load(spec["script"], f"drivers{i}")
