@@ -1,7 +1,8 @@
 """The script ``facerig blender`` writes, run by real Blender (bpy, headless): Cycles
 bakes of its material equal ``facerig bake`` of the same frame within one 8-bit step for
-every blend method and colour mode, its drivers give ``facerig weights`` for random
-shape-key values, and its .blend plays the bundled take on the bundled head."""
+every blend method and colour mode (at full size, but where Blender bends steep normals),
+its drivers give ``facerig weights`` for random shape-key values, and its .blend plays the
+bundled take on the bundled head and renders in Cycles and Eevee."""
 
 from __future__ import annotations
 
