@@ -4,12 +4,15 @@ that bring the layer to 1 where its strongest input reaches its full strain.
 For each input (the shapes it drives: one, or both halves of a split shape) the fit
 measures ``C``, the region's mask-weighted, area-weighted mean compression with that
 input at 1. The strongest input gets gain 1 and each other ``C / C_top``, so the weight
-tracks the region's compression as a fraction of the strongest input's. Where several
+tracks the region's compression as a fraction of the strongest input's. Where both sides
+fold one region (a left input and its right twin: the glabella, the nose), the twins count
+as one input, measured together: where the pair is the strongest, ``C_top`` is theirs, so
+the layer reaches 1 with both and one side alone folds its half. Where several
 inputs fold the region, the combination is measured too, every input at 1: ``sum`` where
 compression adds up (clamped to 1), ``max`` where it saturates, whichever predicts the
-measured compression better. The response to the strongest input at half strength gives
-``gamma`` (``C(0.5) / C_top = 0.5 ** gamma``), kept where it differs from 1 by more than
-0.05. ``1 / C_top`` is the layer's tension gain.
+measured compression better. The response to the strongest input (or pair) at half
+strength gives ``gamma`` (``C(0.5) / C_top = 0.5 ** gamma``), kept where it differs from 1
+by more than 0.05. ``1 / C_top`` is the layer's tension gain.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from facerig.autorig.regions import FaceStrain, Region
+from facerig.autorig.regions import FaceStrain, Region, twin_of
 from facerig.curves.names import ARKIT_BLENDSHAPES
 from facerig.heads.names import match_shapes
 
@@ -39,17 +42,20 @@ class Term:
 
 @dataclass(frozen=True)
 class Driver:
-    """A layer's fitted driver: its terms (the strongest first, gain 1), how they
-    combine (``sum`` or ``max``) and the response's ``gamma``."""
+    """A layer's fitted driver: its terms (the strongest first), how they combine
+    (``sum`` or ``max``), the response's ``gamma`` and the compression it reaches 1 at."""
 
     terms: tuple[Term, ...]
     combine: str
     gamma: float
+    #: the compression of the pair of twins that sets the scale, where one does
+    pair: float | None = None
 
     @property
     def compression(self) -> float:
-        """The region's mean compression at the strongest input at full strength."""
-        return self.terms[0].compression
+        """The region's mean compression where the layer reaches 1: its strongest input
+        (or pair of twins, where both sides fold the region) at full strength."""
+        return self.terms[0].compression if self.pair is None else self.pair
 
     @property
     def tension_gain(self) -> float:
@@ -91,15 +97,26 @@ def fit_driver(strain: FaceStrain, region: Region, inputs: dict[str, str]) -> Dr
     measured = {name: _measure(strain, region, dict.fromkeys(shapes, 1.0))
                 for name, shapes in halves.items()}
     order = sorted(measured, key=lambda name: -measured[name])
-    top = measured[order[0]]
+
+    def unit(name: str) -> tuple[str, ...]:
+        """An input, with its twin where both sides fold the region (the glabella)."""
+        twin = twin_of(name) if region.side is None else None
+        return tuple(sorted((name, twin))) if twin in measured else (name,)
+
+    def at(names: tuple[str, ...], weight: float) -> float:
+        return _measure(strain, region, {s: weight for name in names for s in halves[name]})
+
+    full = max(dict.fromkeys(unit(name) for name in order), key=lambda u: at(u, 1.0))
+    top = at(full, 1.0)
     terms = tuple(Term(name, halves[name], round(measured[name] / top, 3), measured[name])
                   for name in order if measured[name] > 0)
     combine = "sum"
     if len(terms) > 1:
         every = _measure(strain, region, {s: 1.0 for t in terms for s in t.shapes})
         total = sum(t.compression for t in terms)
-        combine = "sum" if abs(every - total) <= abs(every - top) else "max"
-    half = _measure(strain, region, dict.fromkeys(terms[0].shapes, 0.5)) / top
+        strongest = terms[0].compression
+        combine = "sum" if abs(every - total) <= abs(every - strongest) else "max"
+    half = at(full, 0.5) / top
     gamma = float(np.log(max(half, 1e-6)) / np.log(0.5))
     gamma = 1.0 if abs(gamma - 1.0) <= _GAMMA_TOLERANCE else round(gamma, 2)
-    return Driver(terms, combine, gamma)
+    return Driver(terms, combine, gamma, top if len(full) > 1 else None)

@@ -4,8 +4,8 @@ of several shapes that cover the same skin, one layer each), split left and righ
 the shapes are.
 
 A shape's *peak* is a robust maximum of its compression: the area-weighted
-``peak_quantile`` over the face, so a few crushed slivers (an eyelid closing) do not set
-the scale. Its soft mask rises from 0 at ``edge`` times the peak to 1 at ``core`` times
+``peak_quantile`` over the face skin it moves, so a few crushed slivers (an eyelid closing)
+do not set the scale, and skin it leaves still (the rest of the head) does not lower it. Its soft mask rises from 0 at ``edge`` times the peak to 1 at ``core`` times
 it; a *patch* is one connected piece of the mask's support that holds some of its core.
 Patches join into regions, the most overlapping pair of groups first, while two groups
 whose sides agree overlap by ``merge`` (soft intersection over union,
@@ -188,9 +188,10 @@ def _patches(strain: FaceStrain, params: RegionParams) -> list[_Patch]:
     """Every shape's patches, strongest shape first."""
     area, faces = strain.area, strain.plan.faces
     found = []
-    for shape in strain.head.shapes.names:
+    for shape, indices in zip(strain.head.shapes.names, strain.head.shapes.indices):
         compression = strain.compression(shape)
-        peak = _quantile(compression, area, params.peak_quantile)
+        still = ~np.isin(faces, indices).any(axis=1)
+        peak = _quantile(compression, np.where(still, 0.0, area), params.peak_quantile)
         if peak < params.min_compression:
             continue
         soft = smoothstep(compression / peak, params.edge, params.core)
@@ -207,10 +208,12 @@ def _patches(strain: FaceStrain, params: RegionParams) -> list[_Patch]:
     return sorted(found, key=lambda p: -p.peak)
 
 
-def _group(patches: list[_Patch], area: np.ndarray, merge: float) -> list[list[_Patch]]:
+def _group(strain: FaceStrain, patches: list[_Patch], merge: float) -> list[list[_Patch]]:
     """Patches joined, the most overlapping pair of groups first, while two groups whose
-    sides agree (a midline group joins either side's) overlap by ``merge``; a group's mask
-    is the maximum of its patches', so no chain of small overlaps joins unlike skin."""
+    sides agree (a midline group joins either side's, and stays midline while its mask
+    lies across the midline) overlap by ``merge``; a group's mask is the maximum of its
+    patches', so no chain of small overlaps joins unlike skin."""
+    area = strain.area
     groups = [[p] for p in patches]
     masks = [p.mask for p in patches]
     sides = [p.side for p in patches]
@@ -234,7 +237,9 @@ def _group(patches: list[_Patch], area: np.ndarray, merge: float) -> list[list[_
         groups[i] += groups[j]
         masks[i] = np.maximum(masks[i], masks[j])
         supports[i] = supports[i] | supports[j]
-        sides[i] = sides[i] or sides[j]
+        # a midline group that takes one side's patch keeps lying across the midline
+        # (the chin that both sides' shapes bunch) unless its mask has moved to that side
+        sides[i] = sides[i] if sides[i] == sides[j] else _side_of_mask(strain, masks[i])
         live.discard(j)
         scores = {k: v for k, v in scores.items() if j not in k and i not in k}
         for k in live - {i}:
@@ -280,14 +285,31 @@ def _twins(strain: FaceStrain, regions: list[Region]) -> dict[int, int]:
     return pairs
 
 
+def _near_vertices(strain: FaceStrain, mask: np.ndarray) -> np.ndarray:
+    """A per-triangle mask at each vertex: the largest within a triangle of it, so two
+    masks that a sided shape's fade thins at the midline meet on its row of vertices."""
+    faces = strain.plan.faces
+    at = np.zeros(strain.plan.vertex_count)
+    for k in range(3):
+        np.maximum.at(at, faces[:, k], mask)
+    ring = at[faces].max(axis=1)
+    out = np.zeros_like(at)
+    for k in range(3):
+        np.maximum.at(out, faces[:, k], ring)
+    return out
+
+
 def _join_twins(strain: FaceStrain, regions: list[Region], meet: float) -> list[Region]:
-    """A left region and its twin, meeting at the midline, as one."""
+    """A left region and its twin that meet at the midline as one: on the vertices both
+    masks reach (within a triangle: the row the two sides share), the smaller's mean is
+    ``meet`` or more, so the fold runs on across it."""
     joined, dropped = list(regions), set()
     for i, j in _twins(strain, regions).items():
         left, right = regions[i], regions[j]
-        shared = np.sum(np.minimum(left.mask, right.mask) * strain.area)
-        smaller = min(np.sum(left.mask * strain.area), np.sum(right.mask * strain.area))
-        if shared >= meet * smaller:
+        at_left = _near_vertices(strain, left.mask)
+        at_right = _near_vertices(strain, right.mask)
+        touch = (at_left > 0) & (at_right > 0)
+        if touch.any() and np.minimum(at_left, at_right)[touch].mean() >= meet:
             shapes = tuple(dict.fromkeys(s for pair in zip_longest(left.shapes, right.shapes)
                                          for s in pair if s is not None))
             joined[i] = Region(left.name, None, shapes, np.maximum(left.mask, right.mask))
@@ -320,6 +342,6 @@ def _named(regions: list[Region]) -> list[Region]:
 def find_regions(strain: FaceStrain, params: RegionParams = RegionParams()) -> list[Region]:
     """The regions where ``strain``'s shapes fold the skin, strongest first, a left region
     and its right twin together."""
-    groups = _group(_patches(strain, params), strain.area, params.merge)
+    groups = _group(strain, _patches(strain, params), params.merge)
     regions = _join_twins(strain, [_region(strain, g, params) for g in groups], params.meet)
     return _named(_paired(strain, regions))

@@ -6,9 +6,17 @@ the neutral head of :mod:`facerig.demo.head` (metres, +Y up, facing +Z, the char
 at +X), placed by the landmarks of :data:`~facerig.demo.layout.LANDMARKS`:
 
 - most shapes are sums of *terms*: a gaussian of the distance from a point near a landmark
-  (metres, one width per axis, cut smoothly to 0 at two and a half widths) that slides the
-  skin along the surface, gathers it towards the point and pushes it along the normal. A
-  slid vertex is the neutral surface's own point at a shifted UV, so skin stays on the head;
+  (metres, one width per axis, cut smoothly to 0 at two and a half widths, its axes turned
+  where a fold runs slanted) that slides the skin along the surface, gathers it towards
+  the point and pushes it along the normal;
+- each muscle's shape folds the skin where its wrinkles lie, the wrinkle regions of
+  :data:`~facerig.demo.regions.REGIONS`: a gather compresses the skin by about
+  ``-ln(1 - gather * g)``, so its widths put the compression's half maximum on the region's
+  (the frontalis gathers the forehead up and down, the corrugator the glabella across, the
+  orbicularis oculi the outer eye corner, the nasalis the nose bridge, the zygomaticus the
+  skin across the nasolabial line, the orbicularis oris the skin round the lips, the
+  mentalis the chin, the platysma the front of the neck), and where a region takes several
+  inputs each gathers it about as much as the hand-written rig weighs it;
 - a blink slides the upper lid down over the painted eye opening (:data:`EYE_OPENING`) to
   its lower margin, a monotone map of the eye's UV rows, so the lid never folds;
 - ``jawOpen`` rotates the lower face about the jaw hinge, fading across the lips, the cheeks
@@ -41,7 +49,7 @@ EYE_OPENING = (0.05, 0.02)
 #: (degrees) jawOpen turns the lower face about it.
 JAW_HINGE = (0.0, -12 * _MM, 8 * _MM)
 JAW_ANGLE = 14.0
-_MIDLINE_FADE = 6 * _MM  # a Left shape rises from 0 at x = 0 to full at this x
+_MIDLINE_FADE = 3 * _MM  # a Left shape rises from 0 at x = 0 to full at this x
 
 
 @dataclass(frozen=True)
@@ -58,6 +66,7 @@ class _Term:
     slide: tuple[float, float] = (0.0, 0.0)
     gather: tuple[float, float] = (0.0, 0.0)
     push: float = 0.0
+    angle: float = 0.0
 
 
 _T = _Term
@@ -65,39 +74,58 @@ _T = _Term
 _LEFT: dict[str, tuple[_Term, ...]] = {
     "eyeLookInLeft": (_T("eye_L", (11, 7, 15), slide=(-4, 0)),),
     "eyeLookOutLeft": (_T("eye_L", (11, 7, 15), slide=(4, 0)),),
+    # the lower lid rises; the outer eye corner gathers, less than in a cheek squint
     "eyeSquintLeft": (_T("eye_L", (16, 6, 20), offset=(0, -9), slide=(0, 3)),
-                      _T("eye_L", (18, 7, 20), offset=(0, -15), push=1.2)),
+                      _T("eye_L", (18, 7, 20), offset=(0, -15), push=1.2),
+                      _T("eye_outer_L", (12, 9.5, 20), offset=(13.6, -3),
+                         gather=(0.22, 0.22))),
     "eyeWideLeft": (_T("eye_L", (17, 6, 20), offset=(0, 10), slide=(0, 3)),),
-    "mouthSmileLeft": (_T("mouth_corner_L", (14, 12, 20), slide=(5.5, 6)),
+    # zygomaticus: the corner goes up and out, the nasolabial fold gathers across its line
+    "mouthSmileLeft": (_T("mouth_corner_L", (18, 16, 20), slide=(2.5, 2.5)),
+                       _T("mouth_corner_L", (18, 12, 20), offset=(0.8, 10.7), angle=-70,
+                          gather=(0, 0.45)),
                        _T("cheek_L", (16, 14, 25), offset=(0, -12), slide=(0, 2),
                           push=2.5)),
-    "mouthFrownLeft": (_T("mouth_corner_L", (13, 11, 20), slide=(1, -4)),),
-    "mouthDimpleLeft": (_T("mouth_corner_L", (11, 9, 20), slide=(2.5, 0)),
+    # platysma: the corner goes down and the neck gathers across (vertical bands)
+    "mouthFrownLeft": (_T("mouth_corner_L", (13, 11, 20), slide=(1, -4)),
+                       _T("neck", (20, 5.5, 30), offset=(0, -2.5), gather=(0.27, 0))),
+    "mouthDimpleLeft": (_T("mouth_corner_L", (11, 9, 20), offset=(3, -3), slide=(2.5, 0)),
                         _T("mouth_corner_L", (7, 7, 15), offset=(4, 0), push=-1.5)),
-    "mouthStretchLeft": (_T("mouth_corner_L", (14, 12, 20), slide=(4, -2)),),
+    "mouthStretchLeft": (_T("mouth_corner_L", (14, 12, 20), slide=(4, -2)),
+                         _T("neck", (20, 5.5, 30), offset=(0, -2.5), gather=(0.3, 0))),
+    # mentalis: the left half of the chin bunches as the lips press
     "mouthPressLeft": (_T("mouth_corner_L", (11, 9, 15), offset=(-8, 0),
-                          gather=(0, 0.25), push=-1.2),),
+                          gather=(0, 0.25), push=-1.2),
+                       _T("chin", (14, 15, 20), offset=(0, 4.2), gather=(0.21, 0.21))),
     "mouthUpperUpLeft": (_T("mouth", (11, 8, 15), offset=(11, 6), slide=(0, 3.5)),),
-    "browDownLeft": (_T("brow_L", (16, 9, 30), offset=(-12, 0), slide=(-3, -5), push=1),
-                     _T("brow_L", (20, 9, 30), slide=(0, -2.5))),
+    # corrugator: the brow comes down and the glabella gathers across ("11" lines)
+    "browDownLeft": (_T("glabella", (16, 10, 20), gather=(0.45, 0)),
+                     _T("brow_L", (16, 9, 30), offset=(-8, 3), slide=(-2, -6.5), push=1)),
     "browOuterUpLeft": (_T("brow_L", (16, 11, 30), offset=(12, 0), slide=(0, 7)),),
-    "cheekSquintLeft": (_T("cheek_L", (18, 12, 25), offset=(5, 5), slide=(0, 4),
-                           push=2),),
-    "noseSneerLeft": (_T("nose_wing_L", (9, 8, 15), slide=(0, 4.5), push=0.8),
-                      _T("nose_wing_L", (9, 10, 20), offset=(3, 18), slide=(0, 4),
-                         push=1)),
+    # orbicularis oculi: the cheek rises and the outer eye corner gathers (crow's feet)
+    "cheekSquintLeft": (_T("cheek_L", (18, 14, 25), offset=(5, 5), slide=(0, 2.5),
+                           push=2),
+                        _T("eye_outer_L", (12, 9.5, 20), offset=(13.6, -3),
+                           gather=(0.4, 0.4))),
+    # nasalis: the wing rises and the nose bridge gathers (bunny lines)
+    "noseSneerLeft": (_T("nose_wing_L", (11, 10, 15), slide=(0, 3), push=0.8),
+                      _T("nose_bridge", (13, 7.2, 20), offset=(0, -3.9), gather=(0.3, 0.3))),
 }
 _MIDLINE: dict[str, tuple[_Term, ...]] = {
     "mouthFunnel": (_T("mouth", (24, 16, 25), gather=(0.2, 0), push=4),
                     _T("mouth", (14, 6, 15), offset=(0, 6), slide=(0, 1.5)),
                     _T("mouth", (14, 6, 15), offset=(0, -6), slide=(0, -1.5))),
-    "mouthPucker": (_T("mouth", (24, 14, 25), gather=(0.35, 0.1), push=6),),
+    # orbicularis oris: the lips push forward and the skin round them gathers (lip lines)
+    "mouthPucker": (_T("mouth", (28, 18, 25), gather=(0.4, 0.4), push=6),
+                    _T("mouth", (14, 5, 20), gather=(-0.2, -0.2))),
     "mouthRollLower": (_T("mouth", (20, 6, 20), offset=(0, -7), slide=(0, 1), push=-2.5),),
     "mouthRollUpper": (_T("mouth", (20, 6, 20), offset=(0, 7), slide=(0, -1), push=-2.5),),
-    "mouthShrugLower": (_T("mouth", (18, 10, 20), offset=(0, -16), slide=(0, 3),
+    "mouthShrugLower": (_T("chin", (14, 15, 20), offset=(0, 4.2), gather=(0.3, 0.3),
                            push=1.5),),
-    "browInnerUp": tuple(_T("glabella", (14, 11, 30), offset=(side, 5), slide=(0, 7))
-                         for side in (-15, 15)),
+    # frontalis: the inner brows rise and the forehead gathers up and down (its lines)
+    "browInnerUp": (_T("forehead", (42, 22, 40), offset=(0, 2), gather=(0, 0.3)),
+                    *(_T("glabella", (14, 11, 30), offset=(side, 6), slide=(0, 5))
+                      for side in (-15, 15))),
 }
 _BLINK = "eyeBlinkLeft"
 _JAW = "jawOpen"
@@ -149,7 +177,11 @@ def _terms(mesh: HeadMesh, terms: tuple[_Term, ...], *, sided: bool) -> np.ndarr
     for t in terms:
         landmark = np.array(LANDMARKS[t.at])
         centre, _, frame = _frame(landmark + np.array(t.offset) * _MM / _frame(landmark)[1])
-        g = _falloff(mesh.vertices - centre, np.array(t.widths) * _MM)[:, None]
+        turn = np.eye(3)
+        turn[:2, :2] = [[np.cos(np.radians(t.angle)), np.sin(np.radians(t.angle))],
+                        [-np.sin(np.radians(t.angle)), np.cos(np.radians(t.angle))]]
+        frame = turn @ frame  # its across and up turned by the angle; the normal kept
+        g = _falloff((mesh.vertices - centre) @ turn.T, np.array(t.widths) * _MM)[:, None]
         local = (centre - mesh.vertices) @ frame[:2].T * np.array(t.gather)
         local += np.array(t.slide) * _MM
         move += g * (local @ frame[:2] + t.push * _MM * frame[2])

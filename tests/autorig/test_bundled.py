@@ -1,9 +1,9 @@
 """The rig fitted to the bundled head from its own shapes, held to the hand-written
 configs/arkit52.yaml (the numbers docs/autorig.md reports, from tools/autorig_report.py).
 
-The hand masks are painted where the wrinkle maps were drawn, not where the bundled shapes
-compress the skin, so the overlap is low (the goal of 0.6 is not reached); these floors
-hold what the fit finds, and the layers a single shape drives agree at its poses."""
+The bundled shapes fold the skin where the hand masks are painted, so every hand layer
+but the lip ring finds its region at the goal's overlap; the poses agree within 0.1 except
+where the hand rig shapes its response by taste (remap, gamma, ease, a gain past 1)."""
 
 from __future__ import annotations
 
@@ -14,17 +14,26 @@ from facerig.autorig.build import autorig
 from facerig.autorig.compare import match_layers, pose_weights
 from facerig.rig import load_rig
 
+#: The overlap the task asks of each layer the bundled take drives.
+GOAL = 0.6
 #: hand layer: (fitted layer matched by mask IoU, IoU floor with both cut at 0.5)
 MATCHES = {
-    "forehead_raise": ("browInnerUp_fold", 0.10), "brow_furrow": ("eyeBlink_fold_L", 0.04),
-    "crows_feet_L": ("eyeBlink_fold_L2", 0.09), "crows_feet_R": ("eyeBlink_fold_R2", 0.09),
-    "nose_wrinkle": ("noseSneer_fold_R", 0.05), "nasolabial_L": ("mouthSmile_fold_L", 0.12),
-    "nasolabial_R": ("mouthSmile_fold_R", 0.12), "lip_purse": ("mouthPucker_fold", 0.30),
-    "chin": ("mouthPucker_fold", 0.04), "neck": ("jawOpen_fold", 0.0),
+    "forehead_raise": ("browInnerUp_fold", GOAL), "brow_furrow": ("browDown_fold", GOAL),
+    "crows_feet_L": ("cheekSquint_fold_L", GOAL), "crows_feet_R": ("cheekSquint_fold_R", GOAL),
+    "nose_wrinkle": ("noseSneer_fold", GOAL), "nasolabial_L": ("mouthSmile_fold_L", GOAL),
+    "nasolabial_R": ("mouthSmile_fold_R", GOAL), "chin": ("mouthShrugLower_fold", GOAL),
+    "neck": ("mouthStretch_fold", GOAL),
+    # below the goal: the ring round the lips is 6 mm wide at the corners, two of the
+    # mesh's columns, and the pucker's gather compresses the lips' relief inside it too
+    "lip_purse": ("mouthPucker_fold", 0.45),
 }
-#: (pose, hand layer) where the two rigs' weights agree within 0.1
-AGREE = [("joy", "nasolabial_L"), ("joy", "nasolabial_R"), ("surprise", "forehead_raise"),
-         ("fear", "forehead_raise"), ("disgust", "nose_wrinkle"), ("pucker", "lip_purse")]
+#: (pose, hand layer) where the hand rig's own shaping parts the two by more than 0.1:
+#: the crow's feet's remap from 0.2 and gamma 1.5 (a linear strain reaches 0.67 at a
+#: cheek squint of 0.7), the forehead's ease (0.9 at 0.8), the nose's gain 1.25 (0.5 at a
+#: sneer of 0.4) and the nasolabial's ease of the upper lip's raise, which folds no
+#: nasolabial skin on this head
+DIFFER = {("joy", "crows_feet_L"), ("joy", "crows_feet_R"), ("sadness", "forehead_raise"),
+          ("anger", "nose_wrinkle"), ("disgust", "nasolabial_L"), ("disgust", "nasolabial_R")}
 
 
 @pytest.fixture(scope="module")
@@ -42,9 +51,10 @@ def test_each_hand_layer_is_matched_and_overlaps_at_least_as_measured(rigs):
         assert matches[hand].iou >= floor, hand
 
 
-def test_layers_one_shape_drives_agree_at_its_poses(rigs):
+def test_the_weights_agree_at_every_pose_but_where_the_hand_rig_shapes_them(rigs):
     table = pose_weights(*rigs, match_layers(*rigs))
-    for pose, hand in AGREE:
-        (row,) = [r for r in table[pose] if r[0] == hand]
-        assert row[1] == pytest.approx(row[2], abs=0.1), (pose, hand)
+    for pose, rows in table.items():
+        for hand, theirs, ours in rows:
+            if (pose, hand) not in DIFFER:
+                assert ours == pytest.approx(theirs, abs=0.1), (pose, hand)
     assert all(a == b == 0 for _, a, b in table["neutral"])

@@ -101,13 +101,20 @@ def test_weight_zero_is_the_neutral_exactly(demo_head: Head, made) -> None:
 #: Where each kind of shape may move: the neutral's y (metres) between two landmark
 #: heights, offsets in mm; the character's side is checked for every Left and Right shape.
 REGIONS: dict[str, tuple[str, float, str, float]] = {
-    "brow": ("eye_L", -8.0, "hairline", 0.0),  # nothing below the eyes' lower margin
+    # nothing below the eyes' lower margin; the frontalis' gather fades onto the scalp
+    "brow": ("eye_L", -8.0, "hairline", 25.0),
     "eyeBlink": ("eye_L", -12.0, "brow_L", 0.0),
     "eyeLook": ("nose_tip", 0.0, "forehead", 0.0),
     "eyeSquint": ("nose_tip", 0.0, "brow_L", 0.0),
     "eyeWide": ("nose_tip", 0.0, "forehead", 0.0),
     "cheekSquint": ("mouth", 0.0, "brow_L", 0.0),
-    "noseSneer": ("mouth", 0.0, "eye_L", 0.0),
+    "noseSneer": ("mouth", 0.0, "brow_L", 0.0),  # the bridge's lines reach between the eyes
+    # platysma: a frown or a stretch gathers the front of the neck, above its base
+    "mouthFrown": ("neck_base", 0.0, "eye_L", 0.0),
+    "mouthStretch": ("neck_base", 0.0, "eye_L", 0.0),
+    # mentalis: the lower lip's shrug and press bunch the chin, to its underside
+    "mouthShrugLower": ("chin", -25.0, "eye_L", 0.0),
+    "mouthPress": ("chin", -25.0, "eye_L", 0.0),
     "mouth": ("chin", -10.0, "eye_L", 0.0),  # nothing at or above the eyes
     "jawOpen": ("neck_base", -200.0, "nose_tip", 0.0),  # nothing above the nose
 }
