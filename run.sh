@@ -3,6 +3,7 @@
 #   ./run.sh demo   set up .venv, then run the main job on the bundled defaults into out/
 #   ./run.sh test   set up .venv (and .venv-blender, Blender for its tests), then run the tests
 #   ./run.sh setup  set up .venv only
+#   ./run.sh setup-blender  set up .venv and .venv-blender, for facerig blender --blend
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -71,14 +72,15 @@ install_test_browser() {
     fi
 }
 
-# Blender as a Python module (bpy) for the Blender tests, in a venv of its own: bpy pins
-# numpy below 2. Where no wheel fits this platform and Python, the Blender tests skip.
+# Blender as a Python module (bpy) for facerig blender --blend and the Blender tests, in a
+# venv of its own: bpy pins numpy below 2. Where no wheel fits this platform and Python,
+# the Blender tests skip.
 BPY_VERSION=5.0.1
 
 setup_blender_venv() {
     local stamp="bpy==$BPY_VERSION"
     [ "$(cat .venv-blender/.facerig-stamp 2>/dev/null)" = "$stamp" ] && return 0
-    echo "facerig: installing Blender as a Python module (bpy $BPY_VERSION, about 375 MB) into .venv-blender for the Blender tests" >&2
+    echo "facerig: installing Blender as a Python module (bpy $BPY_VERSION, about 375 MB) into .venv-blender (facerig blender --blend and its tests)" >&2
     rm -rf .venv-blender
     if python3 -m venv .venv-blender >/dev/null 2>&1 \
         && .venv-blender/bin/python -m pip install -q "bpy==$BPY_VERSION" "numpy<2" \
@@ -92,7 +94,8 @@ setup_blender_venv() {
 
 case "${1:-demo}" in
     setup) setup ;;
+    setup-blender) setup; setup_blender_venv ;;
     demo) setup; shift || true; .venv/bin/facerig demo -o out "$@" ;;
     test) setup; install_test_browser; setup_blender_venv; shift || true; .venv/bin/python -m pytest -q -n 2 "$@" ;;
-    *) echo "usage: ./run.sh [demo|test|setup]" >&2; exit 2 ;;
+    *) echo "usage: ./run.sh [demo|test|setup|setup-blender]" >&2; exit 2 ;;
 esac

@@ -10,6 +10,7 @@ import json
 import os
 import shutil
 import subprocess
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -160,12 +161,17 @@ def script_text(export: BlenderExport) -> str:
 
 def find_blender(given: str | None = None) -> list[str]:
     """The command that runs a script in Blender: ``given``, else $FACERIG_BLENDER, else
-    ``blender`` on the PATH; a Python with the bpy module runs the script itself."""
-    path = given or os.environ.get("FACERIG_BLENDER") or shutil.which("blender")
+    ``blender`` on the PATH, else the Python of a ``.venv-blender`` beside the running
+    venv (where ``./run.sh setup-blender`` puts bpy); a Python with the bpy module runs
+    the script itself."""
+    beside = Path(sys.prefix).parent / ".venv-blender" / "bin" / "python"
+    path = (given or os.environ.get("FACERIG_BLENDER") or shutil.which("blender")
+            or (str(beside) if beside.is_file() else None))
     if not path:
-        raise MissingBackend("facerig blender --blend", "bpy", "no blender on the PATH",
-                             hint="pip install bpy==5.0.1 (in a venv of its own, numpy<2), "
-                                  "then --blender that venv's python")
+        raise MissingBackend("facerig blender --blend", "bpy",
+                             f"no blender on the PATH and no {beside}",
+                             hint="./run.sh setup-blender, or pip install bpy==5.0.1 in a "
+                                  "venv of its own (numpy<2) and give --blender its python")
     if "python" in Path(path).name:
         return [path]
     return [path, "--background", "--factory-startup", "--python"]

@@ -50,6 +50,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--blend", action="store_true", help="also write DIR/<rig>.blend")
     p.add_argument("--blender", metavar="PATH",
                    help="Blender, or a Python with bpy, for --blend (default: "
-                        "$FACERIG_BLENDER, else blender on the PATH)")
+                        "$FACERIG_BLENDER, else blender on the PATH, else the .venv-blender "
+                        "that ./run.sh setup-blender makes)")
     p.add_argument("--mkdir", action="store_true", help="make DIR if it does not exist")
     p.set_defaults(func=_blender)

@@ -5,17 +5,18 @@ before anything is written."""
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from facerig.blender import plan_blender, write_blender
-from facerig.blender.export import script_text
+from facerig.blender.export import find_blender, script_text
 from facerig.blender.textures import pack_textures
+from facerig.errors import InputError, MissingBackend
 from facerig.io.images import read_image
 from facerig.io.mapfiles import read_mask
-from facerig.errors import InputError
 from facerig.rig.parse import load_rig
 from facerig.rig.weights import load_curves
 
@@ -93,3 +94,22 @@ def test_a_missing_folder_is_refused_unless_made(tmp_path: Path, small: Path) ->
     with pytest.raises(InputError, match="output folder does not exist"):
         write_blender(export, tmp_path / "none")
     assert not (tmp_path / "none").exists()
+
+
+def test_blender_is_found_given_then_on_the_path_then_in_a_venv_beside(tmp_path: Path,
+                                                                     monkeypatch) -> None:
+    monkeypatch.delenv("FACERIG_BLENDER", raising=False)
+    monkeypatch.setenv("PATH", str(tmp_path / "bin"))
+    monkeypatch.setattr(sys, "prefix", str(tmp_path / ".venv"))
+    with pytest.raises(MissingBackend, match="run.sh setup-blender"):
+        find_blender()
+    beside = tmp_path / ".venv-blender" / "bin" / "python"
+    beside.parent.mkdir(parents=True)
+    beside.write_text("")
+    assert find_blender() == [str(beside)]
+    blender = tmp_path / "bin" / "blender"
+    blender.parent.mkdir()
+    blender.write_text("#!/bin/sh\n")
+    blender.chmod(0o755)
+    assert find_blender() == [str(blender), "--background", "--factory-startup", "--python"]
+    assert find_blender("/opt/bpy/bin/python3") == ["/opt/bpy/bin/python3"]
