@@ -5,13 +5,15 @@ the shapes are.
 
 A shape's *peak* is a robust maximum of its compression: the area-weighted
 ``peak_quantile`` over the face skin it moves, so a few crushed slivers (an eyelid closing)
-do not set the scale, and skin it leaves still (the rest of the head) does not lower it. Its soft mask rises from 0 at ``edge`` times the peak to 1 at ``core`` times
-it; a *patch* is one connected piece of the mask's support that holds some of its core.
-Patches join into regions, the most overlapping pair of groups first, while two groups
-whose sides agree overlap by ``merge`` (soft intersection over union,
-``sum(min) / sum(max)``); a left region and its mirror twin whose masks meet at the
-midline are one region too (the glabella's lines are one fold, not two). A left shape's
-patches are left, a right one's right, a midline shape's take the side they lie on.
+do not set the scale, and skin it leaves still (the rest of the head) does not lower it.
+Its soft mask rises from 0 at ``edge`` times the peak to 1 at ``core`` times it; a *patch*
+is one connected piece of the mask's support that holds some of its core. Patches join
+into regions, the most overlapping pair of groups first, while two groups whose sides
+agree overlap by ``merge`` (soft intersection over union, ``sum(min) / sum(max)``); a left
+region and its mirror twin whose masks meet at the midline are one region too (the
+glabella's lines are one fold, not two). A left shape's patches are left, a right one's
+right, a midline shape's take the side they lie on, and a midline group stays midline
+while its mask lies across the midline, whichever side's patches it takes.
 """
 
 from __future__ import annotations
@@ -47,7 +49,9 @@ class RegionParams:
     min_area: float = 0.1  #: a patch under this fraction of its shape's largest is dropped
     #: a shape drives a region it compresses this fraction as much as the strongest does
     share: float = 0.5
-    meet: float = 0.1  #: twins whose masks share this fraction of the smaller are one region
+    #: twins are one region where, on the vertices both masks reach (within a triangle),
+    #: the smaller's mean is this or more
+    meet: float = 0.1
 
 
 @dataclass(frozen=True)
