@@ -49,7 +49,9 @@ EYE_OPENING = (0.05, 0.02)
 #: (degrees) jawOpen turns the lower face about it.
 JAW_HINGE = (0.0, -12 * _MM, 8 * _MM)
 JAW_ANGLE = 14.0
-_MIDLINE_FADE = 3 * _MM  # a Left shape rises from 0 at x = 0 to full at this x
+#: A Left shape rises from 0 at x = 0 to full at this x: narrow, so a fold both sides make
+#: (the glabella, the nose bridge, the neck) thins only on the midline's row of vertices.
+_MIDLINE_FADE = 3 * _MM
 
 
 @dataclass(frozen=True)
@@ -115,11 +117,13 @@ _MIDLINE: dict[str, tuple[_Term, ...]] = {
     "mouthFunnel": (_T("mouth", (24, 16, 25), gather=(0.2, 0), push=4),
                     _T("mouth", (14, 6, 15), offset=(0, 6), slide=(0, 1.5)),
                     _T("mouth", (14, 6, 15), offset=(0, -6), slide=(0, -1.5))),
-    # orbicularis oris: the lips push forward and the skin round them gathers (lip lines)
+    # orbicularis oris: the lips push forward and the skin round them gathers (lip lines);
+    # the lips' own middle spreads back a little, so the gather folds the ring, not them
     "mouthPucker": (_T("mouth", (28, 18, 25), gather=(0.4, 0.4), push=6),
                     _T("mouth", (14, 5, 20), gather=(-0.2, -0.2))),
     "mouthRollLower": (_T("mouth", (20, 6, 20), offset=(0, -7), slide=(0, 1), push=-2.5),),
     "mouthRollUpper": (_T("mouth", (20, 6, 20), offset=(0, 7), slide=(0, -1), push=-2.5),),
+    # mentalis: the chin bunches and juts forward
     "mouthShrugLower": (_T("chin", (14, 15, 20), offset=(0, 4.2), gather=(0.3, 0.3),
                            push=1.5),),
     # frontalis: the inner brows rise and the forehead gathers up and down (its lines)
