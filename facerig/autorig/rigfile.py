@@ -41,9 +41,10 @@ def _relative(path: Path, folder: Path) -> str:
 
 def _fitted(driver: Driver) -> str:
     """The comment saying how a driver was fitted."""
-    top = driver.terms[0]
-    parts = [f"{t.input} {t.compression:.4f}" + ("" if t is top else f" (gain {t.gain:g})")
+    parts = [f"{t.input} {t.compression:.4f}" + ("" if t.gain == 1 else f" (gain {t.gain:g})")
              for t in driver.terms]
+    if driver.pair is not None:
+        parts.append(f"the twins together {driver.pair:.4f}, which sets the scale")
     nearer = {"sum": "their sum", "max": "the strongest's"}[driver.combine]
     how = (f"; combined by {driver.combine}: with all at 1 the compression is nearer {nearer}"
            if len(driver.terms) > 1 else "")
