@@ -167,11 +167,14 @@ def find_blender(given: str | None = None) -> list[str]:
     beside = Path(sys.prefix).parent / ".venv-blender" / "bin" / "python"
     path = (given or os.environ.get("FACERIG_BLENDER") or shutil.which("blender")
             or (str(beside) if beside.is_file() else None))
+    hint = ("./run.sh setup-blender, or pip install bpy==5.0.1 in a venv of its own "
+            "(numpy<2) and give --blender its python")
     if not path:
         raise MissingBackend("facerig blender --blend", "bpy",
-                             f"no blender on the PATH and no {beside}",
-                             hint="./run.sh setup-blender, or pip install bpy==5.0.1 in a "
-                                  "venv of its own (numpy<2) and give --blender its python")
+                             f"no blender on the PATH and no {beside}", hint=hint)
+    if shutil.which(path) is None:
+        raise MissingBackend("facerig blender --blend", "bpy",
+                             f"{path} (--blender or $FACERIG_BLENDER) is not a program", hint=hint)
     if "python" in Path(path).name:
         return [path]
     return [path, "--background", "--factory-startup", "--python"]

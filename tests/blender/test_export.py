@@ -105,11 +105,14 @@ def test_blender_is_found_given_then_on_the_path_then_in_a_venv_beside(tmp_path:
         find_blender()
     beside = tmp_path / ".venv-blender" / "bin" / "python"
     beside.parent.mkdir(parents=True)
-    beside.write_text("")
+    beside.write_text("#!/bin/sh\n")
+    beside.chmod(0o755)
     assert find_blender() == [str(beside)]
     blender = tmp_path / "bin" / "blender"
     blender.parent.mkdir()
     blender.write_text("#!/bin/sh\n")
     blender.chmod(0o755)
     assert find_blender() == [str(blender), "--background", "--factory-startup", "--python"]
-    assert find_blender("/opt/bpy/bin/python3") == ["/opt/bpy/bin/python3"]
+    assert find_blender(str(beside)) == [str(beside)]
+    with pytest.raises(MissingBackend, match="is not a program"):
+        find_blender(str(tmp_path / "nowhere" / "python3"))

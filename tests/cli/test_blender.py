@@ -25,10 +25,12 @@ def test_blender_writes_the_folder_and_refuses_bad_input_first(tmp_path: Path) -
     assert result.returncode == 2
     assert "Blender imports a head's shapes from glTF" in result.stderr
     assert not out.exists()
-    bare = {**os.environ, "PATH": str(Path(sys.executable).parent)}
-    bare.pop("FACERIG_BLENDER", None)
-    result = _run(str(rig), "-o", str(out), "--mkdir", "--blend", env=bare)
-    assert result.returncode == 1 and "bpy" in result.stderr
+    # a Blender that is not there is told before anything is written (how one is found
+    # when none is named: tests/blender/test_export.py)
+    missing = {**os.environ, "FACERIG_BLENDER": str(tmp_path / "no" / "blender")}
+    result = _run(str(rig), "-o", str(out), "--mkdir", "--blend", env=missing)
+    assert result.returncode == 1 and "no/blender (--blender or $FACERIG_BLENDER) is not " \
+        "a program" in result.stderr and "pip install bpy" in result.stderr
     assert not out.exists()
     result = _run(str(rig), "-o", str(out), "--mkdir")
     assert result.returncode == 0, result.stderr
