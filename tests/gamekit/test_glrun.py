@@ -9,25 +9,21 @@ import numpy as np
 import pytest
 
 from facerig.engine import LayerStack, composite
-from facerig.gamekit import plan_prepare, run_prepare
 from facerig.gamekit.glrun import run_glsl
 from facerig.gamekit.prepare import shader_plan
 from facerig.gamekit.shader import identifier, shader_source
 from facerig.maps.blend import method_names
 from facerig.maps.normals import encode
 
-from support.exported import exported_textures, two_channel_dx_export
-from support.gamekit import STEP, make_config
+from support.exported import export, two_channel_dx_export
+from support.gamekit import STEP
 
 WEIGHTS = {"brow_L": 0.8, "brow_R": 0.35, "cheek_L": 1.0, "cheek_R": 0.55}
 
 
 @pytest.fixture(scope="module")
 def exported(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("shader")
-    plan = plan_prepare(make_config(folder, "bits: 16\ndither: false\n"))
-    run_prepare(plan)
-    return plan, exported_textures(plan, folder / "out")
+    return export(tmp_path_factory.mktemp("shader"))
 
 
 @pytest.mark.parametrize("method", method_names())

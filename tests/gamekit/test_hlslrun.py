@@ -15,7 +15,6 @@ import pytest
 
 from facerig.engine import LayerStack, composite
 from facerig.errors import FacerigError, InputError
-from facerig.gamekit import plan_prepare, run_prepare
 from facerig.gamekit.hlslrun import run_hlsl
 from facerig.gamekit.prepare import shader_plan
 from facerig.gamekit.shader import identifier, shader_source
@@ -23,8 +22,8 @@ from facerig.maps.blend import METHODS
 from facerig.maps.modes import MODES
 from facerig.maps.normals import encode
 
-from support.exported import exported_textures, two_channel_dx_export
-from support.gamekit import STEP, make_config
+from support.exported import export, two_channel_dx_export
+from support.gamekit import STEP
 
 WEIGHTS = {"brow_L": 0.8, "brow_R": 0.35, "cheek_L": 1.0, "cheek_R": 0.55}
 UNIFORMS = {f"facerig_w_{identifier(k)}": v for k, v in WEIGHTS.items()}
@@ -48,10 +47,7 @@ def cpu() -> None:
 
 @pytest.fixture(scope="module")
 def exported(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("hlsl")
-    plan = plan_prepare(make_config(folder, "bits: 16\ndither: false\n"))
-    run_prepare(plan)
-    return plan, exported_textures(plan, folder / "out")
+    return export(tmp_path_factory.mktemp("hlsl"))
 
 
 def test_every_mode_is_run():

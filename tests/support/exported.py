@@ -33,12 +33,17 @@ def exported_textures(plan, out: Path) -> dict[str, np.ndarray]:
     return textures
 
 
-def two_channel_dx_export(folder: Path):
-    """``prepare`` run into ``folder`` with two-channel DirectX normals (16-bit, no
-    dither): the plan and its textures, whose stored blue is 0 (the snippet rebuilds z)."""
-    plan = plan_prepare(make_config(folder, "bits: 16\ndither: false\nnormal_channels: 2\n"
-                                            "convention: dx\n"))
+def export(folder: Path, settings: str = ""):
+    """``prepare`` run into ``folder`` at 16 bits without dither (and ``settings``, more
+    config lines): the plan and the textures it wrote."""
+    plan = plan_prepare(make_config(folder, f"bits: 16\ndither: false\n{settings}"))
     run_prepare(plan)
-    textures = exported_textures(plan, folder / "out")
+    return plan, exported_textures(plan, folder / "out")
+
+
+def two_channel_dx_export(folder: Path):
+    """:func:`export` with two-channel DirectX normals, whose stored blue is 0 (the snippet
+    rebuilds z)."""
+    plan, textures = export(folder, "normal_channels: 2\nconvention: dx\n")
     assert np.all(textures["facerig_base_normal"][..., 2] == 0)
     return plan, textures
