@@ -13,7 +13,7 @@ the triangles a masked layer can see.
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -22,13 +22,15 @@ from facerig.curves.curve import Curve
 from facerig.errors import InputError, located
 from facerig.heads import Head, deform, load_head
 from facerig.heads.frames import shape_weights
+from facerig.heads.materials import udim_tiles
 from facerig.heads.strain import StrainPlan, head_plan
 from facerig.io.mapfiles import read_mask
+from facerig.io.sequences import frames_on_disk, parse_sequence
 from facerig.rig.schema import Layer, Rig
 from facerig.rig.weights import Weigh, WeightTable, rig_weights
 
 __all__ = ["FACE_TILE", "centroid_mask", "rig_masks", "TensionPlan", "fit_gains", "rig_head",
-           "read_rig_head", "tension_table", "weigher"]
+           "read_rig_head", "tension_table", "mesh_sequence_table", "weigher"]
 
 #: The UDIM tile a rig without tiles covers: u and v in 0..1.
 FACE_TILE = 1001
@@ -36,10 +38,8 @@ FACE_TILE = 1001
 
 def _centroids(head: Head) -> tuple[np.ndarray, np.ndarray]:
     """Each triangle's UV centroid and its UDIM tile number."""
-    centre = head.uv[head.faces].astype(np.float64).mean(axis=1)
-    tile = 1001 + np.floor(centre[:, 0]).astype(np.int64) \
-        + 10 * np.floor(centre[:, 1]).astype(np.int64)
-    return centre, tile
+    corners = head.uv[head.faces]
+    return corners.astype(np.float64).mean(axis=1), udim_tiles(corners)
 
 
 def centroid_mask(head: Head, mask: np.ndarray | None, tile: int = FACE_TILE) -> np.ndarray:
@@ -91,11 +91,13 @@ class TensionPlan:
     ``masks`` gives each layer's mask value per triangle (:func:`centroid_mask`) and
     ``gains`` its gain. Built once; :meth:`compression` and :meth:`weights` then cost a
     strain pass over only the triangles that some shape moves and some mask covers (the
-    rest keep their rest shape: zero compression, still counted in each mean's area).
+    rest keep their rest shape: zero compression, still counted in each mean's area), or
+    with ``moving_only`` False every triangle a mask covers (frames of a mesh sequence,
+    which may move any vertex).
     """
 
     def __init__(self, head: Head, masks: Mapping[str, np.ndarray],
-                 gains: Mapping[str, float]):
+                 gains: Mapping[str, float], *, moving_only: bool = True):
         if set(masks) != set(gains):
             raise InputError(f"tension layers {sorted(masks)} and gains {sorted(gains)} differ")
         self.head, self.names = head, tuple(masks)
@@ -116,7 +118,8 @@ class TensionPlan:
         moved = np.zeros(len(head.positions), bool)
         for indices in head.shapes.indices:
             moved[indices] = True
-        self.triangles = np.flatnonzero(moved[rest.faces].any(axis=1) & (weight > 0).any(axis=0))
+        moving = moved[rest.faces].any(axis=1) if moving_only else True
+        self.triangles = np.flatnonzero(moving & (weight > 0).any(axis=0))
         self.matrix = weight[:, self.triangles] / total[:, None]
         self.plan = StrainPlan(head.positions, rest.faces[self.triangles],
                                head.uv[head.faces[self.triangles]])
@@ -138,7 +141,7 @@ class TensionPlan:
         return {name: weights[:, k] for k, name in enumerate(self.names)}
 
     @classmethod
-    def of_rig(cls, rig: Rig, head: Head) -> TensionPlan:
+    def of_rig(cls, rig: Rig, head: Head, *, moving_only: bool = True) -> TensionPlan:
         """The plan of ``rig``'s layers with ``tension`` on ``head``; a layer whose mask
         covers none of the head's triangles is told at its ``tension`` line."""
         masks = rig_masks(rig, head)
@@ -148,7 +151,8 @@ class TensionPlan:
                 raise InputError(f"{located(rig.path, mark.line, mark.column)}: layer "
                                  f"{layer.name!r} has tension, but its mask covers none of "
                                  f"{head.source}'s triangles (read at their UV centroids)")
-        return cls(head, masks, {layer.name: layer.tension.gain for layer in rig.tension_layers})
+        return cls(head, masks, {layer.name: layer.tension.gain for layer in rig.tension_layers},
+                   moving_only=moving_only)
 
 
 def fit_gains(head: Head, masks: Mapping[str, np.ndarray],
@@ -212,6 +216,47 @@ def tension_table(rig: Rig, head: Head, curves: Mapping[str, Curve], fps: float,
     measured = (plan or TensionPlan.of_rig(rig, head)).weights(shapes.weights)
     return replace(table, weights={name: measured.get(name, weight)
                                    for name, weight in table.weights.items()})
+
+
+def mesh_sequence_table(rig: Rig, head: Head, meshes: str | os.PathLike, fps: float, *,
+                        frames: Sequence[int] | None = None,
+                        report: Callable[[str], None] | None = None) -> WeightTable:
+    """Each tension layer's weight at each frame of a mesh sequence (``meshes``, a template
+    such as ``head.####.obj``: one OBJ, PLY or glTF file a frame, the vertices ``head``'s
+    neutral numbers, in its order), measured against ``head``'s neutral: no curves, no
+    shapes. ``frames`` defaults to those on disk; ``seconds`` are frame / ``fps``. A layer
+    without ``tension`` has no curves to be driven by and weighs 0, which ``report`` is
+    told."""
+    sequence = parse_sequence(meshes)
+    if frames is None:
+        frames = frames_on_disk(sequence)
+        if not frames:
+            raise InputError(f"{meshes}: no frame of the sequence is on disk")
+    frames = list(frames)
+    missing = [f for f in frames if not sequence.path(f).is_file()]
+    if missing:
+        raise InputError(f"{sequence.path(missing[0])}: frame {missing[0]} of {meshes} is "
+                         f"missing ({len(missing)} of {len(frames)} frames are)")
+    plan = TensionPlan.of_rig(rig, head, moving_only=False)
+    means = np.zeros((len(frames), len(plan.names)))
+    for row, frame in enumerate(frames):
+        path = sequence.path(frame)
+        mesh = load_head(path)
+        if mesh.positions.shape != head.positions.shape:
+            raise InputError(f"{path}: {len(mesh.positions):,} vertices, but {head.source} "
+                             f"has {len(head.positions):,}; a mesh sequence keeps the "
+                             f"head's vertices, in its order")
+        means[row] = plan.compression(mesh.positions)
+    measured = np.clip(means * plan.gains, 0.0, 1.0)
+    driven = [layer.name for layer in rig.layers if layer.name not in plan.names]
+    if driven and report is not None:
+        report(f"{meshes}: {len(driven)} layer(s) without tension weigh 0, with no curves to "
+               f"drive them: {', '.join(driven)}")
+    frame_numbers = np.asarray(frames, np.int64)
+    weights = {layer.name: (measured[:, plan.names.index(layer.name)]
+                            if layer.name in plan.names else np.zeros(len(frames)))
+               for layer in rig.layers}
+    return WeightTable(frame_numbers, frame_numbers / float(fps), {}, weights)
 
 
 def weigher(head: str | os.PathLike | None = None) -> Weigh:

@@ -11,6 +11,8 @@ from facerig.cli.maps import add_bits_option, add_repair_option
 from facerig.curves.curve import Curve
 from facerig.curves.readers.livelink import GAP_RULES
 from facerig.curves.timing import parse_fps, parse_frame_range
+from facerig.errors import InputError
+from facerig.io.sequences import is_sequence
 from facerig.rig import Rig, load_rig
 
 __all__ = ["register", "add_curve_options", "CurveOptions"]
@@ -110,6 +112,18 @@ def _weights(args: argparse.Namespace) -> None:
         check_plot_path(args.plot)
     rig = load_rig(args.rig)
     tension = args.tension is not None or rig.weights_from == "tension"
+    if is_sequence(args.curves):
+        if not tension:
+            raise InputError(f"{args.curves}: a mesh sequence is weighed only in tension mode "
+                             f"(--tension HEAD, or a rig with weights_from: tension)")
+        from facerig.autorig.tension import mesh_sequence_table, rig_head
+
+        table = mesh_sequence_table(rig, rig_head(rig, args.tension), args.curves,
+                                    options.fps, frames=frames, report=print)
+        if args.plot:
+            plot_weights(args.plot, table, title=f"{Path(args.curves).name} through {rig.name}")
+        write_weights_csv(args.output, table)
+        return
     if tension:
         from facerig.autorig.tension import TensionPlan, rig_head, tension_table
 
@@ -160,9 +174,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "Prints the rate each file's times were read at, and a take's dropouts.",
     )
     p.add_argument("rig", metavar="RIG")
-    p.add_argument("curves", metavar="CURVES")
+    p.add_argument("curves", metavar="CURVES",
+                   help="the curves, or in tension mode a mesh sequence (head.####.obj: one "
+                        "mesh a frame, the head's vertices in its order) measured directly")
     p.add_argument("--frames", metavar="RANGE",
-                   help="frames to write, e.g. 1001-1240 or 1-100x2 (default: the curves' span)")
+                   help="frames to write, e.g. 1001-1240 or 1-100x2 (default: the curves' "
+                        "span, or a mesh sequence's frames on disk)")
     add_curve_options(p)
     p.add_argument("-o", "--output", required=True, metavar="weights.csv")
     p.add_argument("--plot", metavar="weights.png", help="also draw inputs and weights over time")

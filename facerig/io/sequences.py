@@ -28,8 +28,8 @@ from pathlib import Path
 
 from facerig.errors import InputError, did_you_mean
 
-__all__ = ["FRAME_TOKENS", "UDIM", "TILES", "SequencePath", "parse_sequence", "fill_tile",
-           "find_tiles", "check_tile_output"]
+__all__ = ["FRAME_TOKENS", "UDIM", "TILES", "SequencePath", "parse_sequence", "is_sequence",
+           "frames_on_disk", "fill_tile", "find_tiles", "check_tile_output"]
 
 #: The frame tokens a template may hold, as the user would write each.
 FRAME_TOKENS = ("####", "%04d", "$F4", "@@@@")
@@ -175,3 +175,27 @@ def parse_sequence(template: str | os.PathLike) -> SequencePath:
     if not Path("0" + tail).suffix:
         raise InputError(f"{text}: no file type after the frame token; expected e.g. .exr")
     return SequencePath(text, head, tail, _padding(token))
+
+
+def is_sequence(text: str | os.PathLike) -> bool:
+    """Whether ``text`` holds a frame token in its file name (a template, not one file)."""
+    return _TOKEN.search(os.path.basename(os.fspath(text))) is not None
+
+
+def frames_on_disk(sequence: SequencePath) -> list[int]:
+    """The frames of a template without ``{channel}`` or ``<UDIM>`` whose files exist,
+    ascending: names with the template's text around a frame number that is written as
+    :meth:`SequencePath.path` writes it."""
+    if sequence.has_channel or sequence.has_tile:
+        raise InputError(f"{sequence.template}: names a {{channel}} or {UDIM}; expected one "
+                         f"file a frame")
+    folder, stem = os.path.split(sequence.head)
+    name = re.compile(re.escape(stem) + r"(-?\d+)" + re.escape(sequence.tail) + r"\Z")
+    try:
+        entries = os.listdir(folder or ".")
+    except OSError as exc:
+        raise InputError(f"{sequence.template}: cannot list {folder or '.'}: "
+                         f"{exc.strerror or exc}") from None
+    found = (name.match(entry) for entry in entries)
+    frames = {int(m.group(1)) for m in found if m}
+    return sorted(f for f in frames if sequence.path(f).is_file())

@@ -334,6 +334,48 @@ def test_weights_from_tension(tmp_path: Path, capsys, random_normals) -> None:
                                0.5 * np.array(SMILE), atol=1e-6)
 
 
+def test_tension_of_a_mesh_sequence_is_measured_without_curves(tmp_path: Path, capsys,
+                                                              random_normals) -> None:
+    rig = write_tension_rig(tmp_path, random_normals(N, N, min_z=0.5))
+    take = write_take(tmp_path / "take.yaml")
+    sequence = tmp_path / "seq" / "head.####.obj"
+    assert run(capsys, "deform", tmp_path / "head", take, "-o", sequence, "--mkdir",
+               "--quiet")[0] == 0
+    code, out, err = run(capsys, "weights", rig, sequence, "-o", tmp_path / "w.csv")
+    assert code == 0, err
+    assert "1 layer(s) without tension weigh 0, with no curves to drive them: blink" in out
+    columns = read_columns(tmp_path / "w.csv")
+    assert columns["frame"] == [0, 1, 2, 3]  # the frames on disk
+    np.testing.assert_allclose(columns["smile"], smile_weight(SMILE), atol=2e-6)
+    assert columns["blink"] == [0, 0, 0, 0]
+    # a frame range picks frames; one that is not on disk is named, and nothing written
+    assert run(capsys, "weights", rig, sequence, "--frames", "2-3", "-o",
+               tmp_path / "two.csv")[0] == 0
+    assert read_columns(tmp_path / "two.csv")["frame"] == [2, 3]
+    code, _, err = run(capsys, "weights", rig, sequence, "--frames", "2-5", "-o",
+                       tmp_path / "five.csv")
+    assert code == 2 and not (tmp_path / "five.csv").exists()
+    assert "head.0004.obj: frame 4 of" in err and "(2 of 4 frames are)" in err
+
+
+def test_a_mesh_sequence_must_keep_the_heads_vertices(tmp_path: Path, capsys,
+                                                      random_normals) -> None:
+    rig = write_tension_rig(tmp_path, random_normals(N, N, min_z=0.5))
+    (tmp_path / "seq").mkdir()
+    (tmp_path / "seq" / "m.1.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\n"
+                                             "vt 0 1\nf 1/1 2/2 3/3\n")
+    code, _, err = run(capsys, "weights", rig, tmp_path / "seq" / "m.#.obj",
+                       "-o", tmp_path / "w.csv")
+    assert code == 2 and not (tmp_path / "w.csv").exists()
+    assert "m.1.obj: 3 vertices, but" in err and "has 1,681" in err
+    # and outside tension mode a mesh sequence is refused, saying how to weigh one
+    drivers = tmp_path / "drivers.yaml"
+    drivers.write_text(rig.read_text().replace("weights_from: tension\n", ""))
+    code, _, err = run(capsys, "weights", drivers, tmp_path / "seq" / "m.#.obj",
+                       "-o", tmp_path / "w.csv")
+    assert code == 2 and "a mesh sequence is weighed only in tension mode" in err
+
+
 def test_validate_reports_the_head_and_its_tension_layers(tmp_path: Path, capsys,
                                                           random_normals) -> None:
     rig = write_tension_rig(tmp_path, random_normals(N, N, min_z=0.5))

@@ -11,7 +11,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from facerig.errors import InputError
-from facerig.io.sequences import check_tile_output, find_tiles, parse_sequence
+from facerig.io.sequences import (check_tile_output, find_tiles, frames_on_disk, is_sequence,
+                                   parse_sequence)
 
 
 @pytest.mark.parametrize("template, frame, expected", [
@@ -109,3 +110,23 @@ def test_an_output_names_tiles_exactly_where_the_maps_have_them() -> None:
     with pytest.raises(InputError, match=r"^-o out/n.<UDIM>.png: names a <UDIM> tile, but no "
                                          r"map of rig.yaml does; take <UDIM> out$"):
         check_tile_output("-o", "out/n.<UDIM>.png", (), "rig.yaml", "n.<UDIM>.png")
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("out/head.####.obj", True), ("out/head.%04d.obj", True), ("head.$F4.ply", True),
+    ("take.csv", False), ("shots/sh#010/take.csv", False)])
+def test_a_sequence_has_its_frame_token_in_the_file_name(text, expected):
+    assert is_sequence(text) is expected
+
+
+def test_frames_on_disk_are_those_written_as_the_template_writes_them(tmp_path):
+    for name in ("head.0003.obj", "head.0001.obj", "head.-002.obj", "head.12345.obj",
+                 "head.7.obj", "head.0004.obj.tmp", "body.0005.obj"):
+        (tmp_path / name).write_text("")
+    (tmp_path / "head.0006.obj").mkdir()
+    sequence = parse_sequence(tmp_path / "head.####.obj")
+    # head.7.obj is not how #### writes 7; a folder, another stem, a temporary are not frames
+    assert frames_on_disk(sequence) == [-2, 1, 3, 12345]
+    assert frames_on_disk(parse_sequence(tmp_path / "none.####.obj")) == []
+    with pytest.raises(InputError, match="names a {channel}"):
+        frames_on_disk(parse_sequence(tmp_path / "face_{channel}.####.exr"))
