@@ -6,8 +6,6 @@ import argparse
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from facerig.cli.lists import comma_list
 from facerig.cli.rig import CurveOptions, add_curve_options
 from facerig.curves.timing import parse_frame_range
@@ -48,9 +46,8 @@ def _deform(args: argparse.Namespace) -> None:
 def _strain(args: argparse.Namespace) -> None:
     from facerig.heads import load_head
     from facerig.heads.sequence import check_deformable
-    from facerig.heads.strainmaps import HeadStrainMaps, thumbnail, write_strain_maps
-    from facerig.io.images import write_image
-    from facerig.review.strainsheet import strain_sheet
+    from facerig.heads.strainmaps import HeadStrainMaps, write_strain_maps
+    from facerig.review.strainsheet import write_strain_sheet
 
     def say(line: str) -> None:
         if not args.quiet or line.startswith("warning:"):
@@ -61,14 +58,18 @@ def _strain(args: argparse.Namespace) -> None:
     maps = HeadStrainMaps(head, args.size, args.tile, materials=args.material, pad=args.pad)
     written = write_strain_maps(maps, args.output, fmt=args.format, shapes=args.shapes,
                                 side=args.sheet_tile, report=say)
-    coverage = thumbnail(maps.raster.coverage.astype(np.float32), args.sheet_tile)
-    peaks = {name: entry["max_compression"] for name, entry in written.record["shapes"].items()}
-    sheet = strain_sheet(written.thumbnails, coverage, peaks=peaks, tile=args.sheet_tile)
-    files = [*written.files, write_image(args.output / f"compression_sheet.{args.tile}.png",
-                                         sheet, bits=8, colorspace="sRGB")]
+    sheet = write_strain_sheet(args.output / f"compression_sheet.{args.tile}.png", maps,
+                               written, tile=args.sheet_tile)
+    files = [*written.files, sheet]
     if not args.quiet:
-        print(f"{len(peaks)} shapes, {maps.raster.coverage.mean():.1%} of tile {args.tile} "
+        print(f"{len(written.thumbnails)} shapes, {maps.raster.coverage.mean():.1%} of tile {args.tile} "
               f"covered by {', '.join(maps.materials)}: {len(files)} files in {args.output}")
+
+
+def _add_neutral_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--neutral", metavar="NAME",
+                   help="the neutral's file in a folder head (default generic_neutral_mesh.obj "
+                        "or neutral.obj)")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -88,9 +89,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--frames", metavar="RANGE",
                    help="frames to write, e.g. 1001-1240 or 1-100x2 (default: the curves' span)")
     p.add_argument("--rig", metavar="RIG", help="a rig whose shapes section drives some shapes")
-    p.add_argument("--neutral", metavar="NAME",
-                   help="the neutral's file in a folder head (default generic_neutral_mesh.obj "
-                        "or neutral.obj)")
+    _add_neutral_option(p)
     add_curve_options(p)
     p.add_argument("--mkdir", action="store_true", help="create a missing output folder")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
@@ -118,9 +117,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "covers most of the tile and those beside it, not over it)")
     p.add_argument("--pad", type=float, default=4,
                    help="seam padding in texels around each UV island (default 4)")
-    p.add_argument("--neutral", metavar="NAME",
-                   help="the neutral's file in a folder head (default generic_neutral_mesh.obj "
-                        "or neutral.obj)")
+    _add_neutral_option(p)
     p.add_argument("--sheet-tile", type=int, default=128, metavar="N",
                    help="contact sheet card size in pixels (default 128)")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors and warnings")

@@ -4,13 +4,16 @@ the scale's ramp."""
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
+from pathlib import Path
 
 import numpy as np
 
+from facerig.heads.strainmaps import HeadStrainMaps, WrittenMaps, thumbnail
 from facerig.review.contactsheet import Card, contact_sheet
 
-__all__ = ["heat", "strain_sheet"]
+__all__ = ["heat", "strain_sheet", "write_strain_sheet"]
 
 #: The grey of a covered texel with no compression: the UV layout shows through.
 _LAYOUT = 0.22
@@ -42,3 +45,16 @@ def strain_sheet(images: Mapping[str, np.ndarray], coverage: np.ndarray, *,
     ramp = np.broadcast_to(np.linspace(0, 1, tile, dtype=np.float32), (tile, tile))
     cards.append(Card("scale", [heat(ramp)], [f"0 .. {scale:.3f} (ln)"]))
     return contact_sheet(cards, columns=columns, tile=tile, font=13)
+
+
+def write_strain_sheet(path: str | os.PathLike, maps: HeadStrainMaps, written: WrittenMaps, *,
+                       tile: int = 128) -> Path:
+    """The :func:`strain_sheet` of what :func:`~facerig.heads.strainmaps.write_strain_maps`
+    wrote from ``maps`` (its thumbnails, ``tile`` texels a side, each titled with the
+    sidecar's peak, over the layout's coverage), as an 8-bit sRGB PNG at ``path``."""
+    from facerig.io.images import write_image
+
+    coverage = thumbnail(maps.raster.coverage.astype(np.float32), tile)
+    peaks = {name: entry["max_compression"] for name, entry in written.record["shapes"].items()}
+    sheet = strain_sheet(written.thumbnails, coverage, peaks=peaks, tile=tile)
+    return write_image(path, sheet, bits=8, colorspace="sRGB")
