@@ -60,7 +60,9 @@ class _Term:
     face) from landmark ``at``, ``widths`` wide (mm, x y z). It slides the skin ``slide`` mm
     along the surface there (across and up), gathers the fraction ``gather`` of each
     point's offset (across and up) back towards the point, and pushes ``push`` mm along
-    the surface's normal there."""
+    the surface's normal there. A ``hole`` (mm, half across and half up) is an ellipse round
+    the point where the gather does not act, rising to full over ``hole_edge`` of its
+    radius outside it: the skin inside keeps still and the ring round it takes the fold."""
 
     at: str
     widths: tuple[float, float, float]
@@ -69,6 +71,8 @@ class _Term:
     gather: tuple[float, float] = (0.0, 0.0)
     push: float = 0.0
     angle: float = 0.0
+    hole: tuple[float, float] | None = None
+    hole_edge: float = 0.5
 
 
 _T = _Term
@@ -117,10 +121,9 @@ _MIDLINE: dict[str, tuple[_Term, ...]] = {
     "mouthFunnel": (_T("mouth", (24, 16, 25), gather=(0.2, 0), push=4),
                     _T("mouth", (14, 6, 15), offset=(0, 6), slide=(0, 1.5)),
                     _T("mouth", (14, 6, 15), offset=(0, -6), slide=(0, -1.5))),
-    # orbicularis oris: the lips push forward and the skin round them gathers (lip lines);
-    # the lips' own middle spreads back a little, so the gather folds the ring, not them
-    "mouthPucker": (_T("mouth", (28, 18, 25), gather=(0.4, 0.4), push=6),
-                    _T("mouth", (14, 5, 20), gather=(-0.2, -0.2))),
+    # orbicularis oris: the skin round the lips gathers towards them (lip lines); the lips
+    # themselves (the hole, nearly the painted lips' size) keep still, so the ring folds
+    "mouthPucker": (_T("mouth", (28, 18, 25), gather=(0.45, 0.45), hole=(20, 8)),),
     "mouthRollLower": (_T("mouth", (20, 6, 20), offset=(0, -7), slide=(0, 1), push=-2.5),),
     "mouthRollUpper": (_T("mouth", (20, 6, 20), offset=(0, 7), slide=(0, -1), push=-2.5),),
     # mentalis: the chin bunches and juts forward
@@ -186,7 +189,11 @@ def _terms(mesh: HeadMesh, terms: tuple[_Term, ...], *, sided: bool) -> np.ndarr
                         [-np.sin(np.radians(t.angle)), np.cos(np.radians(t.angle))]]
         frame = turn @ frame  # its across and up turned by the angle; the normal kept
         g = _falloff((mesh.vertices - centre) @ turn.T, np.array(t.widths) * _MM)[:, None]
-        local = (centre - mesh.vertices) @ frame[:2].T * np.array(t.gather)
+        offset = (centre - mesh.vertices) @ frame[:2].T
+        local = offset * np.array(t.gather)
+        if t.hole is not None:
+            rho = np.hypot(*(offset / (np.array(t.hole) * _MM)).T)
+            local *= smoothstep(rho, 1.0, 1.0 + t.hole_edge)[:, None]
         local += np.array(t.slide) * _MM
         move += g * (local @ frame[:2] + t.push * _MM * frame[2])
     if sided:

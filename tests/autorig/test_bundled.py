@@ -2,8 +2,8 @@
 configs/arkit52.yaml (the numbers docs/autorig.md reports, from tools/autorig_report.py).
 
 The bundled shapes fold the skin where the hand masks are painted, so every hand layer
-but the lip ring finds its region at the goal's overlap; the poses agree within 0.1 except
-where the hand rig shapes its response by taste (remap, gamma, ease, a gain past 1)."""
+finds its region at the goal's overlap; the poses agree within 0.1 except where the hand
+rig shapes its response by taste (remap, gamma, ease)."""
 
 from __future__ import annotations
 
@@ -22,10 +22,7 @@ MATCHES = {
     "crows_feet_L": ("cheekSquint_fold_L", GOAL), "crows_feet_R": ("cheekSquint_fold_R", GOAL),
     "nose_wrinkle": ("noseSneer_fold", GOAL), "nasolabial_L": ("mouthSmile_fold_L", GOAL),
     "nasolabial_R": ("mouthSmile_fold_R", GOAL), "chin": ("mouthShrugLower_fold", GOAL),
-    "neck": ("mouthStretch_fold", GOAL),
-    # below the goal: the ring round the lips is 6 mm wide at the corners, two of the
-    # mesh's columns, and the pucker's gather compresses the lips' relief inside it too
-    "lip_purse": ("mouthPucker_fold", 0.45),
+    "neck": ("mouthStretch_fold", GOAL), "lip_purse": ("mouthPucker_fold", GOAL),
 }
 #: (pose, hand layer) where the hand rig's own shaping parts the two by more than 0.1:
 #: the crow's feet's remap from 0.2 and gamma 1.5 (a linear strain reaches 0.67 at a

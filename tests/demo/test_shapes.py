@@ -169,8 +169,12 @@ def test_shapes_move_the_way_their_names_say(mesh, made) -> None:
     smile = delta_at("mouthSmileLeft", corner)
     assert smile[0] > 2 and smile[1] > 2  # the corner goes out and up
     assert delta_at("mouthFrownLeft", corner)[1] < -2
-    assert delta_at("mouthPucker", LANDMARKS["mouth"])[2] > 4  # the lips push forward
-    assert delta_at("mouthPucker", corner)[0] < -1  # and the corners come in
+    mouth = LANDMARKS["mouth"]
+    # the skin round the lips gathers towards them, beside the corners and above and below
+    assert delta_at("mouthPucker", (corner[0] + 0.012, corner[1]))[0] < -2
+    assert delta_at("mouthPucker", (mouth[0], mouth[1] + 0.032))[1] < -2
+    assert delta_at("mouthPucker", (mouth[0], mouth[1] - 0.032))[1] > 2
+    assert np.abs(delta_at("mouthPucker", mouth)).max() < 0.1  # and the lips keep still
     assert delta_at("jawOpen", LANDMARKS["chin"])[1] < -15  # the chin drops
     assert np.abs(delta_at("jawOpen", (0.5, LANDMARKS["mouth"][1] + 0.013))).max() < 0.1
     assert delta_at("noseSneerLeft", LANDMARKS["nose_wing_L"])[1] > 2
