@@ -259,15 +259,18 @@ def mesh_sequence_table(rig: Rig, head: Head, meshes: str | os.PathLike, fps: fl
     return WeightTable(frame_numbers, frame_numbers / float(fps), {}, weights)
 
 
-def weigher(head: str | os.PathLike | None = None) -> Weigh:
+def weigher(head: str | os.PathLike | None = None, *, as_the_rig_asks: bool = False
+            ) -> Weigh:
     """A function of :func:`~facerig.rig.weights.rig_weights`' arguments that weighs a rig
-    as it asks: by :func:`tension_table` where the rig has ``weights_from: tension`` or
-    ``head`` is given (that head, else the rig's), else by its drivers. Stages that may
-    not import the autorig (a bake) take it from the command line."""
+    by :func:`tension_table` where the rig has ``weights_from: tension`` or ``head`` is given
+    (measured on that head, else the rig's), else by its drivers. With ``as_the_rig_asks``
+    a given ``head`` is only where to measure: a rig weighed by drivers keeps them (the
+    review verbs measure the head they draw). Stages that may not import the autorig (a
+    bake) take it from the command line."""
 
     def weigh(rig: Rig, curves: Mapping[str, Curve], fps: float, *,
               frames: np.ndarray | None = None, source: str = "the curves") -> WeightTable:
-        if head is None and rig.weights_from != "tension":
+        if rig.weights_from != "tension" and (head is None or as_the_rig_asks):
             return rig_weights(rig, curves, fps, frames=frames, source=source)
         return tension_table(rig, rig_head(rig, head), curves, fps, frames=frames,
                              source=source)

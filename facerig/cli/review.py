@@ -72,7 +72,8 @@ def _turntable(args: argparse.Namespace) -> None:
         maps=args.maps or (), convention=args.convention, count=args.count,
         fps=parse_fps(args.fps), methods=args.compare, split=args.split, shot=shot,
         lighting=_lighting(args), progress=not args.quiet, say=_say(args),
-        workers=args.workers, dask=args.dask, weigh=weigher())
+        workers=args.workers, dask=args.dask,
+        weigh=weigher(args.mesh, as_the_rig_asks=True))
     if not args.quiet:
         print(f"{result.pattern} ({len(result.frames)} frames)")
         print("\n".join(str(p) for p in (result.mp4, result.gif, result.sheet)))
@@ -90,7 +91,8 @@ def _review(args: argparse.Namespace) -> None:
         count=args.count, bake_frame=args.bake_frame, fps=parse_fps(args.fps),
         shot=Shot(size=args.size, frame=args.frame, swing=args.swing),
         lighting=_lighting(args), progress=not args.quiet, say=_say(args),
-        workers=args.workers, dask=args.dask, weigh=weigher(), **kwargs)
+        workers=args.workers, dask=args.dask,
+        weigh=weigher(args.mesh, as_the_rig_asks=True), **kwargs)
     if not args.quiet:
         print(review.index)
 
@@ -114,7 +116,9 @@ def _light_options(p: argparse.ArgumentParser) -> None:
 def _shared(p: argparse.ArgumentParser, count_help: str) -> None:
     p.add_argument("mesh", metavar="HEAD", nargs="?",
                    help="a head: OBJ, glTF/GLB or PLY with UVs, or a folder of OBJ shapes; its "
-                        "blendshapes move with the take (default: the bundled head)")
+                        "blendshapes move with the take, and in tension mode its strain weighs "
+                        "the layers (default: the rig's head: where it names one, else the "
+                        "bundled head)")
     p.add_argument("--static", action="store_true",
                    help="hold the head still: the wrinkles play on the neutral face")
     p.add_argument("--face-materials", type=comma_list, default=[], metavar="M1,M2",

@@ -3,7 +3,8 @@
 ``facerig turntable`` and ``facerig review`` each call one function here; every input (head,
 rig and its maps, curves, frame range, methods, environment, output template) is read and
 checked before the first frame is drawn, so bad input leaves no output behind. A head with
-shapes moves with the take unless ``static``; one that cannot move says why, once.
+shapes moves with the take unless ``static``; one that cannot move says why, once. With no
+head given, a rig that names the head it is made for (``head:``) is drawn on it.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from facerig.review.lights import STUDIO, LightRig, environment_rig
 from facerig.review.motion import Motion, take_weights
 from facerig.review.page import COMPARED_METHODS, Review, write_review
 from facerig.review.turntable import Turntable, check_output, render_turntable
+from facerig.rig.schema import Rig
 from facerig.rig.weights import Weigh
 
 __all__ = ["DEFAULT_COUNT", "Lighting", "HeadSpec", "run_turntable", "run_review"]
@@ -58,13 +60,19 @@ class Lighting:
 
 @dataclass(frozen=True)
 class HeadSpec:
-    """The head as the command line gives it: a mesh file or an OBJ folder (the bundled
-    head when None), held ``static`` or moving with the take, the rig's maps on
-    ``face_materials`` (default: the face's)."""
+    """The head as the command line gives it: a mesh file or an OBJ folder (when None, the
+    rig's own head, :meth:`of_rig`, else the bundled head), held ``static`` or moving with
+    the take, the rig's maps on ``face_materials`` (default: the face's)."""
 
     path: Path_ | None = None
     static: bool = False
     face_materials: Sequence[str] = ()
+
+    def of_rig(self, rig: Rig) -> HeadSpec:
+        """This head, or where none is given, the one ``rig`` is made for (its ``head``)."""
+        if self.path is not None or rig.head is None:
+            return self
+        return replace(self, path=rig.head.path)
 
     def motion(self, take: Take | None, say: Callable[[str], None] | None = None) -> Motion:
         """The head's motion over ``take``'s frames (still without a take or when
@@ -83,7 +91,7 @@ class HeadSpec:
 
 
 def _take(rig_path: Path_, curves_path: Path_, frames: str | None, count: int | None,
-          fps: float, weigh: Weigh | None) -> Take:
+          fps: float, weigh: Weigh | None) -> tuple[Rig, Take]:
     from facerig.curves.timing import parse_frame_range
     from facerig.rig import load_rig
     from facerig.rig.weights import curve_frames, load_curves, rig_weights
@@ -94,7 +102,7 @@ def _take(rig_path: Path_, curves_path: Path_, frames: str | None, count: int | 
     span = parse_frame_range(frames) if frames else curve_frames(curves, fps, source=source)
     table = (weigh or rig_weights)(rig, curves, fps, frames=pick_frames(span, count),
                                    source=source)
-    return Take.from_rig(rig, table, source, fps, curves)
+    return rig, Take.from_rig(rig, table, source, fps, curves)
 
 
 def _fixed_maps(paths: Sequence[Path_], convention: str) -> tuple[np.ndarray, np.ndarray | None]:
@@ -139,9 +147,10 @@ def run_turntable(
     """A turntable of a rig driven by curves (``count`` frames spread over ``frames`` or
     the curves' span; every blend method of ``methods`` side by side, or neutral beside
     the expression with ``split``), or of fixed ``maps`` (normal, optional albedo) over
-    ``count`` frames; on ``head``, shot as ``shot`` says, lit as ``lighting`` says, drawn
-    on ``workers`` processes or ``dask`` (:func:`~facerig.review.turntable.frames_of`), a
-    progress bar where ``progress``, notes to ``say``. Every input is read and checked
+    ``count`` frames; on ``head`` (or the rig's own), shot as ``shot`` says, lit as
+    ``lighting`` says, drawn on ``workers`` processes or ``dask``
+    (:func:`~facerig.review.turntable.frames_of`), a progress bar where ``progress``, notes
+    to ``say``. Every input is read and checked
     before the first frame is drawn. ``weigh`` gives the layer weights (default: the rig's
     drivers, :func:`~facerig.rig.weights.rig_weights`)."""
     check_output(output)
@@ -160,7 +169,8 @@ def run_turntable(
     else:
         if count is None and not frames:
             count = DEFAULT_COUNT
-        take = _take(rig, curves, frames, count, fps, weigh)
+        loaded, take = _take(rig, curves, frames, count, fps, weigh)
+        head = head.of_rig(loaded)
         source = TakeSource(take, methods=methods, split=split)
     return render_turntable(output, source, mesh=head.motion(take, say), shot=shot,
                             lights=lights, fps=fps, progress=progress, workers=workers,
@@ -187,11 +197,13 @@ def run_review(
     weigh: Weigh | None = None,
 ) -> Review:
     """The review page of a take (every frame of ``frames``, or the curves' span) in
-    ``folder``: ``count`` turntable frames on ``head`` shot as ``shot`` says, lit and drawn
-    as :func:`run_turntable` lights and draws them, weighed by ``weigh`` as it weighs."""
+    ``folder``: ``count`` turntable frames on ``head`` (or the rig's own) shot as ``shot``
+    says, lit and drawn as :func:`run_turntable` lights and draws them, weighed by
+    ``weigh`` as it weighs."""
     lights = lighting.rig()
     methods = [resolve(name) for name in methods]
-    take = _take(rig, curves, frames, None, fps, weigh)
+    loaded, take = _take(rig, curves, frames, None, fps, weigh)
+    head = head.of_rig(loaded)
     return write_review(folder, take, mesh=head.motion(take, say), shot=shot, lights=lights,
                         count=count, methods=methods, bake_frame=bake_frame,
                         progress=progress, workers=workers, dask=dask)
