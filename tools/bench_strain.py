@@ -8,7 +8,8 @@ beside two numpy versions, the array passes the kernel is checked against
 
 Without ``--head``, the bundled head with its shapes (maps/head.glb). Maps are timed
 computed (setup once, then each shape's compression, stretch and direction drawn) and
-written (16-bit PNGs and the sidecar, into a temporary folder).
+written (16-bit PNGs and the sidecar, into a temporary folder), encoded on one thread and
+on the pool ``facerig strain`` uses (one thread per core, at most 4).
 """
 
 from __future__ import annotations
@@ -75,16 +76,20 @@ def main() -> None:
     for name in names:
         maps.shape(name)
     drawn = time.perf_counter() - started
-    with tempfile.TemporaryDirectory() as folder:
-        started = time.perf_counter()
-        write_strain_maps(maps, folder)
-        written = time.perf_counter() - started
+    def write(threads: int | None) -> float:
+        with tempfile.TemporaryDirectory() as folder:
+            started = time.perf_counter()
+            write_strain_maps(maps, folder, threads=threads)
+            return time.perf_counter() - started
+
+    one_thread, written = write(1), write(None)
     print(f"\nmaps of {len(names)} shapes at {args.size}x{args.size} "
           f"({', '.join(maps.materials)}, {len(maps.triangles):,} triangles)")
     print(f"{'':>28} {'s':>7} {'of read':>8}")
     for label, seconds in (("read the head", read), ("setup (coverage, plan)", setup),
                            ("every shape's maps", drawn), ("setup + maps", setup + drawn),
-                           ("maps written (PNG)", written)):
+                           ("written (PNG), one thread", one_thread),
+                           ("written (PNG), a pool", written)):
         print(f"{label:>28} {seconds:>7.2f} {seconds / read:>7.0%}")
 
     plan = head_plan(head)

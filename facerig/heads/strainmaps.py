@@ -182,15 +182,19 @@ def _file(folder: Path, name: str, kind: str, tile: int, fmt: str) -> Path:
 
 def write_strain_maps(maps: HeadStrainMaps, folder: str | os.PathLike, *, fmt: str = "png",
                       shapes: Sequence[str] | None = None, side: int = 256,
-                      report: Callable[[str], None] | None = None) -> WrittenMaps:
+                      report: Callable[[str], None] | None = None,
+                      threads: int | None = None) -> WrittenMaps:
     """Write each shape's ``NAME_compression``, ``NAME_stretch`` and ``NAME_direction``
     maps (``.TILE.png`` 16-bit or ``.TILE.exr`` float) and ``strain.TILE.json`` into
     ``folder``. PNG compression and stretch are ``value / PNG_SCALE`` (clipped at 1, the
     clipped texels counted in the sidecar); directions are :func:`direction_code`,
     encoded ``0.5 + 0.5 c`` in PNG. ``report`` gets each warning (overlapping UVs,
-    flipped and degenerate triangles); ``side`` sizes the thumbnails returned."""
+    flipped and degenerate triangles); ``side`` sizes the thumbnails returned. The files
+    are encoded on ``threads`` threads (:func:`~facerig.io.writepool.write_pool`) while the
+    next shapes are drawn."""
     from facerig.io.files import ensure_folder, write_text
     from facerig.io.images import write_image
+    from facerig.io.writepool import write_pool
 
     if fmt not in FORMATS:
         raise InputError(f"format {fmt!r}: expected one of {', '.join(FORMATS)}")
@@ -219,33 +223,45 @@ def write_strain_maps(maps: HeadStrainMaps, folder: str | os.PathLike, *, fmt: s
               "overlapping": {"count": len(maps.overlapping),
                               "examples": maps.overlapping[:EXAMPLES].tolist()},
               "shapes": {}}
-    written, thumbnails = [], {}
-    for name in names:
-        shape = maps.shape(name)
-        entry = _summary(shape, coverage)
-        if len(shape.flipped):
-            say(f"warning: {name}: turns over {_examples(shape.flipped)} triangles")
-        extra = shape.degenerate - maps.rest_degenerate
-        if extra:
-            say(f"{name}: {extra:,} degenerate triangles skipped (counted as no strain)")
-        direction = direction_code(shape.direction)
-        if fmt == "png":
-            entry["clipped"] = {kind: int(np.count_nonzero(getattr(shape, kind) > PNG_SCALE))
-                                for kind in ("compression", "stretch")}
-            layers = {"compression": np.minimum(shape.compression / PNG_SCALE, 1),
-                      "stretch": np.minimum(shape.stretch / PNG_SCALE, 1),
-                      "direction": 0.5 + 0.5 * direction}
-        else:
-            layers = {"compression": shape.compression, "stretch": shape.stretch,
-                      "direction": direction}
-        for kind, pixels in layers.items():
-            written.append(write_image(_file(folder, name, kind, tile, fmt), pixels,
-                                       bits="32" if fmt == "exr" else "16"))
-        record["shapes"][name] = entry
-        thumbnails[name] = thumbnail(shape.compression, side)
+    with write_pool(threads) as submit:
+        writes, thumbnails = [], {}
+        for name in names:
+            shape = maps.shape(name)
+            record["shapes"][name] = _shape_entry(shape, coverage, maps.rest_degenerate, fmt, say)
+            for kind, pixels in _layers(shape, fmt).items():
+                writes.append(submit(write_image, _file(folder, name, kind, tile, fmt), pixels,
+                                     bits="32" if fmt == "exr" else "16"))
+            thumbnails[name] = thumbnail(shape.compression, side)
+    written = [write.result() for write in writes]
     sidecar = folder / f"strain.{tile}.json"
     written.append(write_text(sidecar, json.dumps(record, indent=1) + "\n"))
     return WrittenMaps(written, record, thumbnails)
+
+
+def _shape_entry(shape: ShapeMaps, coverage: np.ndarray, rest_degenerate: int, fmt: str,
+                 say: Callable[[str], None]) -> dict:
+    """The sidecar's entry for one shape; its warnings told to ``say``."""
+    entry = _summary(shape, coverage)
+    if len(shape.flipped):
+        say(f"warning: {shape.name}: turns over {_examples(shape.flipped)} triangles")
+    extra = shape.degenerate - rest_degenerate
+    if extra:
+        say(f"{shape.name}: {extra:,} degenerate triangles skipped (counted as no strain)")
+    if fmt == "png":
+        entry["clipped"] = {kind: int(np.count_nonzero(getattr(shape, kind) > PNG_SCALE))
+                            for kind in ("compression", "stretch")}
+    return entry
+
+
+def _layers(shape: ShapeMaps, fmt: str) -> dict[str, np.ndarray]:
+    """The three maps of one shape as ``fmt`` stores them."""
+    direction = direction_code(shape.direction)
+    if fmt == "png":
+        return {"compression": np.minimum(shape.compression / PNG_SCALE, 1),
+                "stretch": np.minimum(shape.stretch / PNG_SCALE, 1),
+                "direction": 0.5 + 0.5 * direction}
+    return {"compression": shape.compression, "stretch": shape.stretch,
+            "direction": direction}
 
 
 def _summary(shape: ShapeMaps, coverage: np.ndarray) -> dict:
