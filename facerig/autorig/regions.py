@@ -332,13 +332,34 @@ def _paired(strain: FaceStrain, regions: list[Region]) -> list[Region]:
     return [regions[k] for k in ordered]
 
 
-def _named(regions: list[Region]) -> list[Region]:
-    """Layer names from the strongest shape, ``<shape>_fold[_L|_R]``, made unique."""
-    named, seen = [], {}
+def _place(centre: np.ndarray, first: np.ndarray) -> str:
+    """Where a region centred at ``centre`` (UV) lies from its namesake's at ``first``:
+    ``upper`` or ``lower`` (v), else ``outer`` or ``inner`` (from the midline u = 0.5),
+    whichever it is further."""
+    up = centre[1] - first[1]
+    out = abs(centre[0] - 0.5) - abs(first[0] - 0.5)
+    if abs(up) >= abs(out):
+        return "upper" if up > 0 else "lower"
+    return "outer" if out > 0 else "inner"
+
+
+def _named(strain: FaceStrain, regions: list[Region]) -> list[Region]:
+    """Layer names from the strongest shape, ``<shape>_fold[_L|_R]``; a later region of
+    the same name takes where it lies from the first (``mouthSmile_fold_L_lower``), and a
+    number where that is taken too."""
+    named, first, taken = [], {}, set()
     for region in regions:
         stem = f"{region.name}_fold" + (f"_{region.side}" if region.side else "")
-        seen[stem] = seen.get(stem, 0) + 1
-        name = stem if seen[stem] == 1 else f"{stem}{seen[stem]}"
+        centre = _uv_centre(strain, region.mask)
+        name = stem
+        if stem in first:
+            name = base = f"{stem}_{_place(centre, first[stem])}"
+            count = 1
+            while name in taken:
+                count += 1
+                name = f"{base}{count}"
+        first.setdefault(stem, centre)
+        taken.add(name)
         named.append(Region(name, region.side, region.shapes, region.mask))
     return named
 
@@ -348,4 +369,4 @@ def find_regions(strain: FaceStrain, params: RegionParams = RegionParams()) -> l
     and its right twin together."""
     groups = _group(strain, _patches(strain, params), params.merge)
     regions = _join_twins(strain, [_region(strain, g, params) for g in groups], params.meet)
-    return _named(_paired(strain, regions))
+    return _named(strain, _paired(strain, regions))

@@ -81,11 +81,34 @@ def test_a_shape_with_two_patches_pairs_each_with_its_mirror():
                        "squeeze_R": both(squeeze(0.35, 0.4, 0.8), squeeze(0.1, 0.15, 0.7))})
     regions = find_regions(face_strain(head))
     names = [r.name for r in regions]
-    assert sorted(names) == ["squeeze_fold_L", "squeeze_fold_L2", "squeeze_fold_R",
-                             "squeeze_fold_R2"]
+    # the stronger patch (0.7, further out) first; the other named for where it lies
+    assert names == ["squeeze_fold_L", "squeeze_fold_R", "squeeze_fold_L_inner",
+                     "squeeze_fold_R_inner"]
     assert [r.side for r in regions] == ["L", "R", "L", "R"]  # each left, then its twin
     u = head.uv[head.faces][:, :, 0].mean(axis=1)
+    assert (u * regions[0].mask).sum() / regions[0].mask.sum() == pytest.approx(0.875, abs=0.01)
     for left, right in (regions[:2], regions[2:]):
         assert right.name == left.name.replace("_L", "_R")
         centre = (u * left.mask).sum() / left.mask.sum()
         assert (u * right.mask).sum() / right.mask.sum() == pytest.approx(1 - centre)
+
+
+def test_a_second_region_of_one_shape_is_named_for_where_it_lies():
+    """Three bands across the whole face: the first region found keeps the shape's name,
+    the others say whether they lie above or below it, numbered where two do."""
+    def bands(*moves):
+        return lambda p: sum(m(p) - p for m in moves) + p
+
+    head = plane_head({"squeeze": bands(squeeze(0.45, 0.5, 0.7, axis=1),
+                                        squeeze(0.8, 0.85, 0.75, axis=1),
+                                        squeeze(0.1, 0.15, 0.78, axis=1))})
+    regions = find_regions(face_strain(head))
+    v = head.uv[head.faces][:, :, 1].mean(axis=1)
+    centres = [(v * r.mask).sum() / r.mask.sum() for r in regions]
+    assert sorted(centres) == pytest.approx([0.125, 0.475, 0.825], abs=0.01)
+    first, *others = regions
+    assert first.name == "squeeze_fold"
+    words = ["upper" if c > centres[0] else "lower" for c in centres[1:]]
+    expected = [f"squeeze_fold_{w}" + ("2" if words[:k].count(w) else "")
+                for k, w in enumerate(words)]
+    assert [r.name for r in others] == expected
