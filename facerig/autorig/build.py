@@ -25,6 +25,7 @@ from facerig.io.files import ensure_folder
 from facerig.io.images import write_image
 from facerig.heads.uvraster import UVRaster
 from facerig.io.mapfiles import check_same_size, read_normals, write_normals
+from facerig.io.writepool import write_pool
 
 __all__ = ["DEFAULT_SIZE", "autorig"]
 
@@ -102,23 +103,24 @@ def autorig(head_path: str | os.PathLike, output: str | os.PathLike, *,
     picked = read_choices(choices, tuple(masks), tuple(maps)) if choices is not None else {}
     chosen = choose_maps(maps, masks, picked) if maps else {}
     layers = []
-    for region in found:
-        driver = fit_driver(strain, region, inputs)
-        mask_path = write_image(mask_folder / f"{region.name}.png", masks[region.name],
-                                bits=16)
-        if maps:
-            normal = chosen[region.name]
-            slope = detail(maps[normal], masks[region.name])
-            note = ("chosen in the choices file" if region.name in picked else
-                    f"most detail under the mask (mean slope {slope:.4f})" if slope > 0 else
-                    "no map has detail under the mask: the first given; a choices file "
-                    "picks another")
-        else:
-            normal = write_normals(map_folder / f"{region.name}_normal.png",
-                                   _folds(strain, raster, driver.terms[0].shapes,
-                                          masks[region.name], folds))
-            note = "folds synthesised from the strain"
-        layers.append(FittedLayer(region, driver, normal, mask_path, note))
+    with write_pool() as submit:  # each layer's files encoded while the next is fitted
+        for region in found:
+            driver = fit_driver(strain, region, inputs)
+            mask_path = mask_folder / f"{region.name}.png"
+            submit(write_image, mask_path, masks[region.name], bits=16)
+            if maps:
+                normal = chosen[region.name]
+                slope = detail(maps[normal], masks[region.name])
+                note = ("chosen in the choices file" if region.name in picked else
+                        f"most detail under the mask (mean slope {slope:.4f})" if slope > 0
+                        else "no map has detail under the mask: the first given; a choices "
+                        "file picks another")
+            else:
+                normal = map_folder / f"{region.name}_normal.png"
+                submit(write_normals, normal, _folds(strain, raster, driver.terms[0].shapes,
+                                                     masks[region.name], folds))
+                note = "folds synthesised from the strain"
+            layers.append(FittedLayer(region, driver, normal, mask_path, note))
     custom = tuple(sorted({t.input for layer in layers for t in layer.driver.terms
                            if canonical_input(t.input) is None}))
     write_rig(output, stem, Path(head_path), Path(base), layers, method=method,
