@@ -102,10 +102,13 @@ def autorig(head_path: str | os.PathLike, output: str | os.PathLike, *,
                          f"with --wrinkles")
     picked = read_choices(choices, tuple(masks), tuple(maps)) if choices is not None else {}
     chosen = choose_maps(maps, masks, picked) if maps else {}
-    layers = []
+    layers, weak = [], []
     with write_pool() as submit:  # each layer's files encoded while the next is fitted
         for region in found:
             driver = fit_driver(strain, region, inputs)
+            if driver.compression < regions.min_mean:
+                weak.append(f"{region.name} ({driver.compression:.1%})")
+                continue
             mask_path = mask_folder / f"{region.name}.png"
             submit(write_image, mask_path, masks[region.name], bits=16)
             if maps:
@@ -121,6 +124,12 @@ def autorig(head_path: str | os.PathLike, output: str | os.PathLike, *,
                                                      masks[region.name], folds))
                 note = "folds synthesised from the strain"
             layers.append(FittedLayer(region, driver, normal, mask_path, note))
+    if weak:
+        say(f"left out, folding under {regions.min_mean:.0%} of their skin's length at full "
+            f"strength: {', '.join(weak)}")
+    if not layers:
+        raise InputError(f"{head_path}: no region is shortened by {regions.min_mean:.0%} or "
+                         f"more on average; there is nothing to rig")
     custom = tuple(sorted({t.input for layer in layers for t in layer.driver.terms
                            if canonical_input(t.input) is None}))
     write_rig(output, stem, Path(head_path), Path(base), layers, method=method,

@@ -52,6 +52,10 @@ class RegionParams:
     #: twins are one region where, on the vertices both masks reach (within a triangle),
     #: the smaller's mean is this or more
     meet: float = 0.1
+    #: a region its strongest input shortens by less than this on average (5 %) under
+    #: its written mask is left out of a rig: it folds too little to rig, and its gain
+    #: (over 20) would make the mesh's noise a fold
+    min_mean: float = 0.05
 
 
 @dataclass(frozen=True)

@@ -10,6 +10,7 @@ import pytest
 from support.planes import squeeze, write_plane
 
 from facerig.autorig.build import autorig
+from facerig.autorig.regions import RegionParams
 from facerig.autorig.tension import centroid_mask
 from facerig.errors import InputError
 from facerig.heads import load_head
@@ -91,3 +92,22 @@ def test_choices_without_wrinkle_maps_are_refused(head, tmp_path):
     with pytest.raises(InputError, match="choices pick among wrinkle maps; give them with "
                                          "--wrinkles"):
         autorig(head, tmp_path / "rig.yaml", size=32, choices=tmp_path / "choices.yaml")
+
+
+def test_a_region_shortened_by_under_five_percent_makes_no_layer(tmp_path):
+    """A strip shortened to 0.97 (3 %, past the 2 % a shape's peak needs) is told and left
+    out, as its gain would be about 33; one shortened to 0.94 (6 %) makes its layer."""
+    head = write_plane(tmp_path / "head", {"weak": squeeze(0.6, 0.7, 0.97),
+                                           "firm": squeeze(0.2, 0.3, 0.94)})
+    lines: list[str] = []
+    autorig(head, tmp_path / "rig.yaml", size=32, report=lines.append)
+    assert [layer.name for layer in load_rig(tmp_path / "rig.yaml").layers] == ["firm_fold_R"]
+    [told] = [line for line in lines if line.startswith("left out")]
+    assert "weak_fold_L (" in told and "firm" not in told
+    assert not (tmp_path / "rig_masks" / "weak_fold_L.png").exists()
+    autorig(head, tmp_path / "all.yaml", size=32, regions=RegionParams(min_mean=0.02))
+    assert sorted(layer.name for layer in load_rig(tmp_path / "all.yaml").layers) == [
+        "firm_fold_R", "weak_fold_L"]
+    weak = write_plane(tmp_path / "weak", {"weak": squeeze(0.6, 0.7, 0.97)})
+    with pytest.raises(InputError, match="no region is shortened by 5% or more"):
+        autorig(weak, tmp_path / "none.yaml", size=32)

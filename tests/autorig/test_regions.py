@@ -112,3 +112,4 @@ def test_a_second_region_of_one_shape_is_named_for_where_it_lies():
     expected = [f"squeeze_fold_{w}" + ("2" if words[:k].count(w) else "")
                 for k, w in enumerate(words)]
     assert [r.name for r in others] == expected
+
