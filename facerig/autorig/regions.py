@@ -128,6 +128,12 @@ def twin_of(shape: str) -> str | None:
     return None
 
 
+def _moves_whole(shape: str) -> bool:
+    """ARKit's ``mouthLeft``, ``jawRight`` and their kind: the whole mouth or jaw moved."""
+    return any(shape.lower() == direction + side.lower() for direction in _DIRECTIONS
+               for ends in _SIDES.values() for side in ends)
+
+
 def _base_name(shape: str) -> str:
     side = side_of(shape)
     end = next(e for e in _SIDES[side] if shape.endswith(e)) if side else ""
@@ -268,7 +274,10 @@ def _region(strain: FaceStrain, group: list[_Patch], params: RegionParams) -> Re
     shapes = tuple(sorted((s for s, m in means.items()
                            if s in members or m >= params.share * strongest),
                           key=lambda s: -means[s]))
-    return Region(_base_name(shapes[0]), side, shapes, mask)
+    # named for what folds it: ARKit's mouthLeft or jawRight shifts the whole mouth or jaw,
+    # and where another shape folds the skin too, the layer takes that one's name
+    named = next((s for s in shapes if not _moves_whole(s)), shapes[0])
+    return Region(_base_name(named), side, shapes, mask)
 
 
 def _uv_centre(strain: FaceStrain, mask: np.ndarray) -> np.ndarray:
@@ -348,8 +357,9 @@ def _place(centre: np.ndarray, first: np.ndarray) -> str:
 
 
 def _named(strain: FaceStrain, regions: list[Region]) -> list[Region]:
-    """Layer names from the strongest shape, ``<shape>_fold[_L|_R]``; a later region of
-    the same name takes where it lies from the first (``mouthSmile_fold_L_lower``), and a
+    """Layer names ``<shape>_fold[_L|_R]`` from the shape each region is named for (its
+    strongest but a whole-mouth or jaw movement, :func:`_region`); a later region of the
+    same name takes where it lies from the first (``mouthSmile_fold_L_lower``), and a
     number where that is taken too."""
     named, first, taken = [], {}, set()
     for region in regions:

@@ -113,3 +113,14 @@ def test_a_second_region_of_one_shape_is_named_for_where_it_lies():
                 for k, w in enumerate(words)]
     assert [r.name for r in others] == expected
 
+
+
+def test_a_region_is_named_for_what_folds_it_not_for_a_mouth_shifted_whole():
+    """``mouthRight`` shifts the whole mouth and compresses the strip most; the frown that
+    folds it too names the layer, while the driver's strongest stays ``mouthRight``."""
+    head = plane_head({"mouthRight": squeeze(0.6, 0.7, 0.75), "frown": squeeze(0.6, 0.7, 0.85)})
+    [region] = find_regions(face_strain(head))
+    assert region.name == "frown_fold_L"
+    assert region.shapes == ("mouthRight", "frown")
+    [alone] = find_regions(face_strain(plane_head({"mouthRight": squeeze(0.6, 0.7, 0.75)})))
+    assert alone.name == "mouthRight_fold_L"
