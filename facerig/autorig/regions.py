@@ -18,7 +18,7 @@ while its mask lies across the midline, whichever side's patches it takes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cached_property
 from itertools import zip_longest
 
@@ -56,6 +56,16 @@ class RegionParams:
     #: its written mask is left out of a rig: it folds too little to rig, and its gain
     #: (over 20) would make the mesh's noise a fold
     min_mean: float = 0.05
+
+    def __post_init__(self) -> None:
+        for item in fields(self):
+            value = getattr(self, item.name)
+            if not isinstance(value, (int, float)) or not 0.0 <= value <= 1.0:
+                raise InputError(f"region {item.name} must be a number from 0 to 1, not "
+                                 f"{value!r}")
+        if self.edge >= self.core:
+            raise InputError(f"region edge ({self.edge:g}) must be below core "
+                             f"({self.core:g}): the mask rises from edge to core")
 
 
 @dataclass(frozen=True)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from facerig.cli.lists import comma_list
+from facerig.cli.lists import comma_list, settings_of
 from facerig.maps.blend import method_names, resolve
 
 __all__ = ["register"]
@@ -13,6 +13,8 @@ __all__ = ["register"]
 
 def _autorig(args: argparse.Namespace) -> None:
     from facerig.autorig.build import autorig
+    from facerig.autorig.folds import FoldParams
+    from facerig.autorig.regions import RegionParams
 
     def say(line: str) -> None:
         if not args.quiet:
@@ -20,7 +22,9 @@ def _autorig(args: argparse.Namespace) -> None:
 
     layers = autorig(args.head, args.output, wrinkles=args.wrinkles, size=args.size,
                      base=args.base, method=resolve(args.method), choices=args.choices,
-                     face_materials=args.face_materials, report=say)
+                     face_materials=args.face_materials,
+                     regions=args.regions or RegionParams(), folds=args.folds or FoldParams(),
+                     report=say)
     for layer in layers:
         say(f"{layer.region.name}: {', '.join(t.input for t in layer.driver.terms)} "
             f"-> {layer.normal.name}")
@@ -32,6 +36,19 @@ def _size(text: str) -> int:
     if not 16 <= value <= 16384:
         raise argparse.ArgumentTypeError(f"{text}: expected 16 to 16384 texels")
     return value
+
+
+def _settings(kind: str):
+    """The argparse type of ``--regions`` or ``--folds``, importing the autorig only when
+    the option is given."""
+
+    def parse(text: str):
+        from facerig.autorig.folds import FoldParams
+        from facerig.autorig.regions import RegionParams
+
+        return settings_of(RegionParams if kind == "regions" else FoldParams)(text)
+
+    return parse
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -62,5 +79,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--face-materials", type=comma_list, default=[], metavar="M1,M2",
                    help="the materials the maps cover (default: the one named like face, "
                         "else the first)")
+    p.add_argument("--regions", type=_settings("regions"), metavar="NAME=VALUE,...",
+                   help="how regions are found, e.g. min_mean=0.03,merge=0.3: "
+                        "facerig.autorig.regions.RegionParams (docs/autorig.md)")
+    p.add_argument("--folds", type=_settings("folds"), metavar="NAME=VALUE,...",
+                   help="how fold maps are synthesised, e.g. spacing=16,depth=0.7: "
+                        "facerig.autorig.folds.FoldParams (docs/folds-and-tension.md)")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
     p.set_defaults(func=_autorig)
