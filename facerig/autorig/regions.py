@@ -18,6 +18,7 @@ while its mask lies across the midline, whichever side's patches it takes.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, fields
 from functools import cached_property
 from itertools import zip_longest
@@ -56,13 +57,18 @@ class RegionParams:
     #: its written mask is left out of a rig: it folds too little to rig, and its gain
     #: (over 20) would make the mesh's noise a fold
     min_mean: float = 0.05
+    #: a region spanning fewer triangles than this (its mask's sum) is a sliver of the
+    #: mesh, not a fold: left out
+    min_triangles: float = 25.0
 
     def __post_init__(self) -> None:
         for item in fields(self):
             value = getattr(self, item.name)
-            if not isinstance(value, (int, float)) or not 0.0 <= value <= 1.0:
-                raise InputError(f"region {item.name} must be a number from 0 to 1, not "
-                                 f"{value!r}")
+            count = item.name == "min_triangles"
+            if not isinstance(value, (int, float)) or not 0.0 <= value <= (math.inf if count
+                                                                            else 1.0):
+                expected = "a number >= 0" if count else "a number from 0 to 1"
+                raise InputError(f"region {item.name} must be {expected}, not {value!r}")
         if self.edge >= self.core:
             raise InputError(f"region edge ({self.edge:g}) must be below core "
                              f"({self.core:g}): the mask rises from edge to core")
@@ -393,4 +399,5 @@ def find_regions(strain: FaceStrain, params: RegionParams = RegionParams()) -> l
     and its right twin together."""
     groups = _group(strain, _patches(strain, params), params.merge)
     regions = _join_twins(strain, [_region(strain, g, params) for g in groups], params.meet)
+    regions = [r for r in regions if r.mask.sum() >= params.min_triangles]
     return _named(strain, _paired(strain, regions))

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from support.planes import plane_head, squeeze
 
-from facerig.autorig.regions import (face_strain, find_regions, side_of,
+from facerig.autorig.regions import (RegionParams, face_strain, find_regions, side_of,
                                      soft_iou, twin_of)
 from facerig.errors import InputError
 
@@ -124,3 +124,15 @@ def test_a_region_is_named_for_what_folds_it_not_for_a_mouth_shifted_whole():
     assert region.shapes == ("mouthRight", "frown")
     [alone] = find_regions(face_strain(plane_head({"mouthRight": squeeze(0.6, 0.7, 0.75)})))
     assert alone.name == "mouthRight_fold_L"
+
+
+def test_a_region_of_too_few_triangles_is_left_out():
+    """A strip one grid column wide (two triangles a row, 80 in all) is a region, unless
+    the least a region may span is raised past it; a wider one stays."""
+    head = plane_head({"thin": squeeze(0.6, 0.625, 0.8), "wide": squeeze(0.2, 0.3, 0.8)})
+    assert sorted(r.name for r in find_regions(face_strain(head))) == ["thin_fold_L",
+                                                                      "wide_fold_R"]
+    kept = find_regions(face_strain(head), RegionParams(min_triangles=100))
+    assert [r.name for r in kept] == ["wide_fold_R"]
+    with pytest.raises(InputError, match="region min_triangles must be a number >= 0"):
+        RegionParams(min_triangles=-1)
