@@ -74,7 +74,7 @@ def autorig(head_path: str | os.PathLike, output: str | os.PathLike, *,
     output = Path(output)
     head = load_head(head_path, report=report)
     strain = face_strain(head, tuple(face_materials))
-    found = find_regions(strain, regions)
+    found = find_regions(strain, regions, report=say)
     if not found:
         raise InputError(f"{head_path}: no shape compresses the face's skin by "
                          f"{regions.min_compression:g} or more; there is nothing to rig")

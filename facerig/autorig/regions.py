@@ -19,6 +19,7 @@ while its mask lies across the midline, whichever side's patches it takes.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field, fields
 from functools import cached_property
 from itertools import zip_longest
@@ -394,10 +395,15 @@ def _named(strain: FaceStrain, regions: list[Region]) -> list[Region]:
     return named
 
 
-def find_regions(strain: FaceStrain, params: RegionParams = RegionParams()) -> list[Region]:
+def find_regions(strain: FaceStrain, params: RegionParams = RegionParams(),
+                 report: Callable[[str], None] | None = None) -> list[Region]:
     """The regions where ``strain``'s shapes fold the skin, strongest first, a left region
-    and its right twin together."""
+    and its right twin together; the slivers left out are told to ``report``."""
     groups = _group(strain, _patches(strain, params), params.merge)
     regions = _join_twins(strain, [_region(strain, g, params) for g in groups], params.meet)
+    slivers = [r for r in regions if r.mask.sum() < params.min_triangles]
+    if slivers and report is not None:
+        report(f"left out, spanning under {params.min_triangles:g} triangles: "
+               + ", ".join(f"{r.shapes[0]}'s ({r.mask.sum():.0f})" for r in slivers))
     regions = [r for r in regions if r.mask.sum() >= params.min_triangles]
     return _named(strain, _paired(strain, regions))

@@ -132,7 +132,10 @@ def test_a_region_of_too_few_triangles_is_left_out():
     head = plane_head({"thin": squeeze(0.6, 0.625, 0.8), "wide": squeeze(0.2, 0.3, 0.8)})
     assert sorted(r.name for r in find_regions(face_strain(head))) == ["thin_fold_L",
                                                                       "wide_fold_R"]
-    kept = find_regions(face_strain(head), RegionParams(min_triangles=100))
+    told: list[str] = []
+    kept = find_regions(face_strain(head), RegionParams(min_triangles=100), report=told.append)
     assert [r.name for r in kept] == ["wide_fold_R"]
+    [line] = told
+    assert line.startswith("left out, spanning under 100 triangles: thin's (")
     with pytest.raises(InputError, match="region min_triangles must be a number >= 0"):
         RegionParams(min_triangles=-1)
