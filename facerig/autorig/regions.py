@@ -65,9 +65,9 @@ class RegionParams:
     def __post_init__(self) -> None:
         for item in fields(self):
             value = getattr(self, item.name)
-            count = item.name == "min_triangles"
-            if not isinstance(value, (int, float)) or not 0.0 <= value <= (math.inf if count
-                                                                            else 1.0):
+            count = item.name == "min_triangles"  # a count; the rest are fractions
+            top = math.inf if count else 1.0
+            if not isinstance(value, (int, float)) or not 0.0 <= value <= top:
                 expected = "a number >= 0" if count else "a number from 0 to 1"
                 raise InputError(f"region {item.name} must be {expected}, not {value!r}")
         if self.edge >= self.core:
@@ -401,9 +401,11 @@ def find_regions(strain: FaceStrain, params: RegionParams = RegionParams(),
     and its right twin together; the slivers left out are told to ``report``."""
     groups = _group(strain, _patches(strain, params), params.merge)
     regions = _join_twins(strain, [_region(strain, g, params) for g in groups], params.meet)
-    slivers = [r for r in regions if r.mask.sum() < params.min_triangles]
+    spans = [float(r.mask.sum()) for r in regions]
+    slivers = [f"{r.shapes[0]}'s ({span:.0f})" for r, span in zip(regions, spans)
+               if span < params.min_triangles]
     if slivers and report is not None:
         report(f"left out, spanning under {params.min_triangles:g} triangles: "
-               + ", ".join(f"{r.shapes[0]}'s ({r.mask.sum():.0f})" for r in slivers))
-    regions = [r for r in regions if r.mask.sum() >= params.min_triangles]
+               + ", ".join(slivers))
+    regions = [r for r, span in zip(regions, spans) if span >= params.min_triangles]
     return _named(strain, _paired(strain, regions))
